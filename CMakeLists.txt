@@ -1,0 +1,137 @@
+cmake_minimum_required(VERSION 3.25)
+project(twinsight VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---- build settings ----------------------------------------------------------
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TWINSIGHT_WERROR "Treat warnings as errors (CI)" OFF)
+set(TWINSIGHT_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
+option(TWINSIGHT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-deprecated-enum-enum-conversion)
+if(TWINSIGHT_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(TWINSIGHT_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(TWINSIGHT_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# ---- dependencies (all from Debian, see scripts/setup) -------------------------
+find_package(Threads REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio objdetect ml)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
+find_library(LIBSVM_LIBRARY svm REQUIRED)
+find_package(GTest REQUIRED)
+
+# ---- components: one folder each, mirrored in include/, src/, tests/ -----------
+# twinsight_component(NAME DEPS other components...)
+#   library twinsight_NAME from src/NAME/*.cpp, tests NAME_tests from tests/NAME/*_test.cpp
+enable_testing()
+include(GoogleTest)
+set(TWINSIGHT_ALL_COMPONENTS "")
+function(twinsight_component name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  set(deps "")
+  foreach(d ${ARG_DEPS})
+    list(APPEND deps twinsight_${d})
+  endforeach()
+  if(srcs)
+    add_library(twinsight_${name} STATIC ${srcs})
+    set(scope PUBLIC)
+  else()
+    add_library(twinsight_${name} INTERFACE)  # headers only (so far)
+    set(scope INTERFACE)
+  endif()
+  target_include_directories(twinsight_${name} ${scope} ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                              ${LIBSVM_INCLUDE_DIR})
+  target_link_libraries(twinsight_${name} ${scope} ${deps}
+    ${OpenCV_LIBS} Eigen3::Eigen Boost::boost yaml-cpp spdlog::spdlog
+    BZip2::BZip2 OpenSSL::Crypto PkgConfig::SYSTEMD ${LIBSVM_LIBRARY} Threads::Threads)
+  target_compile_definitions(twinsight_${name} ${scope}
+    TWINSIGHT_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/twinsight"
+    TWINSIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  file(GLOB_RECURSE tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/${name}/*_test.cpp)
+  if(tests)
+    add_executable(${name}_tests ${tests})
+    target_link_libraries(${name}_tests PRIVATE twinsight_${name} GTest::gtest GTest::gtest_main GTest::gmock)
+    target_include_directories(${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests ${LIBSVM_INCLUDE_DIR})
+    target_compile_definitions(${name}_tests PRIVATE
+      TWINSIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
+      TWINSIGHT_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    gtest_discover_tests(${name}_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                         WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  endif()
+  set(TWINSIGHT_ALL_COMPONENTS ${TWINSIGHT_ALL_COMPONENTS} twinsight_${name} PARENT_SCOPE)
+endfunction()
+
+# Order matters: a component may only depend on those above it.
+twinsight_component(core)
+twinsight_component(config   DEPS core)
+twinsight_component(geometry DEPS core config)
+twinsight_component(net      DEPS core config)
+twinsight_component(pose     DEPS core config)
+twinsight_component(track    DEPS core config)
+twinsight_component(metrics  DEPS core)
+twinsight_component(ident    DEPS core config track net)
+twinsight_component(detect   DEPS core config geometry)
+twinsight_component(heading  DEPS core config geometry)
+twinsight_component(foot     DEPS core config geometry)
+twinsight_component(sim      DEPS core config geometry net)
+twinsight_component(eval     DEPS core config geometry metrics track ident detect heading foot sim)
+twinsight_component(io       DEPS core config sim)
+twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot sim io)
+twinsight_component(tools    DEPS core config geometry net pose track metrics ident detect heading foot sim eval io daemon)
+
+# The whole library, all code but the main()s.
+add_library(twinsight INTERFACE)
+target_link_libraries(twinsight INTERFACE ${TWINSIGHT_ALL_COMPONENTS})
+
+add_executable(twinsightd src/apps/twinsightd_main.cpp)
+target_link_libraries(twinsightd PRIVATE twinsight)
+add_executable(twinsight_cli src/apps/twinsight_main.cpp)
+set_target_properties(twinsight_cli PROPERTIES OUTPUT_NAME twinsight)
+target_link_libraries(twinsight_cli PRIVATE twinsight)
+
+# Black-box tests of the executables (daemon over loopback) live in tests/blackbox.
+file(GLOB blackbox_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/blackbox/*_test.cpp)
+if(blackbox_tests)
+  add_executable(blackbox_tests ${blackbox_tests})
+  target_link_libraries(blackbox_tests PRIVATE twinsight GTest::gtest GTest::gtest_main)
+  target_include_directories(blackbox_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_compile_definitions(blackbox_tests PRIVATE
+    TWINSIGHTD_PATH="$<TARGET_FILE:twinsightd>" TWINSIGHT_CLI_PATH="$<TARGET_FILE:twinsight_cli>"
+    TWINSIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
+  add_dependencies(blackbox_tests twinsightd twinsight_cli)
+  gtest_discover_tests(blackbox_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
+
+if(TWINSIGHT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
+# ---- install -------------------------------------------------------------------
+include(GNUInstallDirs)
+install(TARGETS twinsightd twinsight_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES config/twinsight.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/twinsight OPTIONAL)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/twinsight)
+install(FILES systemd/twinsight.service DESTINATION lib/systemd/system OPTIONAL)
