@@ -78,7 +78,7 @@ function(twinsight_component name)
       TWINSIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
       TWINSIGHT_BINARY_DIR="${CMAKE_BINARY_DIR}")
     gtest_discover_tests(${name}_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                         WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+                         WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES LABELS ${name})
   endif()
   set(TWINSIGHT_ALL_COMPONENTS ${TWINSIGHT_ALL_COMPONENTS} twinsight_${name} PARENT_SCOPE)
 endfunction()
@@ -122,7 +122,7 @@ if(blackbox_tests)
     TWINSIGHT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
   add_dependencies(blackbox_tests twinsightd twinsight_cli)
   gtest_discover_tests(blackbox_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES LABELS blackbox)
 endif()
 
 if(TWINSIGHT_FUZZ)

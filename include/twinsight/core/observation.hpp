@@ -32,6 +32,9 @@ struct Observation {
   GroundStatus ground_status = GroundStatus::kNotComputed;
   cv::Point2d ground_xy_m;        ///< Observer frame: x forward, y left, metres.
   double bearing_rad = 0.0;       ///< atan2(y, x) of ground_xy_m.
+  /// psi-hat = wrap(rho + psi_obs + bearing), field frame; valid when
+  /// has_heading and ground_status == kValid.
+  double abs_heading_rad = 0.0;
 };
 
 }  // namespace twinsight
