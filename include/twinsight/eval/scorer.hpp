@@ -1,0 +1,90 @@
+// Scores the pipeline's per-frame output against a sequence's ground truth,
+// reporting the paper's Table 1 (detection, foot, heading, identification)
+// plus ground error and MOT metrics. Pure, single-threaded (thread-compatible).
+//
+// Definitions (docs/evaluation.md):
+// - eligible robot: visible_fraction >= min_visible_fraction and ground
+//   distance in [min_distance_m, max_distance_m]; detection success = eligible
+//   robots matched by a detection (Hungarian on IoU, IoU >= min_iou).
+// - false positive: a detection matched to no robot at all (any visibility).
+// - foot success: matched robots whose foot pixel is within foot_tolerance_px
+//   (Euclidean) of the true bottom pixel; heading success: matched robots with
+//   a heading whose relative heading error is below heading_tolerance_rad.
+// - identification: a frame counts when it holds at least one matched robot
+//   whose tracklet carries a label; it is right when every such label is the
+//   robot's id. An identity switch is a change of the label a robot carries
+//   between two frames where it carries one.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "twinsight/dataset/sequence.hpp"
+#include "twinsight/metrics/mot_io.hpp"
+#include "twinsight/metrics/mot_metrics.hpp"
+#include "twinsight/pipeline/frame_processor.hpp"
+
+namespace twinsight::eval {
+
+struct ScoreOptions {
+  double min_iou = 0.5;
+  double min_visible_fraction = 0.5;
+  double min_distance_m = 1.0;
+  double max_distance_m = 6.0;
+  double foot_tolerance_px = 8.0;
+  double heading_tolerance_rad = 18.0 * 3.14159265358979323846 / 180.0;
+  double ground_min_distance_m = 1.0;
+  double ground_max_distance_m = 5.0;
+};
+
+struct Table1 {
+  int frames = 0;
+  int eligible = 0, detected = 0;
+  int false_positives = 0;
+  int fallen_frames = 0, fallen_detected = 0;
+  int foot_total = 0, foot_ok = 0;
+  int heading_total = 0, heading_ok = 0;
+  double heading_abs_error_sum_rad = 0.0;
+  int ground_total = 0;
+  std::vector<double> ground_rel_errors;  ///< |error| / distance, robots 1..5 m.
+  int id_frames = 0, id_frames_right = 0;
+  std::map<int, int> id_switches;         ///< Per robot.
+  std::map<int, int> id_labelled_frames;  ///< Per robot: frames it carried a label.
+
+  [[nodiscard]] double detection_rate() const { return eligible ? double(detected) / eligible : 0; }
+  [[nodiscard]] double fp_per_1000_frames() const { return frames ? 1000.0 * false_positives / frames : 0; }
+  [[nodiscard]] double fallen_rate() const { return fallen_frames ? double(fallen_detected) / fallen_frames : 0; }
+  [[nodiscard]] double foot_rate() const { return foot_total ? double(foot_ok) / foot_total : 0; }
+  [[nodiscard]] double heading_rate() const { return heading_total ? double(heading_ok) / heading_total : 0; }
+  [[nodiscard]] double heading_mae_rad() const { return heading_total ? heading_abs_error_sum_rad / heading_total : 0; }
+  [[nodiscard]] double ground_median_rel_error() const;
+  [[nodiscard]] double id_rate() const { return id_frames ? double(id_frames_right) / id_frames : 0; }
+  [[nodiscard]] int total_id_switches() const;
+};
+
+class Scorer {
+ public:
+  explicit Scorer(ScoreOptions options = {}) : opt_(options) {}
+  /// Adds one frame: `truth` of frame index `frame` and what the pipeline made of it.
+  /// `robot_of_tracklet` maps tracklet ids to robot labels (-1 none).
+  void add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
+                 const pipeline::FrameOutput& out, const std::map<int, int>& robot_of_tracklet);
+
+  [[nodiscard]] const Table1& table() const { return t_; }
+  /// Ground truth and tracker output as MOTChallenge rows (eligible robots; confirmed tracklets).
+  [[nodiscard]] const std::vector<metrics::MotRow>& mot_gt() const { return gt_rows_; }
+  [[nodiscard]] const std::vector<metrics::MotRow>& mot_result() const { return res_rows_; }
+
+ private:
+  ScoreOptions opt_;
+  Table1 t_;
+  std::map<int, int> last_label_;  ///< Per robot: label it carried last.
+  std::vector<metrics::MotRow> gt_rows_, res_rows_;
+};
+
+/// Markdown table comparing with the paper's Table 1.
+std::string format_markdown(const Table1& t, const metrics::SequenceReport& mot);
+/// The same figures as one JSON object.
+std::string format_json(const Table1& t, const metrics::SequenceReport& mot);
+
+}  // namespace twinsight::eval

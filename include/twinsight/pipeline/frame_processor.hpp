@@ -1,0 +1,119 @@
+// The per-frame perception and identification chain, shared by the daemon's
+// pipeline thread and the offline tools (eval, replay, bench), so that both
+// run exactly the same code:
+//   detect -> heading -> foot -> ground (+ absolute heading) -> track -> identify
+// Owned by one thread (thread-compatible). Construction loads the models and
+// the calibration and throws std::runtime_error naming the file on failure
+// (start-up); the per-frame calls never throw.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/core/observation.hpp"
+#include "twinsight/core/time.hpp"
+#include "twinsight/detect/detector.hpp"
+#include "twinsight/foot/foot.hpp"
+#include "twinsight/geometry/camera.hpp"
+#include "twinsight/heading/estimator.hpp"
+#include "twinsight/ident/heading_lookup.hpp"
+#include "twinsight/ident/identifier.hpp"
+#include "twinsight/net/heading_store.hpp"
+#include "twinsight/track/tracker.hpp"
+
+namespace twinsight::pipeline {
+
+/// Config key `heading:`.
+struct HeadingStageConfig {
+  bool enabled = true;
+  std::string model_path = "data/models/heading";  ///< Prefix of .svm + .yaml.
+};
+HeadingStageConfig parse_heading_stage_config(const config::Map& m);
+
+/// All tunables of the chain (one struct per component, as in the YAML file).
+struct ProcessorConfig {
+  detect::DetectorConfig detector;
+  HeadingStageConfig heading;
+  foot::FootConfig foot;
+  geometry::CameraConfig camera;
+  track::TrackerConfig tracker;
+  ident::IdentifierConfig identifier;
+};
+
+enum class Step : std::uint8_t { kDetect, kHeading, kFoot, kGround, kTrack, kIdentify, kCount };
+const char* to_string(Step s);
+
+/// What the chain made of one frame. Plain data.
+struct FrameOutput {
+  TimeNs stamp_ns = 0;
+  std::vector<Observation> observations;
+  std::vector<track::Tracklet> tracklets;
+  std::vector<ident::RobotEstimate> robots;
+  std::array<TimeNs, static_cast<std::size_t>(Step::kCount)> step_ns{};  ///< Time per step.
+};
+
+/// ident::HeadingLookup over a net::HeadingStore (headings are absolute yaw).
+class StoreLookup final : public ident::HeadingLookup {
+ public:
+  StoreLookup(const net::HeadingStore& store, std::vector<int> robot_ids)
+      : store_(store), ids_(std::move(robot_ids)) {}
+  [[nodiscard]] std::vector<int> robots() const override;
+  [[nodiscard]] std::optional<double> heading_at(int robot_id, TimeNs t) const override;
+  [[nodiscard]] bool is_stale(int robot_id, TimeNs now) const override;
+
+ private:
+  const net::HeadingStore& store_;
+  std::vector<int> ids_;
+};
+
+class FrameProcessor {
+ public:
+  /// Loads the detector and heading models and the calibration. Throws
+  /// std::runtime_error naming the file on failure. `image_size` is the
+  /// frame size (C_max, the tracker's image diagonal).
+  FrameProcessor(const ProcessorConfig& cfg, cv::Size image_size);
+
+  /// Runs the whole chain on one frame. `headings` feeds identification.
+  void process(const cv::Mat& bgr, TimeNs stamp, const ident::HeadingLookup& headings,
+               FrameOutput& out);
+
+  // The steps, in order, for callers that time or skip them separately.
+  void detect(const cv::Mat& bgr, FrameOutput& out);
+  void estimate_headings(const cv::Mat& bgr, FrameOutput& out);
+  void refine_feet(const cv::Mat& bgr, FrameOutput& out);
+  void locate(FrameOutput& out);
+  void track(TimeNs stamp, FrameOutput& out);
+  void identify(const ident::HeadingLookup& headings, TimeNs stamp, FrameOutput& out);
+
+  /// New tunables from the next frame (models are not reloaded: restart keys).
+  void set_tunables(const ProcessorConfig& cfg);
+  /// Camera pose from the robot's kinematics (or config), from the next frame.
+  void set_camera_pose(const geometry::CameraPose& pose, double observer_heading_rad);
+
+  [[nodiscard]] const track::Tracker& tracker() const { return tracker_; }
+  [[nodiscard]] const ident::Identifier& identifier() const { return identifier_; }
+  [[nodiscard]] const geometry::CameraModel& camera() const { return camera_; }
+  [[nodiscard]] bool has_heading_model() const { return heading_ != nullptr; }
+
+ private:
+  ProcessorConfig cfg_;
+  std::unique_ptr<detect::Detector> detector_;
+  std::unique_ptr<heading::HeadingEstimator> heading_;
+  foot::FootDetector foot_;
+  geometry::CameraModel camera_;
+  double observer_heading_rad_;
+  track::Tracker tracker_;
+  ident::Identifier identifier_;
+};
+
+/// Reads the processor's sections (`detector`, `heading`, `foot`, `camera`,
+/// `tracker`, `identifier`) from `root`; other keys are left for the caller.
+ProcessorConfig parse_processor_config(const config::Map& root);
+
+}  // namespace twinsight::pipeline

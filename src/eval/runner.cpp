@@ -1,0 +1,73 @@
+#include "twinsight/eval/runner.hpp"
+
+#include <algorithm>
+#include <set>
+#include <stdexcept>
+
+namespace twinsight::eval {
+
+double RunResult::median_frame_ms() const {
+  if (frame_ms.empty()) return 0.0;
+  std::vector<double> v = frame_ms;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+RunResult run_sequence(const dataset::Sequence& seq, pipeline::ProcessorConfig cfg,
+                       const net::HeadingStoreConfig& heading_cfg, const ScoreOptions& score,
+                       const RunOptions& run) {
+  if (seq.frames.empty()) throw std::runtime_error(seq.dir + ": sequence has no frames");
+  const cv::Mat first = seq.load_frame(0);
+  if (first.empty()) throw std::runtime_error(seq.frame_path(0) + ": cannot read frame");
+  if (run.use_sequence_camera) cfg.camera.calibration_file = seq.camera_path();
+  if (cfg.identifier.robot_ids.empty()) {
+    std::set<int> ids;
+    for (const auto& f : seq.truth) {
+      for (const auto& r : f) ids.insert(r.robot_id);
+    }
+    cfg.identifier.robot_ids.assign(ids.begin(), ids.end());
+  }
+  pipeline::FrameProcessor proc(cfg, first.size());
+  net::HeadingStore store(heading_cfg);
+  const pipeline::StoreLookup lookup(store, cfg.identifier.robot_ids);
+
+  // Broadcasts in arrival order.
+  std::vector<dataset::HeadingRecord> arrivals;
+  for (const auto& h : seq.headings) {
+    if (!h.lost) arrivals.push_back(h);
+  }
+  std::stable_sort(arrivals.begin(), arrivals.end(), [](const auto& a, const auto& b) {
+    return a.recv_stamp_ns < b.recv_stamp_ns;
+  });
+  std::size_t next_arrival = 0;
+
+  RunResult result;
+  Scorer scorer(score);
+  pipeline::FrameOutput out;
+  const int n = run.max_frames < 0 ? static_cast<int>(seq.frames.size())
+                                   : std::min<int>(run.max_frames, static_cast<int>(seq.frames.size()));
+  for (int i = 0; i < n; ++i) {
+    const dataset::FrameInfo& f = seq.frames[static_cast<std::size_t>(i)];
+    const cv::Mat img = i == 0 ? first : seq.load_frame(i);
+    if (img.empty()) throw std::runtime_error(seq.frame_path(i) + ": cannot read frame");
+    while (next_arrival < arrivals.size() && arrivals[next_arrival].recv_stamp_ns <= f.stamp_ns) {
+      const auto& h = arrivals[next_arrival++];
+      store.add(h.robot_id, h.recv_stamp_ns, h.sender_stamp_ns, h.heading_rad);
+    }
+    if (run.use_sequence_camera) {
+      proc.set_camera_pose({f.cam_height_m, f.cam_pitch_rad, f.cam_roll_rad, 0.0},
+                           f.observer_heading_rad);
+    }
+    const TimeNs t0 = monotonic_now();
+    proc.process(img, f.stamp_ns, lookup, out);
+    result.frame_ms.push_back(to_seconds(monotonic_now() - t0) * 1e3);
+    std::map<int, int> labels;
+    for (const auto& tr : out.tracklets) labels[tr.id] = proc.identifier().robot_for_tracklet(tr.id);
+    scorer.add_frame(i, seq.truth[static_cast<std::size_t>(i)], out, labels);
+  }
+  result.table = scorer.table();
+  result.mot = metrics::evaluate_sequence(seq.dir, scorer.mot_gt(), scorer.mot_result());
+  return result;
+}
+
+}  // namespace twinsight::eval

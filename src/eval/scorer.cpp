@@ -1,0 +1,192 @@
+#include "twinsight/eval/scorer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "twinsight/core/angle.hpp"
+#include "twinsight/track/assignment.hpp"
+
+namespace twinsight::eval {
+namespace {
+
+double iou(const cv::Rect2f& a, const cv::Rect2f& b) {
+  const float inter = (a & b).area();
+  const float uni = a.area() + b.area() - inter;
+  return uni > 0.0F ? inter / uni : 0.0;
+}
+
+metrics::MotRow mot_row(int frame, int id, const cv::Rect2f& box) {
+  metrics::MotRow r;
+  r.frame = frame + 1;
+  r.id = id;
+  r.left_px = box.x;
+  r.top_px = box.y;
+  r.width_px = box.width;
+  r.height_px = box.height;
+  r.conf = 1.0;
+  return r;
+}
+
+}  // namespace
+
+double Table1::ground_median_rel_error() const {
+  if (ground_rel_errors.empty()) return 0.0;
+  std::vector<double> v = ground_rel_errors;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+int Table1::total_id_switches() const {
+  int n = 0;
+  for (const auto& [id, s] : id_switches) n += s;
+  return n;
+}
+
+void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
+                       const pipeline::FrameOutput& out,
+                       const std::map<int, int>& robot_of_tracklet) {
+  ++t_.frames;
+  const auto& dets = out.observations;
+  std::vector<const dataset::RobotTruth*> visible;
+  for (const auto& r : truth) {
+    if (r.visible_fraction > 0.0 && r.box.area() > 0.0F) visible.push_back(&r);
+  }
+  // Hungarian on 1 - IoU, pairs under min_iou forbidden.
+  std::vector<int> det_of_truth(visible.size(), -1);
+  std::vector<int> truth_of_det(dets.size(), -1);
+  if (!visible.empty() && !dets.empty()) {
+    Eigen::MatrixXd cost(visible.size(), dets.size());
+    for (std::size_t i = 0; i < visible.size(); ++i) {
+      for (std::size_t j = 0; j < dets.size(); ++j) {
+        const double o = iou(visible[i]->box, dets[j].box);
+        cost(static_cast<long>(i), static_cast<long>(j)) = o >= opt_.min_iou ? 1.0 - o : 10.0;
+      }
+    }
+    const std::vector<int> a = track::solve_assignment(cost);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i] >= 0 && cost(static_cast<long>(i), a[i]) < 10.0) {
+        det_of_truth[i] = a[i];
+        truth_of_det[static_cast<std::size_t>(a[i])] = static_cast<int>(i);
+      }
+    }
+  }
+  for (int t : truth_of_det) {
+    if (t < 0) ++t_.false_positives;
+  }
+  // Tracklet (detected this frame) of each detection, by identical box.
+  auto tracklet_of_det = [&](int j) -> const track::Tracklet* {
+    for (const auto& tr : out.tracklets) {
+      if (!tr.history.empty() && tr.history.front().detected &&
+          tr.history.front().obs.box == dets[static_cast<std::size_t>(j)].box) {
+        return &tr;
+      }
+    }
+    return nullptr;
+  };
+
+  bool id_counted = false;
+  bool id_right = true;
+  for (std::size_t i = 0; i < visible.size(); ++i) {
+    const dataset::RobotTruth& g = *visible[i];
+    const int j = det_of_truth[i];
+    const double dist = std::hypot(g.ground_xy_m.x, g.ground_xy_m.y);
+    if (g.fallen) {
+      if (g.visible_fraction >= opt_.min_visible_fraction) {
+        ++t_.fallen_frames;
+        if (j >= 0) ++t_.fallen_detected;
+      }
+      continue;
+    }
+    const bool eligible = g.visible_fraction >= opt_.min_visible_fraction &&
+                          dist >= opt_.min_distance_m && dist <= opt_.max_distance_m;
+    if (eligible) {
+      ++t_.eligible;
+      gt_rows_.push_back(mot_row(frame, g.robot_id, g.box));
+    }
+    if (j < 0 || !eligible) continue;
+    ++t_.detected;
+    const Observation& d = dets[static_cast<std::size_t>(j)];
+    if (d.foot_status != FootStatus::kNotComputed) {
+      ++t_.foot_total;
+      if (std::hypot(d.foot_px.x - g.foot_px.x, d.foot_px.y - g.foot_px.y) <= opt_.foot_tolerance_px) {
+        ++t_.foot_ok;
+      }
+    }
+    if (d.has_heading) {
+      const double err = angle_distance(d.rel_heading_rad, g.rel_heading_rad);
+      ++t_.heading_total;
+      t_.heading_abs_error_sum_rad += err;
+      if (err < opt_.heading_tolerance_rad) ++t_.heading_ok;
+    }
+    if (d.ground_status == GroundStatus::kValid && dist >= opt_.ground_min_distance_m &&
+        dist <= opt_.ground_max_distance_m) {
+      ++t_.ground_total;
+      const double e = std::hypot(d.ground_xy_m.x - g.ground_xy_m.x, d.ground_xy_m.y - g.ground_xy_m.y);
+      t_.ground_rel_errors.push_back(e / dist);
+    }
+    const track::Tracklet* tr = tracklet_of_det(j);
+    if (tr == nullptr) continue;
+    if (tr->state == track::TrackletState::kConfirmed) {
+      res_rows_.push_back(mot_row(frame, tr->id, d.box));
+    }
+    const auto it = robot_of_tracklet.find(tr->id);
+    const int label = it == robot_of_tracklet.end() ? -1 : it->second;
+    if (label < 0) continue;
+    id_counted = true;
+    if (label != g.robot_id) id_right = false;
+    ++t_.id_labelled_frames[g.robot_id];
+    const auto last = last_label_.find(g.robot_id);
+    if (last != last_label_.end() && last->second != label) ++t_.id_switches[g.robot_id];
+    last_label_[g.robot_id] = label;
+  }
+  if (id_counted) {
+    ++t_.id_frames;
+    if (id_right) ++t_.id_frames_right;
+  }
+}
+
+std::string format_markdown(const Table1& t, const metrics::SequenceReport& mot) {
+  char buf[4096];
+  std::snprintf(
+      buf, sizeof(buf),
+      "| test | twinsight | paper (Table 1) | n |\n"
+      "|---|---|---|---|\n"
+      "| robot detection (IoU >= 0.5, >= 50 %% visible, 1-6 m) | %.1f %% | 88 %% | %d |\n"
+      "| false positives per 1000 frames | %.1f | 7 | %d frames |\n"
+      "| fallen robots detected | %.1f %% | - | %d |\n"
+      "| foot detection (within 8 px) | %.1f %% | 89 %% | %d |\n"
+      "| heading estimation (error < 18 deg) | %.1f %% | 74 %% | %d |\n"
+      "| heading mean abs error | %.1f deg | 17 deg | %d |\n"
+      "| ground position median error (1-5 m) | %.2f %% of distance | - | %zu |\n"
+      "| robot identification (frames with all labels right) | %.1f %% | 90 %% | %d |\n"
+      "| identity switches | %d | - | |\n"
+      "| MOTA / MOTP(1-IoU) / IDF1 / HOTA | %.1f / %.3f / %.1f / %.1f | - | |\n",
+      100 * t.detection_rate(), t.eligible, t.fp_per_1000_frames(), t.frames,
+      100 * t.fallen_rate(), t.fallen_frames, 100 * t.foot_rate(), t.foot_total,
+      100 * t.heading_rate(), t.heading_total, rad_to_deg(t.heading_mae_rad()), t.heading_total,
+      100 * t.ground_median_rel_error(), t.ground_rel_errors.size(), 100 * t.id_rate(),
+      t.id_frames, t.total_id_switches(), 100 * mot.mot.mota, mot.mot.motp, 100 * mot.mot.idf1,
+      100 * mot.hota.hota);
+  return buf;
+}
+
+std::string format_json(const Table1& t, const metrics::SequenceReport& mot) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "{\"frames\": " << t.frames << ", \"detection_rate\": " << t.detection_rate()
+    << ", \"eligible\": " << t.eligible << ", \"false_positives\": " << t.false_positives
+    << ", \"fp_per_1000_frames\": " << t.fp_per_1000_frames()
+    << ", \"fallen_rate\": " << t.fallen_rate() << ", \"foot_rate\": " << t.foot_rate()
+    << ", \"heading_rate\": " << t.heading_rate()
+    << ", \"heading_mae_deg\": " << rad_to_deg(t.heading_mae_rad())
+    << ", \"ground_median_rel_error\": " << t.ground_median_rel_error()
+    << ", \"id_rate\": " << t.id_rate() << ", \"id_frames\": " << t.id_frames
+    << ", \"id_switches\": " << t.total_id_switches() << ", \"mota\": " << mot.mot.mota
+    << ", \"motp\": " << mot.mot.motp << ", \"idf1\": " << mot.mot.idf1
+    << ", \"hota\": " << mot.hota.hota << "}";
+  return s.str();
+}
+
+}  // namespace twinsight::eval

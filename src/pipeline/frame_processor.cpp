@@ -1,0 +1,150 @@
+#include "twinsight/pipeline/frame_processor.hpp"
+
+#include <stdexcept>
+
+#include "twinsight/core/paths.hpp"
+
+namespace twinsight::pipeline {
+namespace {
+
+geometry::CameraModel load_camera(const geometry::CameraConfig& cfg) {
+  return geometry::CameraModel(
+      geometry::CameraCalibration::load(resolve_data_path(cfg.calibration_file)), cfg.pose());
+}
+
+std::unique_ptr<detect::Detector> load_detector(const detect::DetectorConfig& cfg) {
+  detect::DetectorConfig resolved = cfg;
+  if (!resolved.model_path.empty()) resolved.model_path = resolve_data_path(resolved.model_path);
+  auto made = detect::Detector::create(resolved);
+  if (auto* st = std::get_if<Status>(&made)) {
+    throw std::runtime_error("detector model: " + st->message);
+  }
+  return std::make_unique<detect::Detector>(std::move(std::get<detect::Detector>(made)));
+}
+
+class Timer {
+ public:
+  Timer(FrameOutput& out, Step s) : out_(out), step_(s), start_(monotonic_now()) {}
+  ~Timer() { out_.step_ns[static_cast<std::size_t>(step_)] = monotonic_now() - start_; }
+  Timer(const Timer&) = delete;
+  Timer& operator=(const Timer&) = delete;
+
+ private:
+  FrameOutput& out_;
+  Step step_;
+  TimeNs start_;
+};
+
+}  // namespace
+
+const char* to_string(Step s) {
+  switch (s) {
+    case Step::kDetect: return "detect";
+    case Step::kHeading: return "heading";
+    case Step::kFoot: return "foot";
+    case Step::kGround: return "ground";
+    case Step::kTrack: return "track";
+    case Step::kIdentify: return "identify";
+    case Step::kCount: break;
+  }
+  return "?";
+}
+
+HeadingStageConfig parse_heading_stage_config(const config::Map& m) {
+  HeadingStageConfig c;
+  m.read("enabled", c.enabled);
+  m.read("model_path", c.model_path);
+  m.finish();
+  return c;
+}
+
+ProcessorConfig parse_processor_config(const config::Map& root) {
+  ProcessorConfig c;
+  c.detector = detect::parse_detector_config(root.map("detector"));
+  c.heading = parse_heading_stage_config(root.map("heading"));
+  c.foot = foot::parse_foot_config(root.map("foot"));
+  c.camera = geometry::parse_camera_config(root.map("camera"));
+  c.tracker = track::parse_tracker_config(root.map("tracker"));
+  c.identifier = ident::parse_identifier_config(root.map("identifier"));
+  return c;
+}
+
+std::vector<int> StoreLookup::robots() const { return ids_.empty() ? store_.robots() : ids_; }
+
+std::optional<double> StoreLookup::heading_at(int robot_id, TimeNs t) const {
+  return store_.heading_at(robot_id, t);
+}
+
+bool StoreLookup::is_stale(int robot_id, TimeNs now) const { return store_.is_stale(robot_id, now); }
+
+FrameProcessor::FrameProcessor(const ProcessorConfig& cfg, cv::Size image_size)
+    : cfg_(cfg),
+      detector_(load_detector(cfg.detector)),
+      foot_(cfg.foot),
+      camera_(load_camera(cfg.camera)),
+      observer_heading_rad_(cfg.camera.observer_heading_rad),
+      tracker_(cfg.tracker, image_size),
+      identifier_(cfg.identifier) {
+  if (cfg.heading.enabled) {
+    heading_ = std::make_unique<heading::HeadingEstimator>(
+        heading::HeadingEstimator::load(resolve_data_path(cfg.heading.model_path)));
+  }
+}
+
+void FrameProcessor::process(const cv::Mat& bgr, TimeNs stamp,
+                             const ident::HeadingLookup& headings, FrameOutput& out) {
+  out.stamp_ns = stamp;
+  detect(bgr, out);
+  estimate_headings(bgr, out);
+  refine_feet(bgr, out);
+  locate(out);
+  track(stamp, out);
+  identify(headings, stamp, out);
+}
+
+void FrameProcessor::detect(const cv::Mat& bgr, FrameOutput& out) {
+  Timer t(out, Step::kDetect);
+  detector_->detect(bgr, out.observations);
+}
+
+void FrameProcessor::estimate_headings(const cv::Mat& bgr, FrameOutput& out) {
+  Timer t(out, Step::kHeading);
+  if (!heading_) return;
+  for (Observation& obs : out.observations) heading_->estimate(bgr, obs);
+}
+
+void FrameProcessor::refine_feet(const cv::Mat& bgr, FrameOutput& out) {
+  Timer t(out, Step::kFoot);
+  foot_.observe_frame(bgr);
+  for (Observation& obs : out.observations) foot_.refine(bgr, obs);
+}
+
+void FrameProcessor::locate(FrameOutput& out) {
+  Timer t(out, Step::kGround);
+  for (Observation& obs : out.observations) camera_.locate(obs, observer_heading_rad_);
+}
+
+void FrameProcessor::track(TimeNs stamp, FrameOutput& out) {
+  Timer t(out, Step::kTrack);
+  out.tracklets = tracker_.update(out.observations, stamp);
+}
+
+void FrameProcessor::identify(const ident::HeadingLookup& headings, TimeNs stamp,
+                              FrameOutput& out) {
+  Timer t(out, Step::kIdentify);
+  out.robots = identifier_.update(out.tracklets, headings, stamp);
+}
+
+void FrameProcessor::set_tunables(const ProcessorConfig& cfg) {
+  foot_ = foot::FootDetector(cfg.foot);
+  tracker_.set_config(cfg.tracker);
+  cfg_ = cfg;
+}
+
+void FrameProcessor::set_camera_pose(const geometry::CameraPose& pose,
+                                     double observer_heading_rad) {
+  camera_.set_pose(pose);
+  observer_heading_rad_ = observer_heading_rad;
+}
+
+}  // namespace twinsight::pipeline

@@ -1,0 +1,113 @@
+// twinsight eval: the paper's Table 1 over sequences, or MOT metrics of two files.
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/eval/runner.hpp"
+#include "twinsight/metrics/mot_io.hpp"
+#include "twinsight/metrics/mot_metrics.hpp"
+
+namespace twinsight::tools {
+namespace {
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: twinsight eval --seq DIR [--seq DIR...] [--config FILE] [--frames N]\n"
+               "                      [--out DIR] [--json]\n"
+               "       twinsight eval --mot GT_FILE RESULT_FILE\n"
+               "Runs the pipeline offline over each sequence (docs/sequence_format.md) and\n"
+               "prints the paper's Table 1 (markdown) and MOT metrics; --out writes\n"
+               "DIR/<seq>.md and DIR/<seq>.json. --config takes the processor sections\n"
+               "(detector, heading, foot, camera, tracker, identifier, heading_store) of a\n"
+               "twinsight YAML file; the sequence's own camera.yaml and poses are used.\n");
+}
+
+int eval_mot(const std::string& gt_path, const std::string& res_path) {
+  try {
+    const auto report = metrics::evaluate_sequence(
+        std::filesystem::path(gt_path).parent_path().filename().string(),
+        metrics::read_mot_file(gt_path), metrics::read_mot_file(res_path));
+    std::printf("%s", metrics::format_table({report}, 1).c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twinsight eval: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace
+
+int cmd_eval(int argc, char** argv) {
+  std::vector<std::string> seqs;
+  std::string config_path, out_dir;
+  int frames = -1;
+  bool json = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    try {
+      if (a == "--seq") seqs.push_back(next());
+      else if (a == "--config") config_path = next();
+      else if (a == "--out") out_dir = next();
+      else if (a == "--frames") frames = std::stoi(next());
+      else if (a == "--json") json = true;
+      else if (a == "--mot") {
+        const std::string gt = next();
+        return eval_mot(gt, next());
+      } else if (a == "--help" || a == "-h") {
+        usage();
+        return 0;
+      } else {
+        std::fprintf(stderr, "twinsight eval: unknown argument '%s'\n", a.c_str());
+        usage();
+        return 2;
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "twinsight eval: %s\n", e.what());
+      return 2;
+    }
+  }
+  if (seqs.empty()) {
+    usage();
+    return 2;
+  }
+  try {
+    pipeline::ProcessorConfig cfg;
+    net::HeadingStoreConfig hcfg;
+    if (!config_path.empty()) {
+      const config::Map root = config::Map::load_file(config_path);
+      cfg = pipeline::parse_processor_config(root);
+      hcfg = net::parse_heading_store_config(root.map("heading_store"));
+    }
+    if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
+    for (const std::string& dir : seqs) {
+      const dataset::Sequence seq = dataset::load_sequence(dir);
+      eval::RunOptions run;
+      run.max_frames = frames;
+      const eval::RunResult r = eval::run_sequence(seq, cfg, hcfg, {}, run);
+      const std::string name = std::filesystem::path(dir).filename().string();
+      const std::string md = eval::format_markdown(r.table, r.mot);
+      const std::string js = eval::format_json(r.table, r.mot);
+      std::printf("## %s (%d frames, median %.2f ms per frame)\n\n%s\n", name.c_str(),
+                  r.table.frames, r.median_frame_ms(), md.c_str());
+      if (json) std::printf("%s\n", js.c_str());
+      if (!out_dir.empty()) {
+        std::ofstream(out_dir + "/" + name + ".md") << md;
+        std::ofstream(out_dir + "/" + name + ".json") << js << "\n";
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twinsight eval: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace twinsight::tools

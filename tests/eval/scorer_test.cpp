@@ -1,0 +1,86 @@
+#include "twinsight/eval/scorer.hpp"
+
+#include <gtest/gtest.h>
+
+namespace twinsight::eval {
+namespace {
+
+dataset::RobotTruth robot(int id, cv::Rect2f box, double dist_m, double vis = 1.0) {
+  dataset::RobotTruth r;
+  r.robot_id = id;
+  r.box = box;
+  r.visible_fraction = vis;
+  r.ground_xy_m = {dist_m, 0.0};
+  r.foot_px = {box.x + box.width / 2, box.y + box.height};
+  r.rel_heading_rad = 1.0;
+  return r;
+}
+
+Observation detection(cv::Rect2f box, cv::Point2f foot, double rel_heading) {
+  Observation o;
+  o.box = box;
+  o.foot_status = FootStatus::kSegmented;
+  o.foot_px = foot;
+  o.has_heading = true;
+  o.rel_heading_rad = rel_heading;
+  return o;
+}
+
+track::Tracklet tracklet(int id, const Observation& o) {
+  track::Tracklet t;
+  t.id = id;
+  t.state = track::TrackletState::kConfirmed;
+  track::TrackletSample s;
+  s.detected = true;
+  s.obs = o;
+  t.history.push_front(s);
+  return t;
+}
+
+TEST(Scorer, CountsDetectionsFalsePositivesFootHeadingAndLabels) {
+  Scorer sc;
+  const cv::Rect2f a(100, 100, 50, 100), b(400, 100, 50, 100), fp(800, 100, 50, 100);
+  const std::vector<dataset::RobotTruth> truth = {robot(1, a, 2.0), robot(2, b, 3.0),
+                                                  robot(3, {0, 0, 10, 10}, 8.0)};
+  pipeline::FrameOutput out;
+  out.observations = {detection(a, {125, 200}, 1.1),             // foot ok, heading ok
+                      detection({402, 100, 50, 100}, {425, 215}, 2.0),  // foot off, heading off
+                      detection(fp, {0, 0}, 0.0)};
+  out.tracklets = {tracklet(10, out.observations[0]), tracklet(11, out.observations[1])};
+  sc.add_frame(0, truth, out, {{10, 1}, {11, 1}});  // robot 2 wrongly labelled 1
+  const Table1& t = sc.table();
+  EXPECT_EQ(t.eligible, 2);  // robot 3 is 8 m away
+  EXPECT_EQ(t.detected, 2);
+  EXPECT_EQ(t.false_positives, 1);
+  EXPECT_EQ(t.foot_total, 2);
+  EXPECT_EQ(t.foot_ok, 1);
+  EXPECT_EQ(t.heading_total, 2);
+  EXPECT_EQ(t.heading_ok, 1);
+  EXPECT_EQ(t.id_frames, 1);
+  EXPECT_EQ(t.id_frames_right, 0);
+
+  // Next frame: labels right; robot 2's label changed 1 -> 2: one switch.
+  sc.add_frame(1, truth, out, {{10, 1}, {11, 2}});
+  EXPECT_EQ(sc.table().id_frames_right, 1);
+  EXPECT_EQ(sc.table().total_id_switches(), 1);
+  EXPECT_EQ(sc.mot_gt().size(), 4U);
+  EXPECT_EQ(sc.mot_result().size(), 4U);
+}
+
+TEST(Scorer, FallenAndPartlyVisibleRobotsAreNotEligible) {
+  Scorer sc;
+  auto fallen = robot(1, {100, 100, 80, 40}, 2.0);
+  fallen.fallen = true;
+  const auto hidden = robot(2, {300, 100, 50, 100}, 2.0, 0.3);
+  pipeline::FrameOutput out;
+  out.observations = {detection({100, 100, 80, 40}, {140, 140}, 0.0),
+                      detection({300, 100, 50, 100}, {325, 200}, 0.0)};
+  sc.add_frame(0, {fallen, hidden}, out, {});
+  EXPECT_EQ(sc.table().eligible, 0);
+  EXPECT_EQ(sc.table().fallen_frames, 1);
+  EXPECT_EQ(sc.table().fallen_detected, 1);
+  EXPECT_EQ(sc.table().false_positives, 0);  // both matched a real robot
+}
+
+}  // namespace
+}  // namespace twinsight::eval
