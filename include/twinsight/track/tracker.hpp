@@ -1,0 +1,101 @@
+// The low-level tracklet layer (DESIGN.md section 4): one constant-acceleration
+// Kalman filter per tracklet on the box centre, Hungarian association on
+//   C_ij = ||p_i - d_j||  if < D_max,  else C_max (image diagonal),
+// greedy initialisation with lazy initialisation near existing tracklets, and
+// lazy deletion. Lifecycle per update:
+//   new detection far from every tracklet  -> tracklet, confirmed after
+//                                             min_hits_far_frames (1 = greedy, the paper)
+//   new detection within lazy_init_radius_px of a live tracklet
+//                                           -> kTentative, confirmed after
+//                                             min_hits_frames consecutive hits
+//   kTentative missed once                  -> kDeleted
+//   kConfirmed / kLost missed               -> kLost; kDeleted after more than
+//                                             max_misses_frames consecutive misses
+// Deleted tracklets are dropped before update() returns.
+// Owned by the pipeline thread (thread-compatible; no internal locking).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core/types.hpp>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/core/observation.hpp"
+#include "twinsight/core/time.hpp"
+#include "twinsight/track/kalman.hpp"
+#include "twinsight/track/tracklet.hpp"
+
+namespace twinsight::track {
+
+enum class AssociationCost : std::uint8_t {
+  kCentreDistance,  ///< The paper: Euclidean distance of predicted and detected centres.
+  /// Centre distance normalised by the tracklet's box height, plus (1 - IoU) of the
+  /// predicted box and the detection; gated by max_distance_px and min_iou.
+  kCentreIou,
+};
+
+struct TrackerConfig {
+  AssociationCost cost = AssociationCost::kCentreDistance;  ///< key cost: centre | centre_iou
+  double max_distance_px = 60.0;       ///< D_max.
+  /// D_max grows with the box: max(max_distance_px, this * box height). 0 = off (the paper).
+  double max_distance_height_ratio = 0.0;
+  double min_iou = 0.0;                ///< kCentreIou only: reject pairs below this IoU.
+  int min_hits_frames = 3;             ///< Lazy initialisation near existing tracklets.
+  int min_hits_far_frames = 1;         ///< Initialisation elsewhere (1 = greedy).
+  double lazy_init_radius_px = 100.0;  ///< "Near" for lazy initialisation.
+  int max_misses_frames = 5;           ///< Lazy deletion.
+  int buffer_length_frames = 30;       ///< Tracklet::history length (T_pos / T_rot).
+  float min_detection_score = -1e9F;   ///< Detections below are ignored.
+  double size_smoothing = 0.6;         ///< Box size EMA weight of the newest detection, (0, 1].
+  double max_dt_s = 1.0;               ///< Prediction step clamp (stalls, clock jumps).
+  KalmanNoise noise;  ///< keys jerk_psd_px2_s5, measurement_noise_px, initial_*_std_*.
+};
+
+/// Reads the keys above (names as the fields) from `m` and calls m.finish().
+TrackerConfig parse_tracker_config(const config::Map& m);
+
+/// Per-update counters (cumulative since construction).
+struct TrackerStats {
+  std::uint64_t updates = 0;
+  std::uint64_t detections = 0;
+  std::uint64_t ignored_detections = 0;  ///< Below min_detection_score or empty box.
+  std::uint64_t associations = 0;
+  std::uint64_t created = 0;
+  std::uint64_t deleted = 0;
+  std::uint64_t non_monotonic_stamps = 0;  ///< Stamps not after the previous one (dT = 0).
+};
+
+class Tracker {
+ public:
+  Tracker(TrackerConfig config, cv::Size image_size);
+
+  /// Advances every tracklet to `stamp` (dT from the previous update), associates
+  /// `detections`, runs the lifecycle, and returns the live tracklets (not
+  /// kDeleted), sorted by id. The reference stays valid until the next call.
+  const std::vector<Tracklet>& update(const std::vector<Observation>& detections, TimeNs stamp);
+
+  /// Takes effect from the next update(); existing filters keep their state.
+  void set_config(const TrackerConfig& config);
+
+  [[nodiscard]] const std::vector<Tracklet>& tracklets() const { return tracklets_; }
+  [[nodiscard]] const TrackerConfig& config() const { return config_; }
+  [[nodiscard]] const TrackerStats& stats() const { return stats_; }
+  /// C_max: the image diagonal, px.
+  [[nodiscard]] double c_max_px() const { return c_max_px_; }
+
+ private:
+  TrackerConfig config_;
+  TrackerConfig pending_;
+  bool has_pending_ = false;
+  double c_max_px_;
+  std::vector<Tracklet> tracklets_;
+  std::vector<ConstantAccelerationKalman> filters_;  // parallel to tracklets_
+  std::vector<cv::Size2f> sizes_;                    // smoothed box size, parallel
+  std::vector<int> hits_needed_;                     // hits to confirm, parallel
+  int next_id_ = 0;
+  TimeNs last_stamp_ = 0;
+  bool has_stamp_ = false;
+  TrackerStats stats_;
+};
+
+}  // namespace twinsight::track

@@ -1,0 +1,249 @@
+#include "twinsight/track/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "twinsight/track/assignment.hpp"
+
+namespace twinsight::track {
+namespace {
+
+cv::Point2f centre(const cv::Rect2f& b) {
+  return {b.x + 0.5F * b.width, b.y + 0.5F * b.height};
+}
+
+cv::Rect2f box_at(const cv::Point2f& c, const cv::Size2f& s) {
+  return {c.x - 0.5F * s.width, c.y - 0.5F * s.height, s.width, s.height};
+}
+
+double iou(const cv::Rect2f& a, const cv::Rect2f& b) {
+  const float inter = (a & b).area();
+  const float uni = a.area() + b.area() - inter;
+  return uni > 0.0F ? static_cast<double>(inter / uni) : 0.0;
+}
+
+}  // namespace
+
+TrackerConfig parse_tracker_config(const config::Map& m) {
+  TrackerConfig c;
+  std::string cost = c.cost == AssociationCost::kCentreIou ? "centre_iou" : "centre";
+  m.read_choice("cost", cost, {"centre", "centre_iou"});
+  c.cost = cost == "centre_iou" ? AssociationCost::kCentreIou : AssociationCost::kCentreDistance;
+  m.read("max_distance_px", c.max_distance_px, 0.0, 1e5);
+  m.read("max_distance_height_ratio", c.max_distance_height_ratio, 0.0, 100.0);
+  m.read("min_iou", c.min_iou, 0.0, 1.0);
+  m.read("min_hits_frames", c.min_hits_frames, 1, 1000);
+  m.read("min_hits_far_frames", c.min_hits_far_frames, 1, 1000);
+  m.read("lazy_init_radius_px", c.lazy_init_radius_px, 0.0, 1e5);
+  m.read("max_misses_frames", c.max_misses_frames, 0, 100000);
+  m.read("buffer_length_frames", c.buffer_length_frames, 1, 100000);
+  m.read("min_detection_score", c.min_detection_score, -1e9F, 1e9F);
+  m.read("size_smoothing", c.size_smoothing, 1e-3, 1.0);
+  m.read("max_dt_s", c.max_dt_s, 1e-6, 3600.0);
+  m.read("jerk_psd_px2_s5", c.noise.jerk_psd_px2_s5, 0.0, 1e12);
+  m.read("measurement_noise_px", c.noise.measurement_noise_px, 1e-3, 1e4);
+  m.read("initial_velocity_std_px_s", c.noise.initial_velocity_std_px_s, 0.0, 1e6);
+  m.read("initial_acceleration_std_px_s2", c.noise.initial_acceleration_std_px_s2, 0.0, 1e7);
+  m.finish();
+  return c;
+}
+
+Tracker::Tracker(TrackerConfig config, cv::Size image_size)
+    : config_(std::move(config)),
+      c_max_px_(std::hypot(static_cast<double>(image_size.width),
+                           static_cast<double>(image_size.height))) {
+  if (image_size.width <= 0 || image_size.height <= 0) {
+    throw std::invalid_argument("track::Tracker: image size must be positive, got " +
+                                std::to_string(image_size.width) + "x" +
+                                std::to_string(image_size.height));
+  }
+}
+
+void Tracker::set_config(const TrackerConfig& config) {
+  pending_ = config;
+  has_pending_ = true;
+}
+
+const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& detections,
+                                             TimeNs stamp) {
+  if (has_pending_) {
+    config_ = pending_;
+    has_pending_ = false;
+  }
+  const TrackerConfig& cfg = config_;
+  ++stats_.updates;
+  double dt_s = 0.0;
+  if (has_stamp_) {
+    if (stamp <= last_stamp_) {
+      ++stats_.non_monotonic_stamps;
+    } else {
+      dt_s = std::min(to_seconds(stamp - last_stamp_), cfg.max_dt_s);
+    }
+  }
+  if (!has_stamp_ || stamp > last_stamp_) last_stamp_ = stamp;
+  has_stamp_ = true;
+
+  // Usable detections.
+  std::vector<int> det;
+  det.reserve(detections.size());
+  for (int j = 0; j < static_cast<int>(detections.size()); ++j) {
+    const Observation& o = detections[j];
+    ++stats_.detections;
+    if (o.score < cfg.min_detection_score || !(o.box.width > 0.0F) || !(o.box.height > 0.0F)) {
+      ++stats_.ignored_detections;
+      continue;
+    }
+    det.push_back(j);
+  }
+
+  // Predict.
+  const auto n = static_cast<int>(tracklets_.size());
+  for (int i = 0; i < n; ++i) {
+    filters_[i].predict(dt_s, cfg.noise);
+    Tracklet& t = tracklets_[i];
+    const Eigen::Vector2d p = filters_[i].position_px();
+    t.pos_px = {static_cast<float>(p.x()), static_cast<float>(p.y())};
+    t.box = box_at(t.pos_px, sizes_[i]);
+    ++t.age_frames;
+  }
+
+  // Associate: C_ij = ||p_i - d_j|| if < D_max else C_max.
+  const auto m = static_cast<int>(det.size());
+  std::vector<int> det_of(n, -1);
+  std::vector<char> det_used(m, 0);
+  if (n > 0 && m > 0) {
+    constexpr double kInvalidIou = 1e6;
+    const double invalid = cfg.cost == AssociationCost::kCentreDistance ? c_max_px_ : kInvalidIou;
+    Eigen::MatrixXd cost(n, m);
+    Eigen::MatrixXi valid = Eigen::MatrixXi::Zero(n, m);
+    for (int i = 0; i < n; ++i) {
+      const Tracklet& t = tracklets_[i];
+      const double gate = std::max(cfg.max_distance_px,
+                                   cfg.max_distance_height_ratio * sizes_[i].height);
+      for (int j = 0; j < m; ++j) {
+        const cv::Rect2f& b = detections[det[j]].box;
+        const cv::Point2f c = centre(b);
+        const double d = std::hypot(static_cast<double>(c.x - t.pos_px.x),
+                                    static_cast<double>(c.y - t.pos_px.y));
+        bool ok = d < gate;
+        double value = d;
+        if (cfg.cost == AssociationCost::kCentreIou) {
+          const double ov = iou(t.box, b);
+          ok = ok && ov >= cfg.min_iou;
+          value = d / std::max(1.0F, sizes_[i].height) + (1.0 - ov);
+        }
+        valid(i, j) = ok ? 1 : 0;
+        cost(i, j) = ok ? value : invalid;
+      }
+    }
+    const std::vector<int> a = solve_assignment(cost);
+    for (int i = 0; i < n; ++i) {
+      if (a[i] >= 0 && valid(i, a[i]) != 0) {
+        det_of[i] = a[i];
+        det_used[a[i]] = 1;
+      }
+    }
+  }
+
+  // Lifecycle of existing tracklets.
+  for (int i = 0; i < n; ++i) {
+    Tracklet& t = tracklets_[i];
+    TrackletSample s;
+    s.stamp_ns = stamp;
+    if (det_of[i] >= 0) {
+      const Observation& o = detections[det[det_of[i]]];
+      const cv::Point2f c = centre(o.box);
+      filters_[i].update({c.x, c.y}, cfg.noise);
+      const auto w = static_cast<float>(cfg.size_smoothing);
+      sizes_[i] = {w * o.box.width + (1.0F - w) * sizes_[i].width,
+                   w * o.box.height + (1.0F - w) * sizes_[i].height};
+      ++t.hits;
+      t.misses = 0;
+      ++stats_.associations;
+      if (t.state == TrackletState::kTentative) {
+        if (t.hits >= hits_needed_[i]) t.state = TrackletState::kConfirmed;
+      } else {
+        t.state = TrackletState::kConfirmed;
+      }
+      s.detected = true;
+      s.obs = o;
+    } else {
+      ++t.misses;
+      if (t.state == TrackletState::kTentative || t.misses > cfg.max_misses_frames) {
+        t.state = TrackletState::kDeleted;
+      } else {
+        t.state = TrackletState::kLost;
+      }
+    }
+    const Eigen::Vector2d p = filters_[i].position_px();
+    const Eigen::Vector2d v = filters_[i].velocity_px_s();
+    t.pos_px = {static_cast<float>(p.x()), static_cast<float>(p.y())};
+    t.vel_px_s = {static_cast<float>(v.x()), static_cast<float>(v.y())};
+    t.box = box_at(t.pos_px, sizes_[i]);
+    s.pos_px = t.pos_px;
+    t.history.push_front(s);
+  }
+
+  // New tracklets from unassociated detections.
+  for (int j = 0; j < m; ++j) {
+    if (det_used[j] != 0) continue;
+    const Observation& o = detections[det[j]];
+    const cv::Point2f c = centre(o.box);
+    bool near = false;
+    for (int i = 0; i < n && !near; ++i) {
+      if (tracklets_[i].state == TrackletState::kDeleted) continue;
+      near = std::hypot(static_cast<double>(c.x - tracklets_[i].pos_px.x),
+                        static_cast<double>(c.y - tracklets_[i].pos_px.y)) <
+             cfg.lazy_init_radius_px;
+    }
+    Tracklet t;
+    t.id = next_id_++;
+    const int needed = near ? cfg.min_hits_frames : cfg.min_hits_far_frames;
+    t.hits = 1;
+    t.state = t.hits >= needed ? TrackletState::kConfirmed : TrackletState::kTentative;
+    t.pos_px = c;
+    t.box = o.box;
+    t.age_frames = 0;
+    TrackletSample s;
+    s.stamp_ns = stamp;
+    s.detected = true;
+    s.pos_px = c;
+    s.obs = o;
+    t.history.push_front(s);
+    ConstantAccelerationKalman f;
+    f.init({c.x, c.y}, cfg.noise);
+    tracklets_.push_back(std::move(t));
+    filters_.push_back(f);
+    sizes_.push_back(o.box.size());
+    hits_needed_.push_back(needed);
+    ++stats_.created;
+  }
+
+  // Buffers and removal (order by id is kept: new ids are appended).
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < tracklets_.size(); ++i) {
+    Tracklet& t = tracklets_[i];
+    while (static_cast<int>(t.history.size()) > cfg.buffer_length_frames) t.history.pop_back();
+    if (t.state == TrackletState::kDeleted) {
+      ++stats_.deleted;
+      continue;
+    }
+    if (out != i) {
+      tracklets_[out] = std::move(tracklets_[i]);
+      filters_[out] = filters_[i];
+      sizes_[out] = sizes_[i];
+      hits_needed_[out] = hits_needed_[i];
+    }
+    ++out;
+  }
+  tracklets_.resize(out);
+  filters_.resize(out);
+  sizes_.resize(out);
+  hits_needed_.resize(out);
+  return tracklets_;
+}
+
+}  // namespace twinsight::track
