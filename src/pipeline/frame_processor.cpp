@@ -1,5 +1,6 @@
 #include "twinsight/pipeline/frame_processor.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "twinsight/core/paths.hpp"
@@ -20,6 +21,11 @@ std::unique_ptr<detect::Detector> load_detector(const detect::DetectorConfig& cf
     throw std::runtime_error("detector model: " + st->message);
   }
   return std::make_unique<detect::Detector>(std::move(std::get<detect::Detector>(made)));
+}
+
+ident::IdentifierConfig with_image_diagonal(ident::IdentifierConfig c, cv::Size size) {
+  c.image_diagonal_px = std::hypot(size.width, size.height);  // C_max
+  return c;
 }
 
 class Timer {
@@ -84,7 +90,7 @@ FrameProcessor::FrameProcessor(const ProcessorConfig& cfg, cv::Size image_size)
       camera_(load_camera(cfg.camera)),
       observer_heading_rad_(cfg.camera.observer_heading_rad),
       tracker_(cfg.tracker, image_size),
-      identifier_(cfg.identifier) {
+      identifier_(with_image_diagonal(cfg.identifier, image_size)) {
   if (cfg.heading.enabled) {
     heading_ = std::make_unique<heading::HeadingEstimator>(
         heading::HeadingEstimator::load(resolve_data_path(cfg.heading.model_path)));

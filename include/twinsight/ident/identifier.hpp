@@ -1,0 +1,186 @@
+// Identification of visually tracked robots by heading matching
+// (Farazi & Behnke 2016, DESIGN.md section 4; docs/identification.md).
+//
+// Each frame the Identifier builds the cost matrix G (rows: tracklets, columns:
+// configured robots) from the tracklets' seen absolute headings T_rot and
+// pixel positions T_pos and the robots' broadcast headings R_rot (sampled at
+// the frame stamps of the same buffer slots) and last assigned pixel position
+// R_pos, solves it with the Hungarian method (track::solve_assignment) and
+// keeps per-robot memory (label, filtered ground position and velocity) so
+// that labels survive occlusions longer than a tracklet lives and broadcast
+// outages (position continuity).
+//
+// The paper's formula is available exactly (mode: paper); the default mode
+// (improved) adds confidence weights, hysteresis, a heading-agreement gate and
+// position continuity on top (see IdentifierConfig).
+//
+// Threading: Identifier is owned by the pipeline thread (thread-compatible);
+// everything here is pure and deterministic (no clocks, no randomness).
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <opencv2/core/types.hpp>
+#include <vector>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/core/time.hpp"
+#include "twinsight/ident/heading_lookup.hpp"
+#include "twinsight/track/tracklet.hpp"
+
+namespace twinsight::ident {
+
+/// G for a pair without enough evidence (D_i < tau), as in the paper. Pairs with
+/// a cost >= this value are never labelled.
+constexpr double kNoEvidenceCost = 2.0;
+
+enum class CostMode : std::uint8_t {
+  kPaper,     ///< The paper's G exactly; stale robots get no column, no memory bonus.
+  kImproved,  ///< Default: paper's G plus the improvements listed in IdentifierConfig.
+};
+
+enum class IdState : std::uint8_t {
+  kIdentified,    ///< Bound to a tracklet detected this frame; stream fresh.
+  kPositionOnly,  ///< Bound to a tracklet detected this frame; stream stale (no heading check).
+  kPredicted,     ///< Not seen this frame (occluded / tracklet only predicted); position predicted.
+  kLost,          ///< Not seen for longer than label_memory_s (or never).
+};
+
+const char* to_string(IdState s);
+
+/// Config key `identifier:` (all keys optional). Defaults are the improved mode.
+struct IdentifierConfig {
+  CostMode mode = CostMode::kImproved;  ///< `mode`: paper | improved.
+  int tau_frames = 5;                   ///< `tau_frames`: min valid heading pairs D_i (tau).
+  int buffer_length_frames = 10;  ///< `buffer_length_frames`: newest slots used (<= tracklet's).
+  double image_diagonal_px = 1468.6;  ///< `image_diagonal_px`: C_max (1280x720 default).
+  bool include_tentative = false;     ///< `include_tentative`: also label tentative tracklets.
+  /// `robot_ids`: the configured team. When set, exactly these robots are
+  /// identified and reported (a robot never heard from is kLost); ids the lookup
+  /// lists outside it are ignored and counted. Empty: HeadingLookup::robots().
+  std::vector<int> robot_ids;
+
+  // ---- improvements (ignored in paper mode) ----
+  /// `use_heading_confidence`: weight slot k by its heading_confidence in the
+  /// heading term (sum w d / sum w instead of 1/D sum d).
+  bool use_heading_confidence = true;
+  /// `bound_bonus`: subtracted from G for a robot's current tracklet (hysteresis).
+  double bound_bonus = 0.05;
+  /// `max_mean_heading_error_rad`: a pair whose (weighted) mean heading error
+  /// exceeds this gets kNoEvidenceCost (evidence disagrees; pi disables).
+  double max_mean_heading_error_rad = 1.0;
+  /// `hold_cost`: G of a robot and its current tracklet when heading evidence is
+  /// missing (stale stream or D_i < tau): the label is held unless evidence disagrees.
+  double hold_cost = 1.0;
+  /// `rebind_max_distance_m`: without heading evidence, an unlabelled tracklet whose
+  /// ground point is this close to a remembered robot's predicted position takes
+  /// its label (position continuity), at cost hold_cost + 0.5 * d / this.
+  double rebind_max_distance_m = 1.0;
+
+  // ---- memory and smoothing (both modes) ----
+  /// `label_memory_s`: a robot unseen this long becomes kLost (no prediction, no rebind).
+  double label_memory_s = 10.0;
+  /// `max_prediction_s`: prediction of unseen robots uses velocity for at most this long.
+  double max_prediction_s = 1.0;
+  /// `position_time_constant_s`: first-order low-pass of ground positions (0 = none).
+  double position_time_constant_s = 0.2;
+  /// `velocity_time_constant_s`: low-pass of the velocity from filtered positions.
+  double velocity_time_constant_s = 0.5;
+  /// `filter_reset_distance_m`: a measurement this far from the prediction resets the filter.
+  double filter_reset_distance_m = 1.5;
+};
+
+/// Reads the `identifier:` mapping `m` (range-checked) and calls m.finish().
+/// Throws config::ConfigError naming file, key and value.
+IdentifierConfig parse_identifier_config(const config::Map& m);
+
+struct RobotEstimate {
+  int robot_id = -1;
+  IdState state = IdState::kLost;
+  int tracklet_id = -1;      ///< Bound tracklet, -1 none.
+  cv::Point2d ground_xy_m;   ///< Low-pass filtered (predicted when not seen), observer frame.
+  cv::Point2d velocity_m_s;  ///< Low-pass filtered ground velocity.
+  double heading_rad = 0.0;  ///< Broadcast heading when fresh, else the seen one, else last.
+  double confidence = 0.0;   ///< [0, 1]: 1 - G for heading evidence; lower otherwise.
+  TimeNs last_seen_ns = 0;   ///< Stamp of the last frame with a bound detection (0 never).
+};
+
+/// One (seen, broadcast) heading pair of a buffer slot: T_rot[k], R_rot[k].
+struct HeadingPair {
+  double seen_rad = 0.0;
+  double broadcast_rad = 0.0;
+  double weight = 1.0;  ///< Heading confidence; used only when weighted.
+};
+
+/// gamma = r/(2 pi) * min_{a<b} d(psi_a, psi_b) if r >= 2 else 0.5, clamped to [0, 1];
+/// `newest_headings_rad` holds R_rot^a[1] of the r broadcasting robots.
+double heading_gamma(const std::vector<double>& newest_headings_rad);
+
+/// Mean circular error of `pairs` (weighted by `weight` when `weighted` and the
+/// weights sum to > 0), rad in [0, pi]; 0 for no pairs.
+double mean_heading_error(const std::vector<HeadingPair>& pairs, bool weighted);
+
+/// The paper's G_ij: gamma/(pi D) sum_k d(T_rot[k], R_rot[k]) + (1-gamma)/C_max *
+/// position_distance_px if D = pairs.size() >= tau_frames, else kNoEvidenceCost.
+/// `weighted` replaces the plain mean by the weighted mean (improvement).
+/// The position ratio is clamped to [0, 1].
+double identification_cost(const std::vector<HeadingPair>& pairs, double gamma,
+                           double position_distance_px, double c_max_px, int tau_frames,
+                           bool weighted = false);
+
+/// Failure and event counters (monotonic since construction).
+struct IdentifierStats {
+  std::uint64_t updates = 0;
+  std::uint64_t label_changes = 0;      ///< A robot bound to a different tracklet than before.
+  std::uint64_t heading_bindings = 0;   ///< New bindings decided by heading evidence.
+  std::uint64_t position_rebinds = 0;   ///< New bindings by position continuity.
+  std::uint64_t lost_events = 0;        ///< Robots turning kLost.
+  std::uint64_t ignored_robot_ids = 0;  ///< Lookup ids outside robot_ids (per id per update).
+};
+
+class Identifier {
+ public:
+  explicit Identifier(IdentifierConfig config = {});
+
+  /// One frame: labels `tracklets` (kConfirmed and kLost; kTentative when
+  /// configured) at frame stamp `stamp`. Returns one estimate per robot, sorted
+  /// by robot id; the reference stays valid until the next update().
+  const std::vector<RobotEstimate>& update(const std::vector<track::Tracklet>& tracklets,
+                                           const HeadingLookup& headings, TimeNs stamp);
+
+  [[nodiscard]] const std::vector<RobotEstimate>& estimates() const { return estimates_; }
+  /// Robot id labelling `tracklet_id` after the last update, -1 none.
+  [[nodiscard]] int robot_for_tracklet(int tracklet_id) const;
+  /// Last G after the bonus (rows: the usable tracklets in input order, cols: robots by id).
+  [[nodiscard]] const Eigen::MatrixXd& last_cost() const { return cost_; }
+  [[nodiscard]] const IdentifierStats& stats() const { return stats_; }
+  [[nodiscard]] const IdentifierConfig& config() const { return config_; }
+
+ private:
+  struct Memory {
+    int tracklet_id = -1;
+    bool has_pixel = false;
+    cv::Point2f pixel_px;  ///< R_pos: pixel position last assigned.
+    bool has_ground = false;
+    cv::Point2d ground_xy_m;  ///< Filtered.
+    cv::Point2d velocity_m_s;
+    TimeNs filter_stamp_ns = 0;  ///< Stamp of the last filter update.
+    TimeNs last_seen_ns = 0;
+    bool seen = false;
+    double heading_rad = 0.0;
+    double confidence = 0.0;
+    IdState state = IdState::kLost;
+  };
+
+  [[nodiscard]] cv::Point2d predict(const Memory& m, TimeNs stamp) const;
+  void filter_ground(Memory& m, const cv::Point2d& meas, TimeNs stamp) const;
+
+  IdentifierConfig config_;
+  std::map<int, Memory> memory_;
+  std::vector<RobotEstimate> estimates_;
+  std::map<int, int> robot_of_tracklet_;
+  Eigen::MatrixXd cost_;
+  IdentifierStats stats_;
+};
+
+}  // namespace twinsight::ident
