@@ -1,0 +1,171 @@
+// twinsight bench: speed of the detector (ours and the OpenCV HOG+SVM
+// baseline, same frames), of heading + foot per detection, and of the whole
+// chain per frame (detect -> identify -> pose packet), on one thread.
+// Prints medians; it is a benchmark, not a test.
+#include <algorithm>
+#include <cstdio>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/core/paths.hpp"
+#include "twinsight/dataset/sequence.hpp"
+#include "twinsight/detect/baseline.hpp"
+#include "twinsight/eval/scorer.hpp"
+#include "twinsight/net/heading_store.hpp"
+#include "twinsight/pipeline/frame_processor.hpp"
+#include "twinsight/pipeline/pose_builder.hpp"
+
+namespace twinsight::tools {
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+struct DetectorRun {
+  std::vector<double> ms;
+  eval::Table1 table;
+};
+
+template <typename D>
+DetectorRun run_detector(const D& det, const std::vector<cv::Mat>& frames,
+                         const dataset::Sequence& seq) {
+  DetectorRun r;
+  eval::Scorer scorer;
+  pipeline::FrameOutput out;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const TimeNs t0 = monotonic_now();
+    det.detect(frames[i], out.observations);
+    r.ms.push_back(to_seconds(monotonic_now() - t0) * 1e3);
+    scorer.add_frame(static_cast<int>(i), seq.truth[i], out, {});
+  }
+  r.table = scorer.table();
+  return r;
+}
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: twinsight bench --seq DIR [--frames N] [--config FILE] [--baseline MODEL]\n"
+               "  Times, on one thread and the same frames: our cascade detector, the OpenCV\n"
+               "  HOG+SVM baseline (default data/models/detector_baseline.yml), heading + foot per\n"
+               "  detection, and the whole chain per frame up to the encoded pose packet.\n");
+}
+
+}  // namespace
+
+int cmd_bench(int argc, char** argv) {
+  std::string seq_dir, config_path, baseline_path = "data/models/detector_baseline.yml";
+  int max_frames = 100;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has = i + 1 < argc;
+    if (a == "--seq" && has) seq_dir = argv[++i];
+    else if (a == "--frames" && has) max_frames = std::atoi(argv[++i]);
+    else if (a == "--config" && has) config_path = argv[++i];
+    else if (a == "--baseline" && has) baseline_path = argv[++i];
+    else {
+      usage();
+      return a == "--help" ? 0 : 2;
+    }
+  }
+  if (seq_dir.empty()) {
+    usage();
+    return 2;
+  }
+  try {
+    pipeline::ProcessorConfig cfg;
+    net::HeadingStoreConfig hcfg;
+    if (!config_path.empty()) {
+      const config::Map root = config::Map::load_file(config_path);
+      cfg = pipeline::parse_processor_config(root);
+      hcfg = net::parse_heading_store_config(root.map("heading_store"));
+    }
+    const dataset::Sequence seq = dataset::load_sequence(seq_dir);
+    cfg.camera.calibration_file = seq.camera_path();
+    std::vector<cv::Mat> frames;
+    for (int i = 0; i < static_cast<int>(seq.frames.size()) && i < max_frames; ++i) {
+      frames.push_back(seq.load_frame(i));
+      if (frames.back().empty()) throw std::runtime_error(seq.frame_path(i) + ": cannot read");
+    }
+    if (frames.empty()) throw std::runtime_error(seq_dir + ": no frames");
+    std::printf("bench: %zu frames of %dx%d from %s (one thread)\n", frames.size(),
+                frames[0].cols, frames[0].rows, seq_dir.c_str());
+
+    // 1. Detectors on the same frames.
+    auto made = detect::Detector::create(cfg.detector);
+    if (auto* st = std::get_if<Status>(&made)) throw std::runtime_error(st->message);
+    const detect::Detector& ours = std::get<detect::Detector>(made);
+    const DetectorRun a = run_detector(ours, frames, seq);
+    std::printf("| detector | median ms/frame | p90 ms | recall | FP/1000 frames |\n|---|---|---|---|---|\n");
+    std::printf("| cascade (ours) | %.2f | %.2f | %.3f | %.1f |\n", median(a.ms), percentile(a.ms, 0.9),
+                a.table.detection_rate(), a.table.fp_per_1000_frames());
+    auto base_model = detect::load_baseline(resolve_data_path(baseline_path));
+    if (auto* bm = std::get_if<detect::BaselineModel>(&base_model)) {
+      const detect::BaselineDetector base(*bm, cfg.detector);
+      const DetectorRun b = run_detector(base, frames, seq);
+      std::printf("| OpenCV HOG+SVM baseline | %.2f | %.2f | %.3f | %.1f |\n", median(b.ms),
+                  percentile(b.ms, 0.9), b.table.detection_rate(), b.table.fp_per_1000_frames());
+      std::printf("speed-up (median): %.1fx\n", median(b.ms) / std::max(1e-9, median(a.ms)));
+    } else {
+      std::printf("baseline: %s (skipped)\n", std::get<Status>(base_model).message.c_str());
+    }
+
+    // 2. Whole chain, heading + foot per detection.
+    std::set<int> ids;
+    for (const auto& f : seq.truth) for (const auto& r : f) ids.insert(r.robot_id);
+    if (cfg.identifier.robot_ids.empty()) cfg.identifier.robot_ids.assign(ids.begin(), ids.end());
+    pipeline::FrameProcessor proc(cfg, frames[0].size());
+    net::HeadingStore store(hcfg);
+    const pipeline::StoreLookup lookup(store, cfg.identifier.robot_ids);
+    std::vector<double> chain_ms, per_det_us;
+    std::array<std::vector<double>, static_cast<std::size_t>(pipeline::Step::kCount)> steps;
+    std::size_t next = 0;
+    std::vector<std::uint8_t> buf;
+    const std::vector<std::uint8_t> key(32, 0x5A);
+    pipeline::FrameOutput out;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const auto& f = seq.frames[i];
+      while (next < seq.headings.size() && seq.headings[next].recv_stamp_ns <= f.stamp_ns) {
+        const auto& h = seq.headings[next++];
+        if (!h.lost) store.add(h.robot_id, h.recv_stamp_ns, h.sender_stamp_ns, h.heading_rad);
+      }
+      proc.set_camera_pose({f.cam_height_m, f.cam_pitch_rad, f.cam_roll_rad, 0.0}, f.observer_heading_rad);
+      const TimeNs t0 = monotonic_now();
+      proc.process(frames[i], f.stamp_ns, lookup, out);
+      pose::PosePacket p = pipeline::build_pose_packet(out, {});
+      p.seq = i + 1;
+      pose::encode(p, key, buf);
+      chain_ms.push_back(to_seconds(monotonic_now() - t0) * 1e3);
+      for (std::size_t s = 0; s < steps.size(); ++s) steps[s].push_back(to_seconds(out.step_ns[s]) * 1e3);
+      if (!out.observations.empty()) {
+        const double us = to_seconds(out.step_ns[static_cast<std::size_t>(pipeline::Step::kHeading)] +
+                                     out.step_ns[static_cast<std::size_t>(pipeline::Step::kFoot)]) * 1e6;
+        per_det_us.push_back(us / static_cast<double>(out.observations.size()));
+      }
+    }
+    std::printf("\n| stage | median ms/frame |\n|---|---|\n");
+    for (std::size_t s = 0; s < steps.size(); ++s) {
+      std::printf("| %s | %.3f |\n", pipeline::to_string(static_cast<pipeline::Step>(s)), median(steps[s]));
+    }
+    std::printf("| whole chain + pose packet | %.2f (p99 %.2f) |\n", median(chain_ms),
+                percentile(chain_ms, 0.99));
+    std::printf("heading + foot per detection: median %.1f us (%zu frames with detections)\n",
+                median(per_det_us), per_det_us.size());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twinsight bench: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace twinsight::tools
