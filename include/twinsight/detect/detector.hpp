@@ -1,0 +1,82 @@
+// Runtime robot detector: multi-scale sliding window of the HOG cascade over
+// an image pyramid (octaves, each with one integral HOG; window scales
+// within an octave), early rejection, grouping + non-maximum suppression
+// giving one box per robot. Owned by the pipeline thread: thread-compatible
+// (detect() reuses internal buffers; one Detector must not be used by two
+// threads at once).
+#pragma once
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/core/observation.hpp"
+#include "twinsight/core/status.hpp"
+#include "twinsight/detect/cascade.hpp"
+
+namespace twinsight::detect {
+
+struct DetectorConfig {
+  std::string model_path;          ///< Empty: default_model_path().
+  double min_window_h_px = 104.0;  ///< Smallest scanned window height (104: from the half-res octave).
+  double max_window_h_px = 720.0;  ///< Largest scanned window height.
+  double scale_factor = 1.2;       ///< Between window heights, > 1.
+  int stride_px = 4;               ///< Window step in base-window px (scales with the window).
+  int roi_v_min_px = 0;            ///< Rows above are not scanned (e.g. the horizon).
+  std::vector<double> roi_px;      ///< [x, y, w, h] rectangle to scan; empty = whole image.
+  double nms_iou = 0.3;            ///< Windows grouped / boxes suppressed above this IoU.
+  int min_neighbors = 2;           ///< Raw windows needed for a detection.
+  double min_score = 0.0;          ///< Detections with a lower score are dropped.
+};
+
+/// detector: { model_path, min_window_h_px, max_window_h_px, scale_factor,
+/// stride_px, roi_v_min_px, roi_px: [x,y,w,h], nms_iou, min_neighbors, min_score }
+DetectorConfig parse_detector_config(const config::Map& m);
+
+/// The model shipped with twinsight: <data dir>/models/detector.yml when
+/// installed, else <source dir>/data/models/detector.yml.
+std::string default_model_path();
+
+/// One window the whole cascade accepted (image px).
+struct RawHit {
+  cv::Rect2f box;
+  float margin = 0.0F;  ///< Last stage sum minus its threshold (>= 0).
+};
+
+/// Groups raw hits (greedy by margin; IoU >= nms_iou joins a group, box =
+/// mean of the group), drops groups under min_neighbors, then suppresses
+/// boxes overlapping a better one (IoU > nms_iou or 70 % of the smaller box
+/// covered). Score = group size + tanh(best margin).
+std::vector<Observation> group_hits(std::vector<RawHit> hits, double nms_iou, int min_neighbors,
+                                    double min_score);
+
+class Detector {
+ public:
+  Detector(CascadeModel model, DetectorConfig cfg);
+
+  /// Loads the model named by cfg (kNotFound / kInvalidInput with a message on failure).
+  static std::variant<Detector, Status> create(const DetectorConfig& cfg);
+
+  /// Replaces `out` with the robots found in `bgr` (8-bit BGR or grey). Empty,
+  /// tiny or odd-sized images give no detections.
+  void detect(const cv::Mat& bgr, std::vector<Observation>& out) const;
+  /// Windows accepted by the cascade, before grouping.
+  void detect_raw(const cv::Mat& bgr, std::vector<RawHit>& hits) const;
+
+  [[nodiscard]] const CascadeModel& model() const { return model_; }
+  [[nodiscard]] const DetectorConfig& config() const { return cfg_; }
+  /// Windows evaluated by the last detect call (for benchmarks).
+  [[nodiscard]] long long last_window_count() const { return last_windows_; }
+
+ private:
+  CascadeModel model_;
+  DetectorConfig cfg_;
+  mutable cv::Mat grey_;
+  mutable std::vector<cv::Mat> levels_;
+  mutable IntegralHog hog_;
+  mutable long long last_windows_ = 0;
+};
+
+}  // namespace twinsight::detect

@@ -1,0 +1,42 @@
+// Labelled images for the detector trainer: from sequences
+// (docs/sequence_format.md), a plain CSV and the TORSO-21 annotations.yaml
+// layout (docs/detector.md). Loading throws std::runtime_error naming the
+// file (offline use only). Thread-compatible.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace twinsight::detect {
+
+struct LabeledBox {
+  cv::Rect2f box;                 ///< Pixels, x,y top-left.
+  double visible_fraction = 1.0;  ///< 1 when the source does not say.
+  bool fallen = false;            ///< Fallen/sitting robot: a negative for the cascade.
+};
+
+struct LabeledImage {
+  std::string path;  ///< Image file (loaded on demand) ...
+  cv::Mat bgr;       ///< ... or the image itself (synthetic data).
+  std::vector<LabeledBox> robots;  ///< Every robot in the image (windows away from them are negatives).
+
+  /// The image, BGR (loads `path` when `bgr` is empty; empty Mat if unreadable).
+  [[nodiscard]] cv::Mat image() const;
+};
+
+/// CSV with header `image_path,x,y,w,h[,label]`; one row per robot; paths
+/// relative to the CSV's folder; label robot (default) | fallen; a row with
+/// w or h = 0 lists a robot-free image.
+std::vector<LabeledImage> load_csv_labels(const std::string& csv_path);
+
+/// TORSO-21 `annotations.yaml`: images: {name: {annotations: [{type: robot,
+/// vector: [[x1,y1],[x2,y2]], in_image, concealed, ...}]}}; other types ignored;
+/// concealed robots get visible_fraction 0.5; images relative to the file's folder.
+std::vector<LabeledImage> load_torso21_labels(const std::string& yaml_path);
+
+/// Every `frame_step`-th frame of a sequence folder that has an image file,
+/// with its gt.csv robots (visible ones only).
+std::vector<LabeledImage> load_sequence_labels(const std::string& seq_dir, int frame_step);
+
+}  // namespace twinsight::detect

@@ -1,0 +1,83 @@
+// Cascade trainer: positives cropped from labelled robots (the paper's
+// augmentation), negatives mined from robot-free windows, one Gentle-AdaBoost
+// stage after another until the stage targets hold, hard negatives mined
+// between stages with the cascade so far. Offline only: uses up to
+// `threads` std::threads internally (mining, weak-learner search); the call
+// itself is thread-compatible. Deterministic for a given seed and thread count.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "twinsight/detect/cascade.hpp"
+#include "twinsight/detect/labels.hpp"
+
+namespace twinsight::detect {
+
+struct TrainerConfig {
+  int stages = 20;
+  int positives = 500;             ///< Per stage.
+  int negatives = 1000;            ///< Per stage.
+  double min_hit_rate = 0.995;     ///< Per-stage target on the training positives.
+  double max_fp_rate = 0.5;        ///< Per-stage target on the training negatives.
+  int max_weak_per_stage = 80;
+  WeakKind learner = WeakKind::kLinear;
+  int candidates_per_round = 48;   ///< Blocks sampled per boosting round (x3 for stumps).
+  int window_w_px = 32;
+  int window_h_px = 64;
+  float box_h_px = 52.0F;          ///< Robot box height inside the window.
+  double min_visible_fraction = 0.7;
+  int min_box_h_px = 16;           ///< Smaller labelled robots are not used as positives.
+  // Augmentation (paper): rotation, mirroring, occlusion cuts.
+  double max_rotation_deg = 15.0;
+  double occlusion_probability = 0.3;
+  double max_cut_fraction = 0.3;   ///< Of the box, from the bottom, left or right.
+  // Negative windows (mining), window heights in image px.
+  int min_negative_window_h_px = 104;
+  int max_negative_window_h_px = 600;
+  std::int64_t max_mining_windows = 60'000'000;  ///< Per stage; training stops when exhausted.
+  int threads = 2;
+  std::uint64_t seed = 1;
+};
+
+struct StageReport {
+  int stage = 0;               ///< From 0.
+  int weak = 0;                ///< Weak learners in the stage.
+  double hit_rate = 0.0;       ///< On this stage's training positives.
+  double fp_rate = 0.0;        ///< On this stage's training negatives.
+  double acceptance = 1.0;     ///< Fraction of scanned negative windows the cascade so far passed.
+  int positives = 0;
+  int negatives = 0;
+  double seconds = 0.0;        ///< Wall time of the stage (mining + boosting).
+};
+
+struct TrainResult {
+  CascadeModel model;
+  std::vector<StageReport> reports;
+  std::string stop_reason;     ///< "stages done" or why training stopped early.
+  double seconds = 0.0;
+  int source_positives = 0;    ///< Labelled robots used.
+};
+
+/// Progress callback: called after each stage with the report and an
+/// estimate of the seconds left.
+using TrainProgress = std::function<void(const StageReport&, int total_stages, double eta_s)>;
+
+/// Trains a cascade. Throws std::invalid_argument when there are no usable
+/// positives or no negative images.
+TrainResult train_cascade(const std::vector<LabeledImage>& data, const TrainerConfig& cfg,
+                          const TrainProgress& progress = {});
+
+/// Training crops for other learners (the baseline): grey window-size crops
+/// (window_w_px x window_h_px) of augmented positives and random negatives.
+struct CropSet {
+  std::vector<cv::Mat> positives;
+  std::vector<cv::Mat> negatives;
+  float box_aspect = 0.45F;
+};
+CropSet make_crops(const std::vector<LabeledImage>& data, const TrainerConfig& cfg);
+
+}  // namespace twinsight::detect

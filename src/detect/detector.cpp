@@ -1,0 +1,176 @@
+#include "twinsight/detect/detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <opencv2/imgproc.hpp>
+
+namespace twinsight::detect {
+
+DetectorConfig parse_detector_config(const config::Map& m) {
+  DetectorConfig c;
+  m.read("model_path", c.model_path);
+  m.read("min_window_h_px", c.min_window_h_px, 8.0, 10000.0);
+  m.read("max_window_h_px", c.max_window_h_px, 8.0, 10000.0);
+  m.read("scale_factor", c.scale_factor, 1.01, 4.0);
+  m.read("stride_px", c.stride_px, 1, 64);
+  m.read("roi_v_min_px", c.roi_v_min_px, 0, 100000);
+  m.read("roi_px", c.roi_px, 0, 0.0, 100000.0);
+  if (!c.roi_px.empty() && c.roi_px.size() != 4) m.fail("roi_px", "[x, y, w, h] or empty");
+  m.read("nms_iou", c.nms_iou, 0.0, 1.0);
+  m.read("min_neighbors", c.min_neighbors, 1, 1000);
+  m.read("min_score", c.min_score, -1e9, 1e9);
+  if (c.max_window_h_px < c.min_window_h_px) {
+    m.fail("max_window_h_px", "a value >= min_window_h_px");
+  }
+  m.finish();
+  return c;
+}
+
+std::string default_model_path() {
+  const std::string installed = std::string(TWINSIGHT_DATA_DIR) + "/models/detector.yml";
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(installed, ec)) return installed;
+  return std::string(TWINSIGHT_SOURCE_DIR) + "/data/models/detector.yml";
+}
+
+std::vector<Observation> group_hits(std::vector<RawHit> hits, double nms_iou, int min_neighbors,
+                                    double min_score) {
+  std::sort(hits.begin(), hits.end(), [](const RawHit& a, const RawHit& b) {
+    if (a.margin != b.margin) return a.margin > b.margin;
+    if (a.box.y != b.box.y) return a.box.y < b.box.y;
+    return a.box.x < b.box.x;
+  });
+  std::vector<char> used(hits.size(), 0);
+  std::vector<Observation> groups;
+  for (std::size_t i = 0; i < hits.size(); ++i) {
+    if (used[i]) continue;
+    double x = 0, y = 0, w = 0, h = 0;
+    int n = 0;
+    for (std::size_t j = i; j < hits.size(); ++j) {
+      if (used[j] || box_iou(hits[i].box, hits[j].box) < nms_iou) continue;
+      used[j] = 1;
+      x += hits[j].box.x;
+      y += hits[j].box.y;
+      w += hits[j].box.width;
+      h += hits[j].box.height;
+      ++n;
+    }
+    if (n < min_neighbors) continue;
+    Observation o;
+    o.box = cv::Rect2f(static_cast<float>(x / n), static_cast<float>(y / n), static_cast<float>(w / n),
+                       static_cast<float>(h / n));
+    o.score = static_cast<float>(n) + std::tanh(hits[i].margin);
+    if (o.score < min_score) continue;
+    groups.push_back(o);
+  }
+  std::sort(groups.begin(), groups.end(),
+            [](const Observation& a, const Observation& b) { return a.score > b.score; });
+  std::vector<Observation> out;
+  for (const Observation& g : groups) {
+    bool keep = true;
+    for (const Observation& k : out) {
+      const float inter = (g.box & k.box).area();
+      const float smaller = std::min(g.box.area(), k.box.area());
+      if (box_iou(g.box, k.box) > nms_iou || (smaller > 0.0F && inter > 0.7F * smaller)) {
+        keep = false;
+        break;
+      }
+    }
+    if (keep) out.push_back(g);
+  }
+  return out;
+}
+
+Detector::Detector(CascadeModel model, DetectorConfig cfg) : model_(std::move(model)), cfg_(std::move(cfg)) {
+  hog_.compute(cv::Mat(2, 2, CV_8UC1, cv::Scalar(0)));  // builds the gradient table at start-up
+}
+
+std::variant<Detector, Status> Detector::create(const DetectorConfig& cfg) {
+  const std::string path = cfg.model_path.empty() ? default_model_path() : cfg.model_path;
+  auto loaded = load_cascade(path);
+  if (auto* st = std::get_if<Status>(&loaded)) return *st;
+  return Detector(std::move(std::get<CascadeModel>(loaded)), cfg);
+}
+
+void Detector::detect(const cv::Mat& bgr, std::vector<Observation>& out) const {
+  std::vector<RawHit> hits;
+  detect_raw(bgr, hits);
+  out = group_hits(std::move(hits), cfg_.nms_iou, cfg_.min_neighbors, cfg_.min_score);
+}
+
+void Detector::detect_raw(const cv::Mat& bgr, std::vector<RawHit>& hits) const {
+  hits.clear();
+  last_windows_ = 0;
+  if (bgr.empty() || bgr.depth() != CV_8U || model_.stages.empty()) return;
+  if (bgr.channels() != 1 && bgr.channels() != 3 && bgr.channels() != 4) return;
+  cv::Rect roi(0, 0, bgr.cols, bgr.rows);
+  if (cfg_.roi_px.size() == 4) {
+    roi &= cv::Rect(static_cast<int>(cfg_.roi_px[0]), static_cast<int>(cfg_.roi_px[1]),
+                    static_cast<int>(cfg_.roi_px[2]), static_cast<int>(cfg_.roi_px[3]));
+  }
+  if (cfg_.roi_v_min_px > roi.y) {
+    const int bottom = roi.y + roi.height;
+    roi.y = std::min(cfg_.roi_v_min_px, bottom);
+    roi.height = bottom - roi.y;
+  }
+  const int W = model_.window_w_px;
+  const int H = model_.window_h_px;
+  if (roi.width <= W || roi.height <= H) return;
+  const cv::Mat view = bgr(roi);
+  if (view.channels() == 3) {
+    cv::cvtColor(view, grey_, cv::COLOR_BGR2GRAY);
+  } else if (view.channels() == 4) {
+    cv::cvtColor(view, grey_, cv::COLOR_BGRA2GRAY);
+  } else {
+    view.copyTo(grey_);
+  }
+  levels_.clear();
+  levels_.push_back(grey_);
+  int hog_level = -1;
+  const double max_h = std::min(cfg_.max_window_h_px, static_cast<double>(roi.height));
+  for (double wh = std::max(cfg_.min_window_h_px, kMinWindowScale * H); wh <= max_h + 1e-9;
+       wh *= cfg_.scale_factor) {
+    int octave = 0;
+    double s = 1.0;
+    octave_of(wh / H, octave, s);
+    while (static_cast<int>(levels_.size()) <= octave) {
+      const cv::Mat& prev = levels_.back();
+      if (prev.cols < 2 || prev.rows < 2) break;
+      cv::Mat half;
+      cv::resize(prev, half, cv::Size(prev.cols / 2, prev.rows / 2), 0, 0, cv::INTER_AREA);
+      levels_.push_back(half);
+    }
+    if (static_cast<int>(levels_.size()) <= octave) break;
+    const cv::Mat& level = levels_[octave];
+    if (hog_level != octave) {
+      hog_.compute(level);
+      hog_level = octave;
+    }
+    const ScaledModel sm = scale_model(model_, s, hog_.row_stride());
+    int ext_x = 0;
+    int ext_y = 0;
+    for (const Block& b : model_.blocks) {
+      const cv::Rect r = scaled_block_rect(b, s);
+      ext_x = std::max(ext_x, r.x + r.width);
+      ext_y = std::max(ext_y, r.y + r.height);
+    }
+    const int step = std::max(1, static_cast<int>(std::lround(cfg_.stride_px * s)));
+    const float to_img = static_cast<float>(std::ldexp(1.0, octave));
+    const float ww = static_cast<float>(W * s) * to_img;
+    const float whh = static_cast<float>(H * s) * to_img;
+    for (int y = 0; y + ext_y <= level.rows; y += step) {
+      for (int x = 0; x + ext_x <= level.cols; x += step) {
+        ++last_windows_;
+        float margin = 0.0F;
+        const int passed = eval_cascade(model_, sm, hog_.at(x, y), -1, margin);
+        if (passed < static_cast<int>(model_.stages.size())) continue;
+        const cv::Rect2f win(x * to_img + roi.x, y * to_img + roi.y, ww, whh);
+        hits.push_back({window_to_box(model_, win), margin});
+      }
+    }
+  }
+}
+
+}  // namespace twinsight::detect

@@ -1,0 +1,677 @@
+#include "twinsight/detect/trainer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <thread>
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+
+namespace twinsight::detect {
+
+namespace {
+
+constexpr int kMargin = 2;     // window px of context around training crops
+constexpr int kStumpBins = 64;
+
+struct GreyImage {
+  cv::Mat grey;
+  std::vector<cv::Rect2f> upright;  // every upright robot (any visibility)
+  std::vector<cv::Rect2f> fallen;
+};
+
+struct Source {
+  int image = 0;
+  cv::Rect2f box;
+};
+
+template <typename T>
+void shuffle(std::vector<T>& v, cv::RNG& rng) {
+  for (std::size_t i = v.size(); i > 1; --i) {
+    const auto j = static_cast<std::size_t>(rng.uniform(0, static_cast<int>(i)));
+    std::swap(v[i - 1], v[j]);
+  }
+}
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+float weak_from_features(const WeakLearner& w, const float* x) {
+  const float* v = x + static_cast<std::ptrdiff_t>(w.block) * kBlockDims;
+  float val = 0.0F;
+  if (w.kind == WeakKind::kStump) {
+    val = v[w.component];
+  } else {
+    val = linear_projection(w.weights.data(), v);
+  }
+  return val <= w.threshold ? w.left : w.right;
+}
+
+bool passes_features(const CascadeModel& m, const float* x) {
+  for (const Stage& st : m.stages) {
+    float sum = 0.0F;
+    for (const WeakLearner& w : st.weak) sum += weak_from_features(w, x);
+    if (sum < st.threshold) return false;
+  }
+  return true;
+}
+
+struct Candidate {
+  double gain = -1.0;
+  WeakLearner weak;
+  std::vector<float> out;  // f(x_i) per sample
+};
+
+class Trainer {
+ public:
+  Trainer(const std::vector<LabeledImage>& data, const TrainerConfig& cfg) : cfg_(cfg) {
+    if (cfg_.window_w_px < 8 || cfg_.window_h_px < 8 || cfg_.window_w_px % 2 || cfg_.window_h_px % 2) {
+      throw std::invalid_argument("train-detector: window size must be even and >= 8 px");
+    }
+    pool_ = make_block_pool(cfg_.window_w_px, cfg_.window_h_px);
+    dims_ = static_cast<int>(pool_.size()) * kBlockDims;
+    std::vector<float> aspects;
+    for (const LabeledImage& li : data) {
+      cv::Mat bgr = li.image();
+      if (bgr.empty()) continue;
+      GreyImage gi;
+      if (bgr.channels() == 3) {
+        cv::cvtColor(bgr, gi.grey, cv::COLOR_BGR2GRAY);
+      } else {
+        gi.grey = bgr;
+      }
+      for (const LabeledBox& b : li.robots) {
+        if (b.fallen) {
+          gi.fallen.push_back(b.box);
+          continue;
+        }
+        gi.upright.push_back(b.box);
+        if (b.visible_fraction >= cfg_.min_visible_fraction && b.box.height >= cfg_.min_box_h_px) {
+          sources_.push_back({static_cast<int>(images_.size()), b.box});
+          aspects.push_back(b.box.width / b.box.height);
+        }
+      }
+      images_.push_back(std::move(gi));
+    }
+    if (sources_.empty()) throw std::invalid_argument("train-detector: no usable positive boxes");
+    if (images_.empty()) throw std::invalid_argument("train-detector: no images");
+    std::nth_element(aspects.begin(), aspects.begin() + aspects.size() / 2, aspects.end());
+    model_.window_w_px = cfg_.window_w_px;
+    model_.window_h_px = cfg_.window_h_px;
+    model_.box_h_px = cfg_.box_h_px;
+    model_.box_aspect = aspects[aspects.size() / 2];
+    model_.blocks = pool_;
+  }
+
+  // Crop of the window around `box` at window scale `scale` (>= 1), with kMargin
+  // context, optionally augmented (rotation, mirror, occlusion cut).
+  cv::Mat crop_positive(const Source& s, cv::RNG& rng, bool augment, double& scale) const {
+    const GreyImage& gi = images_[s.image];
+    scale = augment ? rng.uniform(kMinWindowScale, 2.0 * kMinWindowScale) : 1.0;
+    const double q = scale * cfg_.box_h_px / s.box.height;  // crop px per source px
+    const int cw = static_cast<int>(std::lround(cfg_.window_w_px * scale)) + 2 * kMargin;
+    const int ch = static_cast<int>(std::lround(cfg_.window_h_px * scale)) + 2 * kMargin;
+    double angle = 0.0;
+    bool mirror = false;
+    if (augment) {
+      angle = rng.uniform(-cfg_.max_rotation_deg, cfg_.max_rotation_deg);
+      mirror = rng.uniform(0, 2) == 1;
+    }
+    cv::Point2d c(s.box.x + s.box.width * 0.5, s.box.y + s.box.height * 0.5);
+    cv::Mat src = gi.grey;
+    double qq = q;
+    if (q < 1.0) {  // shrink first (anti-aliased), then rotate at scale 1
+      const double half = 0.8 * std::max(cw, ch) / q;
+      cv::Rect r(static_cast<int>(c.x - half), static_cast<int>(c.y - half), static_cast<int>(2 * half),
+                 static_cast<int>(2 * half));
+      r &= cv::Rect(0, 0, gi.grey.cols, gi.grey.rows);
+      cv::resize(gi.grey(r), src, cv::Size(std::max(1, static_cast<int>(r.width * q)),
+                                           std::max(1, static_cast<int>(r.height * q))),
+                 0, 0, cv::INTER_AREA);
+      c = cv::Point2d((c.x - r.x) * src.cols / r.width, (c.y - r.y) * src.rows / r.height);
+      qq = 1.0;
+    }
+    const double a = angle * CV_PI / 180.0;
+    const double ca = std::cos(a) * qq;
+    const double sa = std::sin(a) * qq;
+    const double mx = mirror ? -1.0 : 1.0;
+    cv::Matx23d M(mx * ca, mx * -sa, 0.0, sa, ca, 0.0);
+    M(0, 2) = cw * 0.5 - (M(0, 0) * c.x + M(0, 1) * c.y);
+    M(1, 2) = ch * 0.5 - (M(1, 0) * c.x + M(1, 1) * c.y);
+    cv::Mat out;
+    cv::warpAffine(src, out, cv::Mat(M), cv::Size(cw, ch), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    if (augment && rng.uniform(0.0, 1.0) < cfg_.occlusion_probability) {
+      // Replace a strip at the bottom, left or right of the box with background.
+      const float bh = cfg_.box_h_px * static_cast<float>(scale);
+      const float bw = bh * model_.box_aspect;
+      const float f = static_cast<float>(rng.uniform(0.1, cfg_.max_cut_fraction));
+      const float bx0 = cw * 0.5F - bw * 0.5F;
+      const float by0 = ch * 0.5F - bh * 0.5F;
+      cv::Rect strip;
+      switch (rng.uniform(0, 3)) {
+        case 0:
+          strip = cv::Rect(0, static_cast<int>(by0 + bh * (1.0F - f)), cw, ch);
+          break;
+        case 1:
+          strip = cv::Rect(0, 0, static_cast<int>(bx0 + bw * f), ch);
+          break;
+        default:
+          strip = cv::Rect(static_cast<int>(bx0 + bw * (1.0F - f)), 0, cw, ch);
+          break;
+      }
+      strip &= cv::Rect(0, 0, cw, ch);
+      cv::Mat bg = random_background(rng, cv::Size(cw, ch));
+      if (!bg.empty() && strip.area() > 0) bg(strip).copyTo(out(strip));
+    }
+    return out;
+  }
+
+  // A random window-size background patch (no upright robot), resized to `size`.
+  cv::Mat random_background(cv::RNG& rng, cv::Size size) const {
+    for (int tries = 0; tries < 20; ++tries) {
+      const GreyImage& gi = images_[rng.uniform(0, static_cast<int>(images_.size()))];
+      const int hw = std::min(gi.grey.rows, rng.uniform(cfg_.window_h_px, 2 * cfg_.window_h_px + 1));
+      const int ww = hw * size.width / size.height;
+      if (ww >= gi.grey.cols || hw >= gi.grey.rows || ww < 4) continue;
+      const cv::Rect r(rng.uniform(0, gi.grey.cols - ww), rng.uniform(0, gi.grey.rows - hw), ww, hw);
+      const cv::Rect2f rf(r);
+      bool clear = true;
+      for (const auto& u : gi.upright) clear = clear && (u & rf).area() <= 0.0F;
+      if (!clear) continue;
+      cv::Mat out;
+      cv::resize(gi.grey(r), out, size, 0, 0, cv::INTER_AREA);
+      return out;
+    }
+    return {};
+  }
+
+  void features_of_crop(const cv::Mat& crop, double scale, float* out) const {
+    IntegralHog ih;
+    ih.compute(crop);
+    const std::uint32_t* origin = ih.at(kMargin, kMargin);
+    for (std::size_t b = 0; b < pool_.size(); ++b) {
+      block_feature(origin, scale_block(pool_[b], scale, ih.row_stride()), out + b * kBlockDims);
+    }
+  }
+
+  void build_positive_pool() {
+    const int pool_n = static_cast<int>(cfg_.positives * 1.3) + 10;
+    cv::RNG rng(cfg_.seed * 7919 + 1);
+    std::vector<int> order(sources_.size());
+    std::iota(order.begin(), order.end(), 0);
+    shuffle(order, rng);
+    pos_feat_.assign(static_cast<std::size_t>(pool_n) * dims_, 0.0F);
+    for (int i = 0; i < pool_n; ++i) {
+      const Source& s = sources_[order[i % order.size()]];
+      const bool augment = i >= static_cast<int>(order.size()) || (i % 2 == 1);
+      double scale = 1.0;
+      const cv::Mat crop = crop_positive(s, rng, augment, scale);
+      pos_crops_.push_back(crop);
+      features_of_crop(crop, scale, pos_feat_.data() + static_cast<std::size_t>(i) * dims_);
+    }
+    pos_n_ = pool_n;
+  }
+
+  struct MineOut {
+    std::vector<float> feats;
+    int count = 0;
+    std::int64_t scanned = 0;
+  };
+
+  // Mines `quota` windows that pass the cascade so far.
+  void mine(int stage, int thread, int quota, std::int64_t max_windows, MineOut& out) const {
+    cv::RNG rng(cfg_.seed * 1000003ULL + static_cast<std::uint64_t>(stage) * 7919ULL + thread * 104729ULL + 5);
+    IntegralHog ih;
+    const int per_visit = std::max(1, quota / 25);
+    const int W = cfg_.window_w_px;
+    const int H = cfg_.window_h_px;
+    std::vector<cv::Point> cand;
+    std::vector<float> f(dims_);
+    int idle_visits = 0;
+    while (out.count < quota && out.scanned < max_windows && idle_visits < 20000) {
+      const GreyImage& gi = images_[rng.uniform(0, static_cast<int>(images_.size()))];
+      const bool fallen_visit = !gi.fallen.empty() && rng.uniform(0.0, 1.0) < 0.3;
+      double hw = 0.0;
+      cv::Rect2f target;
+      if (fallen_visit) {
+        target = gi.fallen[rng.uniform(0, static_cast<int>(gi.fallen.size()))];
+        hw = std::max(target.width, target.height) * H / cfg_.box_h_px * rng.uniform(0.6, 1.4);
+      } else {
+        const double lo = std::log(static_cast<double>(cfg_.min_negative_window_h_px));
+        const double hi = std::log(static_cast<double>(std::min(cfg_.max_negative_window_h_px, gi.grey.rows)));
+        if (hi < lo) {
+          ++idle_visits;
+          continue;
+        }
+        hw = std::exp(rng.uniform(lo, hi));
+      }
+      // Same geometry as the runtime: octave level 2^-k, window scale in [1, 2).
+      const double rel = std::max(kMinWindowScale, hw / H);
+      int octave = 0;
+      double wscale = 1.0;
+      octave_of(rel, octave, wscale);
+      const double r = std::ldexp(1.0, -octave);  // level resize factor
+      const cv::Size rs(gi.grey.cols >> octave, gi.grey.rows >> octave);
+      const int ww = static_cast<int>(std::ceil(W * wscale)) + 1;
+      const int wh = static_cast<int>(std::ceil(H * wscale)) + 1;
+      if (rs.width < ww + 1 || rs.height < wh + 1) {
+        ++idle_visits;
+        continue;
+      }
+      cv::Mat level;
+      level = gi.grey;
+      for (int k = 0; k < octave; ++k) {  // halvings, as the runtime pyramid
+        cv::Mat half;
+        cv::resize(level, half, cv::Size(level.cols / 2, level.rows / 2), 0, 0, cv::INTER_AREA);
+        level = half;
+      }
+      ih.compute(level);
+      const ScaledModel sm = scale_model(model_, wscale, ih.row_stride());
+      const int step = std::max(1, static_cast<int>(std::lround((fallen_visit ? 2 : 4) * wscale)));
+      const int ox = rng.uniform(0, step);
+      const int oy = rng.uniform(0, step);
+      cand.clear();
+      const float inv_r = static_cast<float>(1.0 / r);
+      const float wsw = static_cast<float>(W * wscale);
+      const float wsh = static_cast<float>(H * wscale);
+      for (int y = oy; y + wh <= rs.height; y += step) {
+        for (int x = ox; x + ww <= rs.width; x += step) {
+          if (fallen_visit) {
+            const cv::Point2f c((x + wsw * 0.5F) * inv_r, (y + wsh * 0.5F) * inv_r);
+            if (!target.contains(c)) continue;
+          }
+          cand.emplace_back(x, y);
+        }
+      }
+      shuffle(cand, rng);
+      int taken = 0;
+      for (const cv::Point& p : cand) {
+        if (taken >= per_visit || out.count >= quota) break;
+        const cv::Rect2f win(p.x * inv_r, p.y * inv_r, wsw * inv_r, wsh * inv_r);
+        const cv::Rect2f box = window_to_box(model_, win);
+        bool clear = true;
+        for (const auto& u : gi.upright) clear = clear && box_iou(box, u) < 0.3F;
+        if (!clear) continue;
+        ++out.scanned;
+        const std::uint32_t* origin = ih.at(p.x, p.y);
+        float score = 0.0F;
+        if (eval_cascade(model_, sm, origin, -1, score) < static_cast<int>(model_.stages.size())) continue;
+        for (std::size_t b = 0; b < pool_.size(); ++b) {
+          block_feature(origin, sm.blocks[b], f.data() + b * kBlockDims);
+        }
+        out.feats.insert(out.feats.end(), f.begin(), f.end());
+        ++out.count;
+        ++taken;
+      }
+      idle_visits = taken == 0 ? idle_visits + 1 : 0;
+    }
+  }
+
+  // Best weak learner among `blocks` for the current weights.
+  Candidate fit(const std::vector<const float*>& rows, const std::vector<float>& y,
+                const std::vector<double>& w, const std::vector<std::uint8_t>& bins,
+                const std::vector<int>& blocks) const {
+    const int n = static_cast<int>(rows.size());
+    Candidate best;
+    double W[kStumpBins];
+    double Y[kStumpBins];
+    auto best_split = [&](double& gain, int& split) {
+      double wt = 0.0;
+      double yt = 0.0;
+      for (int k = 0; k < kStumpBins; ++k) {
+        wt += W[k];
+        yt += Y[k];
+      }
+      gain = -1.0;
+      split = -1;
+      double wl = 0.0;
+      double yl = 0.0;
+      for (int k = 0; k + 1 < kStumpBins; ++k) {
+        wl += W[k];
+        yl += Y[k];
+        const double wr = wt - wl;
+        if (wl <= 1e-12 || wr <= 1e-12) continue;
+        const double g = yl * yl / wl + (yt - yl) * (yt - yl) / wr;
+        if (g > gain) {
+          gain = g;
+          split = k;
+        }
+      }
+    };
+    auto left_right = [&](int split, float& l, float& rr) {
+      double wl = 0.0, yl = 0.0, wt = 0.0, yt = 0.0;
+      for (int k = 0; k < kStumpBins; ++k) {
+        if (k <= split) {
+          wl += W[k];
+          yl += Y[k];
+        }
+        wt += W[k];
+        yt += Y[k];
+      }
+      l = static_cast<float>(yl / wl);
+      rr = static_cast<float>((yt - yl) / (wt - wl));
+    };
+    std::vector<float> proj(n);
+    for (int b : blocks) {
+      if (cfg_.learner == WeakKind::kStump) {
+        for (int c = 0; c < kBlockDims; ++c) {
+          const int j = b * kBlockDims + c;
+          std::fill(W, W + kStumpBins, 0.0);
+          std::fill(Y, Y + kStumpBins, 0.0);
+          for (int i = 0; i < n; ++i) {
+            const int k = bins[static_cast<std::size_t>(i) * dims_ + j];
+            W[k] += w[i];
+            Y[k] += w[i] * y[i];
+          }
+          double gain = 0.0;
+          int split = 0;
+          best_split(gain, split);
+          if (split < 0 || gain <= best.gain) continue;
+          best.gain = gain;
+          best.weak = WeakLearner{};
+          best.weak.kind = WeakKind::kStump;
+          best.weak.block = b;
+          best.weak.component = c;
+          best.weak.threshold = static_cast<float>(split + 1) / kStumpBins;
+          left_right(split, best.weak.left, best.weak.right);
+        }
+        continue;
+      }
+      // Weighted LDA on the 36-D block.
+      Eigen::Matrix<double, kBlockDims, 1> mp = Eigen::Matrix<double, kBlockDims, 1>::Zero();
+      Eigen::Matrix<double, kBlockDims, 1> mn = mp;
+      double wp = 0.0;
+      double wn = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Map<const Eigen::Matrix<float, kBlockDims, 1>> x(rows[i] + b * kBlockDims);
+        if (y[i] > 0) {
+          mp += w[i] * x.cast<double>();
+          wp += w[i];
+        } else {
+          mn += w[i] * x.cast<double>();
+          wn += w[i];
+        }
+      }
+      mp /= std::max(wp, 1e-12);
+      mn /= std::max(wn, 1e-12);
+      Eigen::MatrixXd Xc(n, kBlockDims);
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Map<const Eigen::Matrix<float, kBlockDims, 1>> x(rows[i] + b * kBlockDims);
+        Xc.row(i) = (std::sqrt(w[i]) * (x.cast<double>() - (y[i] > 0 ? mp : mn))).transpose();
+      }
+      Eigen::Matrix<double, kBlockDims, kBlockDims> S = Xc.transpose() * Xc;
+      S.diagonal().array() += 1e-3 * S.trace() / kBlockDims + 1e-9;
+      Eigen::Matrix<double, kBlockDims, 1> dir = S.ldlt().solve(mp - mn);
+      const double norm = dir.norm();
+      if (!(norm > 0.0) || !std::isfinite(norm)) continue;
+      dir /= norm;
+      Eigen::Matrix<float, kBlockDims, 1> dirf = dir.cast<float>();
+      float pmin = std::numeric_limits<float>::max();
+      float pmax = std::numeric_limits<float>::lowest();
+      for (int i = 0; i < n; ++i) {
+        const float p = linear_projection(dirf.data(), rows[i] + b * kBlockDims);
+        proj[i] = p;
+        pmin = std::min(pmin, p);
+        pmax = std::max(pmax, p);
+      }
+      if (!(pmax > pmin)) continue;
+      const float scale = kStumpBins / (pmax - pmin);
+      std::fill(W, W + kStumpBins, 0.0);
+      std::fill(Y, Y + kStumpBins, 0.0);
+      for (int i = 0; i < n; ++i) {
+        const int k = std::clamp(static_cast<int>((proj[i] - pmin) * scale), 0, kStumpBins - 1);
+        W[k] += w[i];
+        Y[k] += w[i] * y[i];
+      }
+      double gain = 0.0;
+      int split = 0;
+      best_split(gain, split);
+      if (split < 0 || gain <= best.gain) continue;
+      best.gain = gain;
+      best.weak = WeakLearner{};
+      best.weak.kind = WeakKind::kLinear;
+      best.weak.block = b;
+      best.weak.weights.assign(dirf.data(), dirf.data() + kBlockDims);
+      best.weak.threshold = pmin + static_cast<float>(split + 1) / scale;
+      left_right(split, best.weak.left, best.weak.right);
+    }
+    if (best.gain >= 0.0) {
+      best.out.resize(n);
+      for (int i = 0; i < n; ++i) best.out[i] = weak_from_features(best.weak, rows[i]);
+    }
+    return best;
+  }
+
+  // Boosts one stage on rows (positives first). Fills hit/fp of the report.
+  Stage boost_stage(int stage_idx, const std::vector<const float*>& rows, int n_pos, StageReport& rep) {
+    const int n = static_cast<int>(rows.size());
+    const int n_neg = n - n_pos;
+    std::vector<float> y(n);
+    std::vector<double> w(n);
+    for (int i = 0; i < n; ++i) {
+      y[i] = i < n_pos ? 1.0F : -1.0F;
+      w[i] = i < n_pos ? 0.5 / n_pos : 0.5 / n_neg;
+    }
+    std::vector<std::uint8_t> bins;
+    if (cfg_.learner == WeakKind::kStump) {
+      bins.resize(static_cast<std::size_t>(n) * dims_);
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < dims_; ++j) {
+          bins[static_cast<std::size_t>(i) * dims_ + j] = static_cast<std::uint8_t>(
+              std::min(kStumpBins - 1, static_cast<int>(rows[i][j] * kStumpBins)));
+        }
+      }
+    }
+    cv::RNG rng(cfg_.seed * 31337ULL + static_cast<std::uint64_t>(stage_idx) + 11);
+    std::vector<float> F(n, 0.0F);
+    Stage st;
+    std::vector<int> all(pool_.size());
+    std::iota(all.begin(), all.end(), 0);
+    const int per_round = std::min<int>(static_cast<int>(pool_.size()),
+        cfg_.learner == WeakKind::kStump ? 3 * cfg_.candidates_per_round : cfg_.candidates_per_round);
+    const int threads = std::max(1, cfg_.threads);
+    std::vector<float> fpos(n_pos);
+    for (int round = 0; round < cfg_.max_weak_per_stage; ++round) {
+      shuffle(all, rng);
+      std::vector<std::vector<int>> parts(threads);
+      for (int k = 0; k < per_round; ++k) parts[k % threads].push_back(all[k]);
+      std::vector<Candidate> res(threads);
+      std::vector<std::thread> pool;
+      for (int t = 1; t < threads; ++t) {
+        pool.emplace_back([&, t] { res[t] = fit(rows, y, w, bins, parts[t]); });
+      }
+      res[0] = fit(rows, y, w, bins, parts[0]);
+      for (auto& th : pool) th.join();
+      int bi = 0;
+      for (int t = 1; t < threads; ++t) {
+        if (res[t].gain > res[bi].gain) bi = t;
+      }
+      if (res[bi].gain < 0.0) break;
+      const Candidate& c = res[bi];
+      double wsum = 0.0;
+      for (int i = 0; i < n; ++i) {
+        F[i] += c.out[i];
+        w[i] *= std::exp(-static_cast<double>(y[i]) * c.out[i]);
+        wsum += w[i];
+      }
+      for (double& wi : w) wi /= wsum;
+      st.weak.push_back(c.weak);
+      // Threshold keeping min_hit_rate of the positives.
+      std::copy(F.begin(), F.begin() + n_pos, fpos.begin());
+      const int keep = std::min(n_pos, static_cast<int>(std::ceil(cfg_.min_hit_rate * n_pos - 1e-9)));
+      std::nth_element(fpos.begin(), fpos.begin() + (keep - 1), fpos.end(), std::greater<>());
+      st.threshold = fpos[keep - 1] - 1e-6F;
+      int fp = 0;
+      for (int i = n_pos; i < n; ++i) fp += F[i] >= st.threshold ? 1 : 0;
+      if (static_cast<double>(fp) / n_neg <= cfg_.max_fp_rate) break;
+    }
+    // Measured rates with the stored stage (same float path as the model).
+    int hits = 0;
+    int fps = 0;
+    for (int i = 0; i < n; ++i) {
+      float sum = 0.0F;
+      for (const WeakLearner& wl : st.weak) sum += weak_from_features(wl, rows[i]);
+      const bool pass = sum >= st.threshold;
+      if (i < n_pos) {
+        hits += pass ? 1 : 0;
+      } else {
+        fps += pass ? 1 : 0;
+      }
+    }
+    rep.weak = static_cast<int>(st.weak.size());
+    rep.hit_rate = static_cast<double>(hits) / n_pos;
+    rep.fp_rate = static_cast<double>(fps) / n_neg;
+    return st;
+  }
+
+  TrainResult run(const TrainProgress& progress) {
+    const double t0 = now_s();
+    TrainResult result;
+    result.source_positives = static_cast<int>(sources_.size());
+    build_positive_pool();
+    result.stop_reason = "stages done";
+    for (int s = 0; s < cfg_.stages; ++s) {
+      const double ts = now_s();
+      StageReport rep;
+      rep.stage = s;
+      std::vector<const float*> rows;
+      for (int i = 0; i < pos_n_ && static_cast<int>(rows.size()) < cfg_.positives; ++i) {
+        const float* x = pos_feat_.data() + static_cast<std::size_t>(i) * dims_;
+        if (passes_features(model_, x)) rows.push_back(x);
+      }
+      const int n_pos = static_cast<int>(rows.size());
+      if (n_pos < std::max(10, cfg_.positives / 2)) {
+        result.stop_reason = "too few positives pass the cascade";
+        break;
+      }
+      const int threads = std::max(1, cfg_.threads);
+      std::vector<MineOut> mined(threads);
+      {
+        std::vector<std::thread> pool;
+        for (int t = 0; t < threads; ++t) {
+          const int quota = cfg_.negatives / threads + (t < cfg_.negatives % threads ? 1 : 0);
+          const std::int64_t maxw = cfg_.max_mining_windows / threads;
+          if (t == 0) continue;
+          pool.emplace_back([&, t, quota, maxw] { mine(s, t, quota, maxw, mined[t]); });
+        }
+        mine(s, 0, cfg_.negatives / threads + (0 < cfg_.negatives % threads ? 1 : 0),
+             cfg_.max_mining_windows / threads, mined[0]);
+        for (auto& th : pool) th.join();
+      }
+      std::int64_t scanned = 0;
+      int n_neg = 0;
+      for (const MineOut& m : mined) {
+        scanned += m.scanned;
+        n_neg += m.count;
+        for (int i = 0; i < m.count; ++i) rows.push_back(m.feats.data() + static_cast<std::size_t>(i) * dims_);
+      }
+      rep.acceptance = scanned > 0 ? static_cast<double>(n_neg) / static_cast<double>(scanned) : 0.0;
+      if (n_neg < std::max(10, cfg_.negatives / 2)) {
+        result.stop_reason = "negative windows exhausted (cascade already rejects them)";
+        break;
+      }
+      rep.positives = n_pos;
+      rep.negatives = n_neg;
+      Stage st = boost_stage(s, rows, n_pos, rep);
+      model_.stages.push_back(std::move(st));
+      rep.seconds = now_s() - ts;
+      result.reports.push_back(rep);
+      const double elapsed = now_s() - t0;
+      const double eta = elapsed / (s + 1) * (cfg_.stages - s - 1);
+      if (progress) progress(rep, cfg_.stages, eta);
+    }
+    result.seconds = now_s() - t0;
+    // Keep only the blocks the stages use.
+    std::vector<int> remap(pool_.size(), -1);
+    CascadeModel m = model_;
+    m.blocks.clear();
+    for (Stage& st : m.stages) {
+      for (WeakLearner& w : st.weak) {
+        if (remap[w.block] < 0) {
+          remap[w.block] = static_cast<int>(m.blocks.size());
+          m.blocks.push_back(pool_[w.block]);
+        }
+        w.block = remap[w.block];
+      }
+    }
+    m.metadata["seed"] = std::to_string(cfg_.seed);
+    m.metadata["learner"] = cfg_.learner == WeakKind::kStump ? "stump" : "linear";
+    m.metadata["boosting"] = "gentle";
+    m.metadata["stages_trained"] = std::to_string(m.stages.size());
+    m.metadata["positives_per_stage"] = std::to_string(cfg_.positives);
+    m.metadata["negatives_per_stage"] = std::to_string(cfg_.negatives);
+    m.metadata["source_positives"] = std::to_string(sources_.size());
+    m.metadata["images"] = std::to_string(images_.size());
+    m.metadata["block_pool"] = std::to_string(pool_.size());
+    m.metadata["train_seconds"] = std::to_string(result.seconds);
+    m.metadata["stop_reason"] = result.stop_reason;
+    m.metadata["min_hit_rate"] = std::to_string(cfg_.min_hit_rate);
+    m.metadata["max_fp_rate"] = std::to_string(cfg_.max_fp_rate);
+    result.model = std::move(m);
+    return result;
+  }
+
+  CropSet crops() {
+    CropSet cs;
+    cs.box_aspect = model_.box_aspect;
+    build_positive_pool();
+    const cv::Rect inner(kMargin, kMargin, cfg_.window_w_px, cfg_.window_h_px);
+    for (int i = 0; i < std::min<int>(pos_n_, cfg_.positives); ++i) {
+      const cv::Mat& c = pos_crops_[i];
+      cv::Mat out;
+      cv::resize(c(cv::Rect(kMargin, kMargin, c.cols - 2 * kMargin, c.rows - 2 * kMargin)), out,
+                 inner.size(), 0, 0, cv::INTER_AREA);
+      cs.positives.push_back(out);
+    }
+    cv::RNG rng(cfg_.seed * 4099 + 3);
+    const cv::Size ws(cfg_.window_w_px, cfg_.window_h_px);
+    for (int tries = 0; tries < 50 * cfg_.negatives && static_cast<int>(cs.negatives.size()) < cfg_.negatives; ++tries) {
+      const GreyImage& gi = images_[rng.uniform(0, static_cast<int>(images_.size()))];
+      const double lo = std::log(static_cast<double>(cfg_.min_negative_window_h_px));
+      const double hi = std::log(static_cast<double>(std::min(cfg_.max_negative_window_h_px, gi.grey.rows)));
+      if (hi < lo) continue;
+      const int hw = static_cast<int>(std::exp(rng.uniform(lo, hi)));
+      const int ww = hw * cfg_.window_w_px / cfg_.window_h_px;
+      if (ww >= gi.grey.cols || hw >= gi.grey.rows) continue;
+      const cv::Rect r(rng.uniform(0, gi.grey.cols - ww), rng.uniform(0, gi.grey.rows - hw), ww, hw);
+      const cv::Rect2f box = window_to_box(model_, cv::Rect2f(r));
+      bool clear = true;
+      for (const auto& u : gi.upright) clear = clear && box_iou(box, u) < 0.3F;
+      if (!clear) continue;
+      cv::Mat out;
+      cv::resize(gi.grey(r), out, ws, 0, 0, cv::INTER_AREA);
+      cs.negatives.push_back(out);
+    }
+    return cs;
+  }
+
+ private:
+  TrainerConfig cfg_;
+  std::vector<Block> pool_;
+  int dims_ = 0;
+  std::vector<GreyImage> images_;
+  std::vector<Source> sources_;
+  CascadeModel model_;
+  std::vector<float> pos_feat_;
+  std::vector<cv::Mat> pos_crops_;
+  int pos_n_ = 0;
+};
+
+}  // namespace
+
+TrainResult train_cascade(const std::vector<LabeledImage>& data, const TrainerConfig& cfg,
+                          const TrainProgress& progress) {
+  Trainer t(data, cfg);
+  return t.run(progress);
+}
+
+CropSet make_crops(const std::vector<LabeledImage>& data, const TrainerConfig& cfg) {
+  Trainer t(data, cfg);
+  return t.crops();
+}
+
+}  // namespace twinsight::detect

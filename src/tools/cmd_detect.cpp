@@ -1,0 +1,260 @@
+// `twinsight detect`: runs a cascade (or the HOG+SVM baseline) on images or a
+// sequence, prints boxes, and with --eval scores it against gt.csv (issue 4's
+// bar: IoU >= 0.5, robots >= 50 % visible, 1..6 m away; false positives per
+// 1000 frames; fallen robots detected).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "twinsight/dataset/sequence.hpp"
+#include "twinsight/detect/baseline.hpp"
+#include "twinsight/detect/detector.hpp"
+
+namespace twinsight::tools {
+namespace {
+
+void detect_usage(std::FILE* out) {
+  std::fprintf(out,
+      "usage: twinsight detect [--model MODEL.yml | --baseline BASELINE.yml]\n"
+      "                        (--image FILE... | --data SEQ_DIR) [options]\n"
+      "  --model FILE       cascade model (default: the shipped data/models/detector.yml)\n"
+      "  --baseline FILE    run the OpenCV HOG+SVM baseline instead\n"
+      "  --config FILE      detector YAML (keys of parse_detector_config)\n"
+      "  --min-h PX / --max-h PX / --scale F / --stride N / --roi-v-min PX / --neighbors N\n"
+      "  --data SEQ_DIR     every frame with an image; --frames A:B limits the range\n"
+      "  --eval             score against gt.csv (needs --data); --quiet: no boxes\n"
+      "  --draw DIR         write images with boxes\n"
+      "prints: frame x y w h score (one line per detection), then timing (median ms/frame)\n");
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int cmd_detect(int argc, char** argv) {
+  using namespace twinsight::detect;
+  std::string model_path, baseline_path, config_path, data, draw;
+  std::vector<std::string> images;
+  int first = 0, last = -1;
+  bool eval = false, quiet = false;
+  DetectorConfig dc;
+  bool have_min = false, have_max = false, have_scale = false, have_stride = false, have_roi = false,
+       have_nb = false;
+  DetectorConfig over;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        detect_usage(stdout);
+        return 0;
+      } else if (a == "--model") {
+        model_path = next();
+      } else if (a == "--baseline") {
+        baseline_path = next();
+      } else if (a == "--config") {
+        config_path = next();
+      } else if (a == "--image") {
+        images.push_back(next());
+      } else if (a == "--data") {
+        data = next();
+      } else if (a == "--frames") {
+        const std::string r = next();
+        const auto colon = r.find(':');
+        if (colon == std::string::npos) throw std::runtime_error("--frames A:B");
+        first = std::stoi(r.substr(0, colon));
+        last = std::stoi(r.substr(colon + 1));
+      } else if (a == "--eval") {
+        eval = true;
+      } else if (a == "--quiet") {
+        quiet = true;
+      } else if (a == "--draw") {
+        draw = next();
+      } else if (a == "--min-h") {
+        over.min_window_h_px = std::stod(next());
+        have_min = true;
+      } else if (a == "--max-h") {
+        over.max_window_h_px = std::stod(next());
+        have_max = true;
+      } else if (a == "--scale") {
+        over.scale_factor = std::stod(next());
+        have_scale = true;
+      } else if (a == "--stride") {
+        over.stride_px = std::stoi(next());
+        have_stride = true;
+      } else if (a == "--roi-v-min") {
+        over.roi_v_min_px = std::stoi(next());
+        have_roi = true;
+      } else if (a == "--neighbors") {
+        over.min_neighbors = std::stoi(next());
+        have_nb = true;
+      } else {
+        throw std::runtime_error("unknown argument '" + a + "'");
+      }
+    }
+    if (images.empty() && data.empty()) throw std::runtime_error("give --image FILE or --data SEQ_DIR");
+    if (eval && data.empty()) throw std::runtime_error("--eval needs --data");
+    if (!config_path.empty()) dc = parse_detector_config(config::Map::load_file(config_path));
+    if (have_min) dc.min_window_h_px = over.min_window_h_px;
+    if (have_max) dc.max_window_h_px = over.max_window_h_px;
+    if (have_scale) dc.scale_factor = over.scale_factor;
+    if (have_stride) dc.stride_px = over.stride_px;
+    if (have_roi) dc.roi_v_min_px = over.roi_v_min_px;
+    if (have_nb) dc.min_neighbors = over.min_neighbors;
+    if (!model_path.empty()) dc.model_path = model_path;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twinsight detect: %s\n\n", e.what());
+    detect_usage(stderr);
+    return 2;
+  }
+  try {
+    std::unique_ptr<Detector> cascade;
+    std::unique_ptr<BaselineDetector> baseline;
+    if (!baseline_path.empty()) {
+      auto b = load_baseline(baseline_path);
+      if (auto* st = std::get_if<Status>(&b)) {
+        std::fprintf(stderr, "twinsight detect: %s\n", st->message.c_str());
+        return 1;
+      }
+      baseline = std::make_unique<BaselineDetector>(std::get<BaselineModel>(b), dc);
+    } else {
+      auto d = Detector::create(dc);
+      if (auto* st = std::get_if<Status>(&d)) {
+        std::fprintf(stderr, "twinsight detect: %s\n", st->message.c_str());
+        return 1;
+      }
+      cascade = std::make_unique<Detector>(std::move(std::get<Detector>(d)));
+    }
+    auto run = [&](const cv::Mat& img, std::vector<Observation>& obs) {
+      if (cascade) {
+        cascade->detect(img, obs);
+      } else {
+        baseline->detect(img, obs);
+      }
+    };
+    std::vector<double> ms;
+    std::vector<double> cpu_ms;
+    auto thread_cpu_ms = [] {
+      timespec t{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+      return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+    };
+    if (!draw.empty()) std::filesystem::create_directories(draw);
+    auto process = [&](const cv::Mat& img, const std::string& name, std::vector<Observation>& obs) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_cpu_ms();
+      run(img, obs);
+      cpu_ms.push_back(thread_cpu_ms() - c0);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (!quiet) {
+        for (const Observation& o : obs) {
+          std::printf("%s %.1f %.1f %.1f %.1f %.3f\n", name.c_str(), o.box.x, o.box.y, o.box.width,
+                      o.box.height, o.score);
+        }
+      }
+      if (!draw.empty()) {
+        cv::Mat vis = img.clone();
+        for (const Observation& o : obs) cv::rectangle(vis, o.box, cv::Scalar(0, 0, 255), 2);
+        cv::imwrite(draw + "/" + std::filesystem::path(name).stem().string() + ".png", vis);
+      }
+    };
+    std::vector<Observation> obs;
+    for (const auto& path : images) {
+      const cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+      if (img.empty()) {
+        std::fprintf(stderr, "twinsight detect: %s: cannot read image\n", path.c_str());
+        return 1;
+      }
+      process(img, path, obs);
+    }
+    long long eligible = 0, found = 0, false_pos = 0, frames = 0, fallen_frames = 0, fallen_hit = 0;
+    if (!data.empty()) {
+      const dataset::Sequence seq = dataset::load_sequence(data);
+      const int end = last < 0 ? static_cast<int>(seq.frames.size()) : std::min<int>(last, seq.frames.size());
+      for (int f = std::max(0, first); f < end; ++f) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(seq.frame_path(f), ec)) continue;  // --every N sequences
+        const cv::Mat img = seq.load_frame(f);
+        if (img.empty()) continue;
+        char name[16];
+        std::snprintf(name, sizeof(name), "%06d", f);
+        process(img, name, obs);
+        if (!eval) continue;
+        ++frames;
+        std::vector<char> used(obs.size(), 0);
+        const auto& truth = seq.truth[f];
+        // Eligible robots: matched one-to-one at IoU >= 0.5.
+        for (const auto& t : truth) {
+          const double dist = std::hypot(t.ground_xy_m.x, t.ground_xy_m.y);
+          const bool ok = !t.fallen && t.visible_fraction >= 0.5 && dist >= 1.0 && dist <= 6.0;
+          if (!ok) continue;
+          ++eligible;
+          int best = -1;
+          float best_iou = 0.5F;
+          for (std::size_t i = 0; i < obs.size(); ++i) {
+            const float iou = box_iou(obs[i].box, t.box);
+            if (!used[i] && iou >= best_iou) {
+              best_iou = iou;
+              best = static_cast<int>(i);
+            }
+          }
+          if (best >= 0) {
+            used[best] = 1;
+            ++found;
+          }
+        }
+        // Fallen robots: detected when a detection overlaps it (IoU >= 0.3).
+        for (const auto& t : truth) {
+          if (!t.fallen || t.visible_fraction < 0.5) continue;
+          ++fallen_frames;
+          bool hit = false;
+          for (std::size_t i = 0; i < obs.size(); ++i) hit = hit || box_iou(obs[i].box, t.box) >= 0.3F;
+          fallen_hit += hit ? 1 : 0;
+        }
+        // Unmatched detections that overlap no upright visible robot are false positives.
+        for (std::size_t i = 0; i < obs.size(); ++i) {
+          if (used[i]) continue;
+          bool near_robot = false;
+          for (const auto& t : truth) {
+            near_robot = near_robot || (!t.fallen && t.visible_fraction > 0.0 && box_iou(obs[i].box, t.box) >= 0.3F);
+          }
+          false_pos += near_robot ? 0 : 1;
+        }
+      }
+    }
+    std::fprintf(stderr, "detect: %zu frames, median %.2f ms/frame wall, %.2f ms/frame thread CPU (one thread)\n",
+                 ms.size(), median(ms), median(cpu_ms));
+    if (eval) {
+      std::printf("frames %lld\neligible_robots %lld\ndetected %lld\ndetection_rate %.4f\n"
+                  "false_positives %lld\nfp_per_1000_frames %.2f\nfallen_robot_frames %lld\n"
+                  "fallen_detected_rate %.4f\nmedian_ms_per_frame %.3f\nmedian_cpu_ms_per_frame %.3f\n",
+                  frames, eligible, found, eligible ? static_cast<double>(found) / eligible : 0.0,
+                  false_pos, frames ? 1000.0 * false_pos / frames : 0.0, fallen_frames,
+                  fallen_frames ? static_cast<double>(fallen_hit) / fallen_frames : 0.0, median(ms),
+                  median(cpu_ms));
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twinsight detect: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace twinsight::tools

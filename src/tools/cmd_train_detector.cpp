@@ -1,0 +1,192 @@
+// `twinsight train-detector`: trains the HOG AdaBoost cascade (and optionally
+// the OpenCV HOG+SVM baseline) from sequences, CSV labels, TORSO-21
+// annotations or procedurally generated scenes. Progress on stderr.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "twinsight/detect/baseline.hpp"
+#include "twinsight/detect/labels.hpp"
+#include "twinsight/detect/synth.hpp"
+#include "twinsight/detect/trainer.hpp"
+
+namespace twinsight::tools {
+namespace {
+
+void train_detector_usage(std::FILE* out) {
+  std::fprintf(out,
+      "usage: twinsight train-detector [--data SEQ_DIR]... [--csv LABELS.csv]... [--torso21 FILE]...\n"
+      "                                [--synthetic N] --out MODEL.yml [options]\n"
+      "  --data SEQ_DIR     sequence folder (docs/sequence_format.md); repeatable\n"
+      "  --frame-step K     use every K-th frame of each sequence (default 1)\n"
+      "  --csv FILE         image_path,x,y,w,h[,label] labels (docs/detector.md); repeatable\n"
+      "  --torso21 FILE     TORSO-21 annotations.yaml; repeatable\n"
+      "  --synthetic N      add N procedurally drawn scenes (640x360)\n"
+      "  --out FILE         cascade model to write (cv::FileStorage YAML)\n"
+      "  --baseline-out F   also train the OpenCV HOG + linear SVM baseline on the same crops\n"
+      "  --stages N         cascade stages (default 20)\n"
+      "  --positives N      positives per stage (default 500)\n"
+      "  --negatives N      negatives per stage (default 1000)\n"
+      "  --learner KIND     linear (Zhu's 36-D block classifier, default) | stump\n"
+      "  --max-weak N       weak learners per stage at most (default 80)\n"
+      "  --min-neg-h PX     smallest mined negative window height (default 104)\n"
+      "  --max-neg-h PX     largest mined negative window height (default 600)\n"
+      "  --threads N        trainer threads (default 2)\n"
+      "  --seed N           random seed (default 1)\n");
+}
+
+}  // namespace
+
+int cmd_train_detector(int argc, char** argv) {
+  using namespace twinsight::detect;
+  std::vector<std::string> seqs, csvs, torsos;
+  std::string out, baseline_out;
+  int synthetic = 0;
+  int frame_step = 1;
+  TrainerConfig cfg;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
+        return argv[++i];
+      };
+      auto next_int = [&]() { return std::stoi(next()); };
+      if (a == "--help" || a == "-h") {
+        train_detector_usage(stdout);
+        return 0;
+      } else if (a == "--data") {
+        seqs.push_back(next());
+      } else if (a == "--csv") {
+        csvs.push_back(next());
+      } else if (a == "--torso21") {
+        torsos.push_back(next());
+      } else if (a == "--synthetic") {
+        synthetic = next_int();
+      } else if (a == "--frame-step") {
+        frame_step = next_int();
+      } else if (a == "--out") {
+        out = next();
+      } else if (a == "--baseline-out") {
+        baseline_out = next();
+      } else if (a == "--stages") {
+        cfg.stages = next_int();
+      } else if (a == "--positives") {
+        cfg.positives = next_int();
+      } else if (a == "--negatives") {
+        cfg.negatives = next_int();
+      } else if (a == "--max-weak") {
+        cfg.max_weak_per_stage = next_int();
+      } else if (a == "--min-neg-h") {
+        cfg.min_negative_window_h_px = next_int();
+      } else if (a == "--max-neg-h") {
+        cfg.max_negative_window_h_px = next_int();
+      } else if (a == "--threads") {
+        cfg.threads = next_int();
+      } else if (a == "--seed") {
+        cfg.seed = std::stoull(next());
+      } else if (a == "--learner") {
+        const std::string k = next();
+        if (k == "linear") {
+          cfg.learner = WeakKind::kLinear;
+        } else if (k == "stump") {
+          cfg.learner = WeakKind::kStump;
+        } else {
+          throw std::runtime_error("--learner: got '" + k + "', expected linear or stump");
+        }
+      } else {
+        throw std::runtime_error("unknown argument '" + a + "'");
+      }
+    }
+    if (out.empty()) throw std::runtime_error("--out MODEL.yml is required");
+    if (cfg.stages < 1 || cfg.positives < 10 || cfg.negatives < 10 || cfg.threads < 1) {
+      throw std::runtime_error("--stages >= 1, --positives/--negatives >= 10, --threads >= 1");
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twinsight train-detector: %s\n\n", e.what());
+    train_detector_usage(stderr);
+    return 2;
+  }
+  try {
+    std::vector<LabeledImage> data;
+    std::string description;
+    for (const auto& s : seqs) {
+      auto v = load_sequence_labels(s, frame_step);
+      data.insert(data.end(), v.begin(), v.end());
+      description += "seq:" + s + " ";
+    }
+    for (const auto& c : csvs) {
+      auto v = load_csv_labels(c);
+      data.insert(data.end(), v.begin(), v.end());
+      description += "csv:" + c + " ";
+    }
+    for (const auto& t : torsos) {
+      auto v = load_torso21_labels(t);
+      data.insert(data.end(), v.begin(), v.end());
+      description += "torso21:" + t + " ";
+    }
+    if (synthetic > 0) {
+      SynthOptions o;
+      o.size = {640, 360};
+      o.robots = 3;
+      o.fallen = 1;
+      o.min_h_px = 60;
+      o.max_h_px = 200;
+      for (int i = 0; i < synthetic; ++i) data.push_back(make_synth_scene(cfg.seed * 100000 + i, o));
+      description += "synthetic:" + std::to_string(synthetic) + " ";
+    }
+    std::size_t boxes = 0;
+    for (const auto& li : data) boxes += li.robots.size();
+    std::fprintf(stderr, "train-detector: %zu images, %zu labelled robots, learner %s, seed %llu\n",
+                 data.size(), boxes, cfg.learner == WeakKind::kLinear ? "linear" : "stump",
+                 static_cast<unsigned long long>(cfg.seed));
+    const TrainResult r = train_cascade(data, cfg, [](const StageReport& s, int total, double eta) {
+      std::fprintf(stderr,
+                   "stage %2d/%d  weak %3d  hit %.4f  fp %.3f  accept %.2e  pos %d neg %d  %.1f s"
+                   "  time left ~%.0f s\n",
+                   s.stage + 1, total, s.weak, s.hit_rate, s.fp_rate, s.acceptance, s.positives,
+                   s.negatives, s.seconds, eta);
+    });
+    CascadeModel model = r.model;
+    model.metadata["data"] = description;
+    model.metadata["frame_step"] = std::to_string(frame_step);
+    const std::time_t now = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    model.metadata["trained_at"] = stamp;
+    const Status st = save_cascade(model, out);
+    if (!st.is_ok()) {
+      std::fprintf(stderr, "twinsight train-detector: %s\n", st.message.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "train-detector: %zu stages (%s), %zu blocks, %.1f s -> %s\n",
+                 model.stages.size(), r.stop_reason.c_str(), model.blocks.size(), r.seconds,
+                 out.c_str());
+    std::printf("stages %zu\ntrain_seconds %.1f\nstop_reason %s\n", model.stages.size(), r.seconds,
+                r.stop_reason.c_str());
+    if (!baseline_out.empty()) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const CropSet crops = make_crops(data, cfg);
+      const BaselineModel bm = train_baseline(crops, cfg.window_w_px, cfg.window_h_px, cfg.box_h_px);
+      const Status bs = save_baseline(bm, baseline_out);
+      if (!bs.is_ok()) {
+        std::fprintf(stderr, "twinsight train-detector: %s\n", bs.message.c_str());
+        return 1;
+      }
+      std::fprintf(stderr, "train-detector: baseline HOG+SVM on %zu+%zu crops, %.1f s -> %s\n",
+                   crops.positives.size(), crops.negatives.size(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                   baseline_out.c_str());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twinsight train-detector: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace twinsight::tools
