@@ -1,11 +1,442 @@
+// twinsightd: wires the threads (DESIGN.md section 2):
+//   capture thread -> SpscQueue<Frame> -> pipeline thread
+//   main thread = the one boost::asio io_context: signals, timers (status,
+//   watchdog, --run-for-s), sd_notify, and (lead) the UDP heading receiver and
+//   the pose sender.
+// Start-up failures (bad config, source that cannot be opened) log a clear
+// message and return 2; at run time failures are logged, counted and survived.
 #include "twinsight/daemon/main.hpp"
 
+#include <systemd/sd-daemon.h>
+
+#include <atomic>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "twinsight/daemon/app_config.hpp"
+#include "twinsight/daemon/config_handover.hpp"
+#include "twinsight/daemon/pipeline.hpp"
+#include "twinsight/daemon/status.hpp"
+#include "twinsight/io/capture_thread.hpp"
+#include "twinsight/io/spsc_queue.hpp"
 
 namespace twinsight::daemon {
-// Placeholder until the foundation work lands (issue 2): refuses to run.
-int daemon_main(int /*argc*/, char** /*argv*/) {
-  std::fprintf(stderr, "twinsightd: not built yet\n");
-  return 2;
+namespace {
+namespace asio = boost::asio;
+
+constexpr const char* kUsage =
+    "usage: twinsightd [--config FILE] [--log-level LEVEL] [--run-for-s SECONDS]\n"
+    "       twinsightd --check-config FILE\n"
+    "\n"
+    "  --config FILE       config file (default: /etc/twinsight/twinsight.yaml when it exists,\n"
+    "                      otherwise the embedded default, a copy of config/twinsight.yaml)\n"
+    "  --check-config FILE validate FILE and exit: 0 valid (prints OK), 2 invalid\n"
+    "  --log-level LEVEL   trace|debug|info|warn|error|critical|off (overrides logging.level)\n"
+    "  --run-for-s SECONDS stop cleanly after SECONDS (demos, tests)\n"
+    "\n"
+    "Signals: SIGTERM/SIGINT stop (exit 0); SIGHUP re-reads the config file.\n"
+    "Exit codes: 0 clean stop, 2 bad command line, bad config or start-up failure.\n";
+
+struct Options {
+  std::string config_path;  // empty: default path or embedded
+  bool config_given = false;
+  std::string check_path;
+  std::string log_level;  // empty: from config
+  double run_for_s = 0.0;
+  bool help = false;
+};
+
+bool valid_level(const std::string& l) {
+  for (const char* v : {"trace", "debug", "info", "warn", "error", "critical", "off"}) {
+    if (l == v) return true;
+  }
+  return false;
 }
+
+/// Returns an error message, empty on success.
+std::string parse_args(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    std::string val;
+    bool has_val = false;
+    if (const auto eq = a.find('='); a.starts_with("--") && eq != std::string::npos) {
+      val = a.substr(eq + 1);
+      a = a.substr(0, eq);
+      has_val = true;
+    }
+    auto value = [&](std::string& out) -> bool {
+      if (has_val) {
+        out = val;
+        return true;
+      }
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    if (a == "--help" || a == "-h") {
+      o.help = true;
+    } else if (a == "--config" || a == "-c") {
+      if (!value(o.config_path)) return a + " needs a file";
+      o.config_given = true;
+    } else if (a == "--check-config") {
+      if (!value(o.check_path)) return a + " needs a file";
+    } else if (a == "--log-level") {
+      if (!value(o.log_level) || !valid_level(o.log_level)) {
+        return "--log-level needs one of trace, debug, info, warn, error, critical, off";
+      }
+    } else if (a == "--run-for-s") {
+      std::string s;
+      char* end = nullptr;
+      if (!value(s)) return "--run-for-s needs a number of seconds";
+      o.run_for_s = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0' || !(o.run_for_s > 0.0) || o.run_for_s > 1e7) {
+        return "--run-for-s: got '" + s + "', expected seconds in (0, 1e7]";
+      }
+    } else {
+      return "unknown argument '" + std::string(argv[i]) + "'";
+    }
+  }
+  return {};
+}
+
+void setup_logging() {
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e [%l] %v");
+  spdlog::flush_on(spdlog::level::trace);  // line by line into the journal / a pipe
+}
+
+void notify(const std::string& msg) { (void)sd_notify(0, msg.c_str()); }
+
+/// Previous counter values, for per-period deltas.
+struct Totals {
+  TimeNs at_ns = 0;
+  std::uint64_t frames_in = 0, frames_out = 0, drops = 0, total_ns = 0;
+  std::vector<std::uint64_t> stage_runs, stage_ns;
+  std::uint64_t packets_in = 0, packets_out = 0, packets_bad = 0;
+};
+
+class Daemon {
+ public:
+  Daemon(Options opt, std::shared_ptr<const AppConfig> cfg)
+      : opt_(std::move(opt)),
+        signals_(io_, SIGINT, SIGTERM, SIGHUP),
+        handover_(cfg),
+        status_timer_(io_),
+        watchdog_timer_(io_),
+        run_for_timer_(io_) {}
+
+  int run() {
+    const std::shared_ptr<const AppConfig> cfg = handover_.current();
+    arm_signals();
+    spdlog::info("twinsightd starting: config {}", cfg->file);
+
+    io::MadeSource made = io::make_source(cfg->source);
+    if (!made.source) {
+      spdlog::error("source.uri '{}': {}", cfg->source.uri, made.status.message);
+      return 2;
+    }
+    io::SpscQueue<Frame> queue(static_cast<std::size_t>(cfg->pipeline.queue_capacity_frames));
+    queue_ = &queue;
+    io::CaptureThread capture(std::move(made.source), queue, io::capture_options(cfg->source));
+    capture_ = &capture;
+    if (const Status s = capture.open_now(); !s.is_ok()) {
+      spdlog::error("cannot open source.uri '{}' at start-up: {}", cfg->source.uri, s.message);
+      return 2;
+    }
+    spdlog::info("source {} open", capture.describe());
+    // Lead: bind the heading receiver (net) and the pose sender (pose::PoseSender,
+    // posting to io_) here, before READY=1; a bind/join failure returns 2.
+
+    Pipeline pipeline(cfg, handover_.generation());
+    add_default_stages(pipeline, *cfg);
+    pipeline.set_output([](const FrameResult& /*result*/) {
+      // Lead: the pose sender goes here: build the packet from `result` on the
+      // pipeline thread and asio::post it to io_ for sending.
+    });
+    pipeline_ = &pipeline;
+
+    capture.start();
+    std::thread pipeline_thread([&] { pipeline_loop(pipeline, queue); });
+
+    last_ = sample_totals();
+    schedule_status();
+    if (opt_.run_for_s > 0.0) {
+      run_for_timer_.expires_after(std::chrono::duration_cast<asio::steady_timer::duration>(
+          std::chrono::duration<double>(opt_.run_for_s)));
+      run_for_timer_.async_wait([this](const boost::system::error_code& ec) {
+        if (ec) return;
+        spdlog::info("--run-for-s {} elapsed, stopping", opt_.run_for_s);
+        stop(0);
+      });
+    }
+    notify("READY=1\nSTATUS=streaming from " + capture.describe());
+    start_watchdog();
+    spdlog::info("ready: {} -> queue({}) -> pipeline ({} stages)", capture.describe(),
+                 queue.capacity(), pipeline.stage_count());
+
+    io_.run();
+
+    notify("STOPPING=1");
+    capture.stop();  // closes the queue: the pipeline thread drains and ends
+    pipeline_thread.join();
+    spdlog::info("stopped: {} frames captured, {} processed, {} dropped, {} source failures",
+                 capture.frames(), pipeline.stats().frames.load(), queue.dropped(),
+                 capture.read_failures() + capture.open_failures());
+    capture_ = nullptr;
+    pipeline_ = nullptr;
+    queue_ = nullptr;
+    return exit_code_;
+  }
+
+ private:
+  void pipeline_loop(Pipeline& pipeline, io::SpscQueue<Frame>& queue) {
+    Frame f;
+    std::uint64_t seen = pipeline.config_generation();
+    for (;;) {
+      const bool latest = pipeline.config().pipeline.consume == ConsumePolicy::kNewest;
+      if (queue.wait_pop(f, latest) != io::PopResult::kItem) break;
+      if (auto next = handover_.take_if_newer(seen)) {
+        pipeline.apply_config(std::move(next), seen);
+        spdlog::info("pipeline: config generation {} in effect from frame {}", seen, f.seq);
+      }
+      pipeline.process(f);
+    }
+    asio::post(io_, [this] {
+      if (stopping_) return;
+      spdlog::info("source ended (source.on_end: stop), stopping");
+      stop(0);
+    });
+  }
+
+  void stop(int code) {
+    if (stopping_) return;
+    stopping_ = true;
+    exit_code_ = code;
+    boost::system::error_code ec;
+    signals_.cancel(ec);
+    status_timer_.cancel();
+    watchdog_timer_.cancel();
+    run_for_timer_.cancel();
+    io_.stop();
+  }
+
+  void arm_signals() {
+    signals_.async_wait([this](const boost::system::error_code& ec, int sig) {
+      if (ec) return;
+      if (sig == SIGHUP) {
+        reload();
+        arm_signals();
+        return;
+      }
+      spdlog::info("received {}, stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+      stop(0);
+    });
+  }
+
+  void reload() {
+    const std::shared_ptr<const AppConfig> running = handover_.current();
+    if (!opt_.config_given && running->file == kEmbeddedConfigName) {
+      spdlog::warn("reload: running on the embedded default; no file to re-read");
+      return;
+    }
+    notify("RELOADING=1");
+    const ReloadPlan plan = plan_reload_file(*running, running->file);
+    switch (plan.outcome) {
+      case ReloadPlan::Outcome::kRejected:
+        spdlog::error("reload rejected, keeping the running config (generation {}): {}",
+                      handover_.generation(), plan.error);
+        break;
+      case ReloadPlan::Outcome::kUnchanged:
+        spdlog::info("reload: {} unchanged", running->file);
+        break;
+      case ReloadPlan::Outcome::kApply: {
+        for (const std::string& r : plan.needs_restart) {
+          spdlog::warn("reload: needs restart, not applied: {}", r);
+        }
+        if (plan.changed.empty()) break;
+        const std::uint64_t gen = handover_.publish(plan.config);
+        for (const std::string& c : plan.changed) spdlog::info("reload: generation {}: {}", gen, c);
+        apply_logging(*plan.config);
+        spdlog::info("reload: generation {} published; tunables apply from the next frame", gen);
+        break;
+      }
+    }
+    notify("READY=1");
+  }
+
+  void apply_logging(const AppConfig& cfg) {
+    const std::string& level = opt_.log_level.empty() ? cfg.logging.level : opt_.log_level;
+    spdlog::set_level(spdlog::level::from_str(level));
+  }
+
+  Totals sample_totals() const {
+    Totals t;
+    t.at_ns = monotonic_now();
+    t.frames_in = capture_->frames();
+    const PipelineStats& ps = pipeline_->stats();
+    t.frames_out = ps.frames.load();
+    t.total_ns = ps.total_ns.load();
+    t.drops = queue_->dropped();
+    for (const StageCounters& c : ps.stages) {
+      t.stage_runs.push_back(c.runs.load());
+      t.stage_ns.push_back(c.total_ns.load());
+    }
+    t.packets_in = packets_.in.load();
+    t.packets_out = packets_.out.load();
+    t.packets_bad = packets_.bad.load();
+    return t;
+  }
+
+  void schedule_status() {
+    const double period_s = handover_.current()->logging.status_period_s;
+    status_timer_.expires_after(std::chrono::duration_cast<asio::steady_timer::duration>(
+        std::chrono::duration<double>(period_s)));
+    status_timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (ec) return;
+      log_status();
+      schedule_status();
+    });
+  }
+
+  void log_status() {
+    const Totals now = sample_totals();
+    StatusSample s;
+    s.source = capture_->describe();
+    if (s.source.size() > 40) s.source = s.source.substr(0, 37) + "...";  // one line
+    s.capture_state = io::to_string(capture_->state());
+    s.period_s = to_seconds(now.at_ns - last_.at_ns);
+    s.frames_in = now.frames_in - last_.frames_in;
+    s.frames_out = now.frames_out - last_.frames_out;
+    s.drops = now.drops - last_.drops;
+    s.drops_total = now.drops;
+    s.source_failures_total = capture_->read_failures() + capture_->open_failures();
+    const double frames = static_cast<double>(s.frames_out);
+    s.total_ms = frames > 0 ? static_cast<double>(now.total_ns - last_.total_ns) * 1e-6 / frames : 0.0;
+    const PipelineStats& ps = pipeline_->stats();
+    for (std::size_t i = 0; i < now.stage_runs.size(); ++i) {
+      const std::uint64_t runs = now.stage_runs[i] - (i < last_.stage_runs.size() ? last_.stage_runs[i] : 0);
+      const std::uint64_t ns = now.stage_ns[i] - (i < last_.stage_ns.size() ? last_.stage_ns[i] : 0);
+      s.stage_ms.emplace_back(ps.stages[i].name,
+                              runs ? static_cast<double>(ns) * 1e-6 / static_cast<double>(runs) : 0.0);
+    }
+    s.packets_in = now.packets_in - last_.packets_in;
+    s.packets_out = now.packets_out - last_.packets_out;
+    s.packets_bad = now.packets_bad - last_.packets_bad;
+    s.config_generation = handover_.generation();
+    last_ = now;
+    spdlog::info("{}", format_status(s));
+    if (capture_->state() == io::CaptureState::kReopening) {
+      spdlog::warn("source {} is being reopened: {}", capture_->describe(), capture_->last_error());
+    }
+    notify("STATUS=" + format_systemd_status(s));
+  }
+
+  void start_watchdog() {
+    std::uint64_t usec = 0;
+    if (sd_watchdog_enabled(0, &usec) <= 0 || usec == 0) return;
+    watchdog_period_ = std::chrono::microseconds(usec / 2);
+    spdlog::info("systemd watchdog: {} ms; fed while the pipeline makes progress", usec / 1000);
+    feed_watchdog();
+  }
+
+  void feed_watchdog() {
+    // Healthy: the pipeline thread is idle (waiting for a frame) or its current
+    // frame started less than watchdog_stall_s ago. A stuck frame withholds
+    // WATCHDOG=1 and systemd restarts the service.
+    const TimeNs busy = pipeline_->stats().busy_since_ns.load();
+    const double stall_s = handover_.current()->pipeline.watchdog_stall_s;
+    if (busy == 0 || to_seconds(monotonic_now() - busy) < stall_s) {
+      notify("WATCHDOG=1");
+    } else {
+      spdlog::error("pipeline stuck on one frame for {:.1f} s: withholding WATCHDOG=1",
+                    to_seconds(monotonic_now() - busy));
+    }
+    watchdog_timer_.expires_after(watchdog_period_);
+    watchdog_timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (!ec) feed_watchdog();
+    });
+  }
+
+  Options opt_;
+  asio::io_context io_;
+  asio::signal_set signals_;
+  ConfigHandover handover_;
+  asio::steady_timer status_timer_;
+  asio::steady_timer watchdog_timer_;
+  asio::steady_timer run_for_timer_;
+  std::chrono::microseconds watchdog_period_{0};
+  PacketCounters packets_;
+  io::CaptureThread* capture_ = nullptr;
+  Pipeline* pipeline_ = nullptr;
+  io::SpscQueue<Frame>* queue_ = nullptr;
+  Totals last_;
+  bool stopping_ = false;  // Asio thread only
+  int exit_code_ = 0;
+};
+
+}  // namespace
+
+int daemon_main(int argc, char** argv) {
+  // Until the signal_set takes over (Daemon::run), an early SIGHUP must not
+  // kill the process (its default action): ignore it.
+  std::signal(SIGHUP, SIG_IGN);
+  Options opt;
+  if (const std::string err = parse_args(argc, argv, opt); !err.empty()) {
+    std::fprintf(stderr, "twinsightd: %s\n\n%s", err.c_str(), kUsage);
+    return 2;
+  }
+  if (opt.help) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (!opt.check_path.empty()) {
+    const std::string err = check_config_file(opt.check_path);
+    if (err.empty()) {
+      std::printf("%s: OK\n", opt.check_path.c_str());
+      return 0;
+    }
+    std::fprintf(stderr, "%s\n", err.c_str());
+    return 2;
+  }
+  setup_logging();
+  std::shared_ptr<AppConfig> cfg;
+  try {
+    std::error_code ec;
+    if (opt.config_given) {
+      cfg = std::make_shared<AppConfig>(load_app_config(opt.config_path));
+    } else if (std::filesystem::exists(kDefaultConfigPath, ec)) {
+      opt.config_path = kDefaultConfigPath;
+      opt.config_given = true;
+      cfg = std::make_shared<AppConfig>(load_app_config(opt.config_path));
+    } else {
+      cfg = std::make_shared<AppConfig>(
+          load_app_config_text(embedded_default_config(), kEmbeddedConfigName));
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  spdlog::set_level(spdlog::level::from_str(opt.log_level.empty() ? cfg->logging.level
+                                                                  : opt.log_level));
+  try {
+    Daemon d(opt, cfg);
+    return d.run();
+  } catch (const std::exception& e) {
+    spdlog::critical("start-up failed: {}", e.what());
+    return 2;
+  }
+}
+
 }  // namespace twinsight::daemon

@@ -19,6 +19,11 @@ class FrameSource {
   /// source failed or vanished (the capture thread reopens it with backoff).
   virtual Status read(Frame& out) = 0;
   virtual void close() = 0;
+  /// Thread-safe (may be called from any thread while read() blocks): asks a
+  /// blocked read() to return soon with kUnavailable, so that the capture
+  /// thread can stop. Default: no-op (sources whose read() returns within a
+  /// frame period need nothing).
+  virtual void interrupt() {}
   /// Human-readable name for logs, e.g. "v4l2:/dev/video0".
   [[nodiscard]] virtual std::string describe() const = 0;
 };

@@ -1,0 +1,95 @@
+// The daemon's whole configuration: one section per component, each parsed by
+// that component's parse_*_config(), unknown keys rejected at every level.
+//
+// Adding a component's section is one line in TWINSIGHT_APP_SECTIONS below
+// (plus its header include): X(yaml_key, ConfigType, parse_function).
+// Keys that cannot change while running (devices, ports, buffer sizes fixed
+// at start-up) are listed in restart_only_keys() (app_config.cpp).
+//
+// Plain data and pure functions; thread-compatible. A loaded AppConfig is
+// shared read-only between threads as std::shared_ptr<const AppConfig>.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/io/source_config.hpp"
+
+namespace twinsight::daemon {
+
+/// `logging:` section.
+struct LoggingConfig {
+  std::string level = "info";   ///< trace, debug, info, warn, error, critical, off.
+  double status_period_s = 5.0; ///< Period of the one-line status log and STATUS=.
+};
+LoggingConfig parse_logging_config(const config::Map& m);
+
+enum class ConsumePolicy : std::uint8_t {
+  kOldest,  ///< Process queued frames in order (drops only when the queue is full).
+  kNewest,  ///< Skip to the newest queued frame (lowest latency; skipped frames count as drops).
+};
+
+/// `pipeline:` section.
+struct PipelineConfig {
+  int queue_capacity_frames = 2;   ///< Frame queue length (restart only).
+  ConsumePolicy consume = ConsumePolicy::kNewest;
+  double watchdog_stall_s = 5.0;   ///< One frame taking longer withholds WATCHDOG=1.
+};
+PipelineConfig parse_pipeline_config(const config::Map& m);
+
+// X(yaml_key, Type, parse_function). The lead adds, one line each:
+//   X(detector, detect::DetectorConfig, detect::parse_detector_config) ... heading, foot,
+//   camera, tracker, identifier, network, pose_output.
+#define TWINSIGHT_APP_SECTIONS(X)                                         \
+  X(source, ::twinsight::io::SourceConfig, ::twinsight::io::parse_source_config) \
+  X(logging, ::twinsight::daemon::LoggingConfig, ::twinsight::daemon::parse_logging_config) \
+  X(pipeline, ::twinsight::daemon::PipelineConfig, ::twinsight::daemon::parse_pipeline_config)
+
+struct AppConfig {
+#define TWINSIGHT_APP_MEMBER(key, Type, parse) Type key;
+  TWINSIGHT_APP_SECTIONS(TWINSIGHT_APP_MEMBER)
+#undef TWINSIGHT_APP_MEMBER
+  std::string file;           ///< Where it came from ("<embedded default>" for the built-in one).
+  std::string document_yaml;  ///< The document as parsed (for reload diffs).
+};
+
+/// Parses a whole document; throws config::ConfigError (file, key path, value, expected).
+AppConfig parse_app_config(const config::Map& root);
+/// Loads and parses a file; throws config::ConfigError.
+AppConfig load_app_config(const std::string& path);
+/// Parses YAML text; `name` stands for the file in messages. Throws config::ConfigError.
+AppConfig load_app_config_text(const std::string& text, const std::string& name);
+
+/// The built-in default (a copy of config/twinsight.yaml).
+const char* embedded_default_config();
+/// Name used in messages for the embedded default.
+inline constexpr const char* kEmbeddedConfigName = "<embedded default>";
+/// /etc/twinsight/twinsight.yaml.
+inline constexpr const char* kDefaultConfigPath = "/etc/twinsight/twinsight.yaml";
+
+/// Validates a file. Empty string: valid; otherwise the error message.
+std::string check_config_file(const std::string& path);
+
+/// Dotted key paths (a whole section or one key) that take effect only at start-up.
+const std::vector<std::string>& restart_only_keys();
+
+/// What a reload would do with the file at `path`, given the running config.
+struct ReloadPlan {
+  enum class Outcome : std::uint8_t {
+    kApply,      ///< `config` is the new snapshot (restart-only keys keep running values).
+    kUnchanged,  ///< Same content: nothing to do.
+    kRejected,   ///< Invalid file: `error` says why; keep running.
+  };
+  Outcome outcome = Outcome::kRejected;
+  std::shared_ptr<const AppConfig> config;
+  std::vector<std::string> changed;        ///< "key.path: old -> new", applied.
+  std::vector<std::string> needs_restart;  ///< "key.path: old -> new", not applied.
+  std::string error;
+};
+/// `text` is the new document (read by the caller), `name` its file name.
+ReloadPlan plan_reload(const AppConfig& running, const std::string& text, const std::string& name);
+/// Reads `path` and plans; an unreadable file is kRejected.
+ReloadPlan plan_reload_file(const AppConfig& running, const std::string& path);
+
+}  // namespace twinsight::daemon

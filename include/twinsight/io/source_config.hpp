@@ -1,0 +1,65 @@
+// Frame source configuration (the `source:` section) and the factory that
+// turns it into a FrameSource. Plain data + pure functions; thread-compatible.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/core/status.hpp"
+#include "twinsight/io/frame_source.hpp"
+
+namespace twinsight::io {
+
+enum class SourceKind : std::uint8_t { kV4l2, kFile, kFolder, kGstreamer, kSim };
+enum class PixelFormat : std::uint8_t { kYuyv, kMjpeg };
+/// What the capture thread does when a finite source ends.
+enum class EndAction : std::uint8_t {
+  kReopen,  ///< Reopen it (a file or folder loops; a gst pipeline restarts).
+  kStop,    ///< Stop capturing: state kEnded, the queue is closed.
+};
+
+/// V4L2 camera controls. A value of -1 leaves the driver's value as is; the
+/// auto modes are switched off unless enabled here (colour segmentation needs
+/// stable colours).
+struct CameraControls {
+  bool exposure_auto = false;
+  int exposure_100us = -1;              ///< V4L2_CID_EXPOSURE_ABSOLUTE, units of 100 us.
+  int gain = -1;                        ///< V4L2_CID_GAIN, driver units.
+  bool white_balance_auto = false;
+  int white_balance_temperature_k = -1; ///< V4L2_CID_WHITE_BALANCE_TEMPERATURE, kelvin.
+};
+
+struct SourceConfig {
+  /// "v4l2:/dev/video0", "file:PATH", "folder:PATH", "gst:PIPELINE", "sim:SCENARIO".
+  std::string uri = "v4l2:/dev/video0";
+  SourceKind kind = SourceKind::kV4l2;
+  std::string target = "/dev/video0";   ///< The uri after the scheme.
+  // V4L2 only.
+  int width_px = 1280;
+  int height_px = 720;
+  int fps_hz = 30;
+  PixelFormat pixel_format = PixelFormat::kYuyv;
+  int buffer_count = 4;                 ///< mmap buffers requested from the driver.
+  CameraControls controls;
+  // All sources.
+  int read_timeout_ms = 2000;           ///< A read blocking longer is a failure (V4L2).
+  double playback_fps = 0.0;            ///< file/folder pacing; 0 = as fast as read.
+  EndAction on_end = EndAction::kReopen;
+  int reopen_initial_ms = 100;          ///< First reopen delay; doubles per failure.
+  int reopen_max_ms = 5000;             ///< Backoff ceiling.
+};
+
+/// Parses the `source:` mapping (all keys optional, defaults above); ends with m.finish().
+/// Throws config::ConfigError naming the key path on any bad value, including
+/// an unknown uri scheme.
+SourceConfig parse_source_config(const config::Map& m);
+
+/// Builds the source the config names (not opened yet). `sim:` gives nullptr
+/// and a kUnavailable status until the synthetic world is wired.
+struct MadeSource {
+  std::unique_ptr<FrameSource> source;
+  Status status;
+};
+MadeSource make_source(const SourceConfig& cfg);
+
+}  // namespace twinsight::io
