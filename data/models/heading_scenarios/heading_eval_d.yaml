@@ -1,0 +1,47 @@
+# Held-out evaluation scenario for the heading SVM (docs/heading_foot_geometry.md):
+# five robots on random walks in front of the camera.
+name: heading_eval_d
+use: eval
+duration_s: 40
+fps: 30
+seed: 304
+camera: {x_m: -4.3, y_m: 0.2, heading_deg: 0, height_m: 0.8, pitch_deg: 15}
+lighting: {intensity: 1.0, intensity_variation: 0.15, color_temperature_k: 5200, sun_patches: 2}
+effects: {noise_sigma: 3.0, blur_sigma_px: 0.7}
+scene: {people: 4, tables: 2, grass_hue_shift: 0.15}
+robots:
+  - id: 1
+    x_m: -2.4
+    y_m: -1.2
+    heading_deg: 73
+    area_m: [-3.8, 0.4, -2.0, 2.0]
+    script:
+      - {action: random, duration_s: 40}
+  - id: 2
+    x_m: -1.7
+    y_m: 0.9
+    heading_deg: 146
+    area_m: [-3.8, 0.4, -2.0, 2.0]
+    script:
+      - {action: random, duration_s: 40}
+  - id: 3
+    x_m: -1.0
+    y_m: -0.3
+    heading_deg: 219
+    area_m: [-3.8, 0.4, -2.0, 2.0]
+    script:
+      - {action: random, duration_s: 40}
+  - id: 4
+    x_m: -0.3
+    y_m: 1.5
+    heading_deg: 292
+    area_m: [-3.8, 0.4, -2.0, 2.0]
+    script:
+      - {action: random, duration_s: 40}
+  - id: 5
+    x_m: 0.4
+    y_m: 0.2
+    heading_deg: 5
+    area_m: [-3.8, 0.4, -2.0, 2.0]
+    script:
+      - {action: random, duration_s: 40}

@@ -1,0 +1,98 @@
+// Foot point: the lowest robot pixel near the bottom of a detector box,
+// found by segmenting the field green (HSV) in a region around the box
+// bottom, cleaning the non-green mask (erode, then dilate) and scanning
+// horizontal lines upward from below for the first row with enough
+// non-green pixels (DESIGN.md section 5). The field green comes from config
+// (a hue window and saturation/value floors) and, when enabled, from the
+// image itself: a hue histogram of the lower image region, followed slowly
+// (exponential average per frame) since the light changes during a game.
+// When the field colour is unreliable, the foot is the box bottom, flagged
+// FootStatus::kBoxBottom.
+//
+// Threading: FootDetector is owned by the pipeline thread; observe_frame()
+// mutates the field-colour estimate, refine() is const (concurrent refine()
+// calls on one frame are safe once observe_frame() has returned).
+// Units: pixels; hue in OpenCV units [0, 180), saturation and value [0, 255].
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/core/observation.hpp"
+
+namespace twinsight::foot {
+
+/// Config (YAML section `foot`). Plain data with defaults.
+struct FootConfig {
+  // Static field green (also the window the automatic estimate must lie in).
+  int hue_min = 30;
+  int hue_max = 90;
+  int sat_min = 50;
+  int val_min = 25;   ///< Low, so that shadows on the grass still count as green.
+  int val_max = 255;
+  // Automatic field-green estimate.
+  bool auto_green = true;
+  int auto_hue_halfwidth = 14;         ///< Green = estimated hue +- this.
+  double auto_sat_fraction = 0.35;     ///< Saturation floor = max(sat_min, this * median S).
+  double auto_update_rate = 0.05;      ///< Exponential-average weight of each new frame.
+  double auto_region_fraction = 0.5;   ///< Lower part of the image that is sampled.
+  double min_field_fraction = 0.2;     ///< Sampled pixels that must be green to trust the estimate.
+  // Segmentation and scan.
+  int morph_kernel_px = 3;                ///< Erode-then-dilate kernel (0 = none).
+  double roi_margin_x_fraction = 0.15;    ///< ROI extends this fraction of box width each side.
+  double roi_up_fraction = 0.4;           ///< ROI starts this fraction of box height above the bottom.
+  double roi_down_fraction = 0.3;         ///< ... and ends this fraction below it.
+  double min_row_fraction = 0.04;         ///< Non-green pixels a robot row needs (of box width).
+  double line_margin_fraction = 0.6;      ///< A row whose side margins are this non-green is a field line.
+  double min_roi_green_fraction = 0.15;   ///< Less green in the ROI: unreliable, box bottom.
+};
+
+/// Keys: the member names above, range-checked. Calls m.finish().
+FootConfig parse_foot_config(const config::Map& m);
+
+enum class FieldColourState : std::uint8_t {
+  kStatic,      ///< auto_green off: config thresholds in use.
+  kUnknown,     ///< No frame seen yet (config thresholds in use).
+  kReliable,    ///< Automatic estimate in use.
+  kUnreliable,  ///< Too little green in the last frame: feet fall back to box bottoms.
+};
+
+/// Current field-green thresholds. Plain data.
+struct FieldColour {
+  FieldColourState state = FieldColourState::kUnknown;
+  double hue_centre = 60.0;    ///< OpenCV hue units.
+  double sat_min = 50.0;
+  double green_fraction = 0.0; ///< Of the last sampled region.
+};
+
+class FootDetector {
+ public:
+  explicit FootDetector(const FootConfig& config = {});
+
+  /// Once per frame, before refine(): updates the automatic field-green
+  /// estimate from the frame (8-bit BGR). Returns the new state.
+  FieldColourState observe_frame(const cv::Mat& bgr);
+  [[nodiscard]] const FieldColour& field() const { return field_; }
+  [[nodiscard]] const FootConfig& config() const { return cfg_; }
+
+  /// Fills obs.foot_px and obs.foot_status from obs.box. Never throws; boxes
+  /// partly or wholly outside the image are handled (box bottom, flagged).
+  FootStatus refine(const cv::Mat& bgr, Observation& obs) const;
+  /// Same, knowing the frame's other detector boxes: pixels inside a box
+  /// whose bottom is lower in the image (a nearer robot, drawn in front) are
+  /// not taken for this robot's feet. `others` may contain obs.box itself.
+  FootStatus refine(const cv::Mat& bgr, Observation& obs,
+                    const std::vector<cv::Rect2f>& others) const;
+
+  /// The green mask (255 = field green) of `bgr` with the current thresholds.
+  void green_mask(const cv::Mat& bgr, cv::Mat& mask) const;
+
+ private:
+  FootConfig cfg_;
+  FieldColour field_;
+  cv::Mat kernel_;
+};
+
+}  // namespace twinsight::foot

@@ -1,0 +1,266 @@
+#include "twinsight/foot/foot.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace twinsight::foot {
+namespace {
+
+cv::Point2f box_bottom(const cv::Rect2f& box) {
+  return {box.x + 0.5F * box.width, box.y + box.height};
+}
+
+}  // namespace
+
+FootConfig parse_foot_config(const config::Map& m) {
+  FootConfig c;
+  m.read("hue_min", c.hue_min, 0, 179);
+  m.read("hue_max", c.hue_max, 0, 179);
+  m.read("sat_min", c.sat_min, 0, 255);
+  m.read("val_min", c.val_min, 0, 255);
+  m.read("val_max", c.val_max, 0, 255);
+  m.read("auto_green", c.auto_green);
+  m.read("auto_hue_halfwidth", c.auto_hue_halfwidth, 1, 60);
+  m.read("auto_sat_fraction", c.auto_sat_fraction, 0.0, 1.0);
+  m.read("auto_update_rate", c.auto_update_rate, 0.0, 1.0);
+  m.read("auto_region_fraction", c.auto_region_fraction, 0.05, 1.0);
+  m.read("min_field_fraction", c.min_field_fraction, 0.0, 1.0);
+  m.read("morph_kernel_px", c.morph_kernel_px, 0, 31);
+  m.read("roi_margin_x_fraction", c.roi_margin_x_fraction, 0.0, 2.0);
+  m.read("roi_up_fraction", c.roi_up_fraction, 0.0, 1.0);
+  m.read("roi_down_fraction", c.roi_down_fraction, 0.0, 2.0);
+  m.read("min_row_fraction", c.min_row_fraction, 0.0, 1.0);
+  m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
+  m.read("min_roi_green_fraction", c.min_roi_green_fraction, 0.0, 1.0);
+  if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
+  if (c.val_min > c.val_max) m.fail("val_max", "a value >= val_min");
+  m.finish();
+  return c;
+}
+
+FootDetector::FootDetector(const FootConfig& config) : cfg_(config) {
+  field_.state = cfg_.auto_green ? FieldColourState::kUnknown : FieldColourState::kStatic;
+  field_.hue_centre = 0.5 * (cfg_.hue_min + cfg_.hue_max);
+  field_.sat_min = cfg_.sat_min;
+  if (cfg_.morph_kernel_px > 0) {
+    kernel_ = cv::getStructuringElement(cv::MORPH_RECT,
+                                        cv::Size(cfg_.morph_kernel_px, cfg_.morph_kernel_px));
+  }
+}
+
+FieldColourState FootDetector::observe_frame(const cv::Mat& bgr) {
+  if (!cfg_.auto_green) return field_.state;
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    field_.state = FieldColourState::kUnreliable;
+    return field_.state;
+  }
+  const int y0 = static_cast<int>(bgr.rows * (1.0 - cfg_.auto_region_fraction));
+  const cv::Mat region = bgr.rowRange(std::clamp(y0, 0, bgr.rows - 1), bgr.rows);
+  cv::Mat small, hsv;
+  cv::resize(region, small, cv::Size(std::max(1, region.cols / 4), std::max(1, region.rows / 4)),
+             0, 0, cv::INTER_NEAREST);
+  cv::cvtColor(small, hsv, cv::COLOR_BGR2HSV);
+  std::array<int, 180> hist{};
+  int total = 0;
+  for (int r = 0; r < hsv.rows; ++r) {
+    const auto* p = hsv.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < hsv.cols; ++c, ++total) {
+      if (p[c][1] >= cfg_.sat_min && p[c][2] >= cfg_.val_min && p[c][2] <= cfg_.val_max &&
+          p[c][0] >= cfg_.hue_min && p[c][0] <= cfg_.hue_max) {
+        ++hist[p[c][0]];
+      }
+    }
+  }
+  // Peak of the histogram summed over the green window width.
+  const int hw = cfg_.auto_hue_halfwidth;
+  int best = -1, best_count = -1;
+  for (int h = cfg_.hue_min; h <= cfg_.hue_max; ++h) {
+    int s = 0;
+    for (int d = -hw; d <= hw; ++d) {
+      const int k = h + d;
+      if (k >= 0 && k < 180) s += hist[k];
+    }
+    if (s > best_count) {
+      best_count = s;
+      best = h;
+    }
+  }
+  field_.green_fraction = total > 0 ? static_cast<double>(best_count) / total : 0.0;
+  if (field_.green_fraction < cfg_.min_field_fraction || best < 0) {
+    field_.state = FieldColourState::kUnreliable;
+    return field_.state;
+  }
+  // Weighted mean hue and median saturation of the pixels in the window.
+  double sum_h = 0.0;
+  std::vector<int> sats;
+  sats.reserve(static_cast<std::size_t>(best_count));
+  for (int r = 0; r < hsv.rows; ++r) {
+    const auto* p = hsv.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < hsv.cols; ++c) {
+      if (p[c][1] >= cfg_.sat_min && p[c][2] >= cfg_.val_min && p[c][2] <= cfg_.val_max &&
+          std::abs(p[c][0] - best) <= hw) {
+        sum_h += p[c][0];
+        sats.push_back(p[c][1]);
+      }
+    }
+  }
+  if (sats.empty()) {
+    field_.state = FieldColourState::kUnreliable;
+    return field_.state;
+  }
+  const double hue = sum_h / static_cast<double>(sats.size());
+  std::nth_element(sats.begin(), sats.begin() + sats.size() / 2, sats.end());
+  const double sat = std::max<double>(cfg_.sat_min, cfg_.auto_sat_fraction * sats[sats.size() / 2]);
+  if (field_.state == FieldColourState::kReliable || field_.state == FieldColourState::kUnreliable) {
+    const double a = cfg_.auto_update_rate;
+    field_.hue_centre += a * (hue - field_.hue_centre);
+    field_.sat_min += a * (sat - field_.sat_min);
+  } else {
+    field_.hue_centre = hue;
+    field_.sat_min = sat;
+  }
+  field_.state = FieldColourState::kReliable;
+  return field_.state;
+}
+
+void FootDetector::green_mask(const cv::Mat& bgr, cv::Mat& mask) const {
+  cv::Mat hsv;
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  double h_lo = cfg_.hue_min, h_hi = cfg_.hue_max, s_lo = cfg_.sat_min;
+  if (field_.state == FieldColourState::kReliable || field_.state == FieldColourState::kUnreliable) {
+    h_lo = std::max<double>(cfg_.hue_min, field_.hue_centre - cfg_.auto_hue_halfwidth);
+    h_hi = std::min<double>(cfg_.hue_max, field_.hue_centre + cfg_.auto_hue_halfwidth);
+    s_lo = field_.sat_min;
+  }
+  cv::inRange(hsv, cv::Scalar(std::floor(h_lo), std::ceil(s_lo), cfg_.val_min),
+              cv::Scalar(std::ceil(h_hi), 255, cfg_.val_max), mask);
+}
+
+FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs) const {
+  static const std::vector<cv::Rect2f> kNone;
+  return refine(bgr, obs, kNone);
+}
+
+FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
+                                const std::vector<cv::Rect2f>& others) const {
+  const cv::Rect2f& box = obs.box;
+  obs.foot_px = box_bottom(box);
+  obs.foot_status = FootStatus::kBoxBottom;
+  if (bgr.empty() || bgr.type() != CV_8UC3 || !(box.width >= 2.0F) || !(box.height >= 2.0F) ||
+      !std::isfinite(box.x) || !std::isfinite(box.y) ||
+      field_.state == FieldColourState::kUnreliable) {
+    return obs.foot_status;
+  }
+  const double mx = cfg_.roi_margin_x_fraction * box.width;
+  const cv::Rect want(cv::Point(static_cast<int>(std::floor(box.x - mx)),
+                                static_cast<int>(std::floor(box.y + box.height * (1.0 - cfg_.roi_up_fraction)))),
+                      cv::Point(static_cast<int>(std::ceil(box.x + box.width + mx)),
+                                static_cast<int>(std::ceil(box.y + box.height * (1.0 + cfg_.roi_down_fraction)))));
+  const cv::Rect roi = want & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (roi.width < 3 || roi.height < 3) return obs.foot_status;
+
+  cv::Mat green;
+  green_mask(bgr(roi), green);
+  if (cv::countNonZero(green) < cfg_.min_roi_green_fraction * roi.area()) return obs.foot_status;
+  cv::Mat raw, robot;
+  cv::bitwise_not(green, raw);
+  if (!kernel_.empty()) {
+    cv::morphologyEx(raw, robot, cv::MORPH_OPEN, kernel_);
+  } else {
+    robot = raw;
+  }
+  // Nearer robots (box bottom lower in the image) in front of this one.
+  const float bottom = box.y + box.height;
+  for (const cv::Rect2f& o : others) {
+    if (o == box || !(o.y + o.height > bottom + 2.0F)) continue;
+    const cv::Rect r = cv::Rect(cv::Point(static_cast<int>(std::floor(o.x)) - roi.x,
+                                          static_cast<int>(std::floor(o.y)) - roi.y),
+                                cv::Point(static_cast<int>(std::ceil(o.x + o.width)) - roi.x,
+                                          static_cast<int>(std::ceil(o.y + o.height)) - roi.y)) &
+                       cv::Rect(0, 0, roi.width, roi.height);
+    if (r.area() > 0) {
+      robot(r).setTo(0);
+      raw(r).setTo(0);
+    }
+  }
+
+  // Keep the robot: components of the non-green mask that reach the top of
+  // the ROI (the legs go on upwards); field lines, the ball or a neighbour's
+  // shadow below the feet do not.
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(robot, labels, stats, centroids, 8, CV_32S);
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 0);
+  const int bx0 = std::clamp(static_cast<int>(std::floor(box.x)) - roi.x, 0, roi.width);
+  const int bx1 = std::clamp(static_cast<int>(std::ceil(box.x + box.width)) - roi.x, 0, roi.width);
+  if (bx1 - bx0 < 2) return obs.foot_status;
+  const int top_rows = std::max(2, roi.height / 10);
+  bool any = false;
+  for (int l = 1; l < n; ++l) {
+    const int x = stats.at<int>(l, cv::CC_STAT_LEFT), w = stats.at<int>(l, cv::CC_STAT_WIDTH);
+    if (stats.at<int>(l, cv::CC_STAT_TOP) < top_rows && x < bx1 && x + w > bx0) {
+      keep[static_cast<std::size_t>(l)] = 1;
+      any = true;
+    }
+  }
+  if (!any) std::fill(keep.begin() + 1, keep.end(), 1);
+
+  const int need = std::max(2, static_cast<int>(std::lround(cfg_.min_row_fraction * box.width)));
+  const int margin_cols = roi.width - (bx1 - bx0);
+  for (int r = roi.height - 1; r >= 0; --r) {
+    const auto* m = robot.ptr<std::uint8_t>(r);
+    const auto* lab = labels.ptr<int>(r);
+    int count = 0;
+    double sum_u = 0.0;
+    for (int c = bx0; c < bx1; ++c) {
+      if (keep[static_cast<std::size_t>(lab[c])] != 0) {
+        ++count;
+        sum_u += c;
+      }
+    }
+    if (count < need) continue;
+    if (margin_cols >= 4) {
+      int margin = 0;
+      for (int c = 0; c < bx0; ++c) margin += m[c] != 0 ? 1 : 0;
+      for (int c = bx1; c < roi.width; ++c) margin += m[c] != 0 ? 1 : 0;
+      if (margin >= cfg_.line_margin_fraction * margin_cols) continue;  // A field line.
+    }
+    // The opening eats the thin tip of a slanted sole: follow the raw mask a
+    // few rows further down below the columns of the row found.
+    int lo = bx1, hi = bx0 - 1;
+    for (int c = bx0; c < bx1; ++c) {
+      if (keep[static_cast<std::size_t>(lab[c])] != 0) {
+        lo = std::min(lo, c);
+        hi = std::max(hi, c);
+      }
+    }
+    int best_r = r;
+    const double best_u = sum_u / count;
+    for (int rr = r + 1; rr < roi.height && rr <= r + cfg_.morph_kernel_px; ++rr) {
+      const auto* q = raw.ptr<std::uint8_t>(rr);
+      int k = 0, nlo = roi.width, nhi = -1;
+      double su = 0.0;
+      for (int c = std::max(0, lo - 1); c <= std::min(roi.width - 1, hi + 1); ++c) {
+        if (q[c] != 0) {
+          ++k;
+          su += c;
+          nlo = std::min(nlo, c);
+          nhi = std::max(nhi, c);
+        }
+      }
+      if (k == 0) break;
+      best_r = rr;  // u stays that of the opened row: the tip alone is too noisy.
+      lo = nlo;
+      hi = nhi;
+    }
+    obs.foot_px = cv::Point2f(static_cast<float>(roi.x + best_u), static_cast<float>(roi.y + best_r));
+    obs.foot_status = FootStatus::kSegmented;
+    return obs.foot_status;
+  }
+  return obs.foot_status;
+}
+
+}  // namespace twinsight::foot

@@ -1,0 +1,373 @@
+// twinsight train-heading: trains the heading SVM on sequence folders
+// (docs/sequence_format.md) with a cross-validated grid search, and/or
+// evaluates heading, foot and ground projection on held-out sequences from
+// their ground-truth boxes.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "twinsight/core/angle.hpp"
+#include "twinsight/dataset/sequence.hpp"
+#include "twinsight/foot/foot.hpp"
+#include "twinsight/geometry/camera.hpp"
+#include "twinsight/heading/estimator.hpp"
+#include "twinsight/heading/features.hpp"
+#include "twinsight/heading/model.hpp"
+#include "twinsight/heading/trainer.hpp"
+
+namespace twinsight::tools {
+namespace {
+
+const char* kUsage =
+    "usage: twinsight train-heading --data SEQ_DIR... --out MODEL_PREFIX [options]\n"
+    "       twinsight train-heading --model MODEL_PREFIX --eval SEQ_DIR... [options]\n"
+    "\n"
+    "Trains the heading SVM (libsvm C-SVC, RBF, probability outputs, 10 classes of\n"
+    "36 deg) on ground-truth boxes of robots at least --min-visible visible and not\n"
+    "fallen, choosing C and gamma by k-fold cross-validation over a grid on\n"
+    "--threads threads. Writes MODEL_PREFIX.svm and MODEL_PREFIX.yaml.\n"
+    "With --eval, measures on those (held-out) sequences: heading success (< 18 deg)\n"
+    "and MAE, foot success (within 8 px) on boxes perturbed like a detector's,\n"
+    "ground error relative to distance (1-5 m), and heading+foot time per box.\n"
+    "\n"
+    "options:\n"
+    "  --data DIR...          training sequences\n"
+    "  --eval DIR...          evaluation sequences\n"
+    "  --out PREFIX           model to write (with --data)\n"
+    "  --model PREFIX         model to evaluate (default: the one just trained)\n"
+    "  --folds N              cross-validation folds (5)\n"
+    "  --seed N               seed of folds, augmentation, probability model (1)\n"
+    "  --threads N            grid-search threads (2)\n"
+    "  --log2c A:B:S          grid of log2 C (1:9:2)\n"
+    "  --log2g A:B:S          grid of log2 gamma (-9:-1:2)\n"
+    "  --max-grid-samples N   grid search on at most N samples (0 = all)\n"
+    "  --every N              use every Nth frame (1)\n"
+    "  --min-visible F        minimum visible fraction (0.5)\n"
+    "  --min-box-h PX         minimum box height (24)\n"
+    "  --mirror               also train on mirrored crops (rho -> -rho)\n"
+    "  --jitter F             training box jitter, fraction of box size (0)\n"
+    "  --eval-jitter F        box jitter for the evaluation, fraction (0.1)\n"
+    "  --window PX            feature window (32)\n"
+    "  --foot-to-centre-m M   ground correction from foot pixel to robot centre (0.12)\n"
+    "  --verbose              print every foot miss\n";
+
+struct Args {
+  std::vector<std::string> data, eval;
+  std::string out, model;
+  heading::TrainOptions train;
+  int every = 1;
+  double min_visible = 0.5;
+  double min_box_h = 24.0;
+  bool mirror = false;
+  double jitter = 0.0;
+  double eval_jitter = 0.1;
+  int window = 32;
+  bool verbose = false;
+  double foot_to_centre_m = geometry::CameraConfig{}.foot_to_centre_m;
+};
+
+std::vector<double> parse_range(const std::string& s) {
+  double a = 0, b = 0, step = 1;
+  if (std::sscanf(s.c_str(), "%lf:%lf:%lf", &a, &b, &step) != 3 || step <= 0 || b < a) {
+    throw std::invalid_argument("bad grid '" + s + "', expected A:B:STEP");
+  }
+  std::vector<double> v;
+  for (double x = a; x <= b + 1e-9; x += step) v.push_back(x);
+  return v;
+}
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  std::vector<std::string>* list = nullptr;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(s + " needs a value");
+      return argv[++i];
+    };
+    if (s.rfind("--", 0) != 0) {
+      if (list == nullptr) throw std::invalid_argument("unexpected argument '" + s + "'");
+      list->push_back(s);
+      continue;
+    }
+    list = nullptr;
+    if (s == "--data") {
+      list = &a.data;
+    } else if (s == "--eval") {
+      list = &a.eval;
+    } else if (s == "--out") {
+      a.out = value();
+    } else if (s == "--model") {
+      a.model = value();
+    } else if (s == "--folds") {
+      a.train.folds = std::stoi(value());
+    } else if (s == "--seed") {
+      a.train.seed = std::stoi(value());
+    } else if (s == "--threads") {
+      a.train.threads = std::stoi(value());
+    } else if (s == "--log2c") {
+      a.train.log2_c = parse_range(value());
+    } else if (s == "--log2g") {
+      a.train.log2_gamma = parse_range(value());
+    } else if (s == "--max-grid-samples") {
+      a.train.max_grid_samples = std::stoi(value());
+    } else if (s == "--every") {
+      a.every = std::max(1, std::stoi(value()));
+    } else if (s == "--min-visible") {
+      a.min_visible = std::stod(value());
+    } else if (s == "--min-box-h") {
+      a.min_box_h = std::stod(value());
+    } else if (s == "--mirror") {
+      a.mirror = true;
+    } else if (s == "--jitter") {
+      a.jitter = std::stod(value());
+    } else if (s == "--eval-jitter") {
+      a.eval_jitter = std::stod(value());
+    } else if (s == "--foot-to-centre-m") {
+      a.foot_to_centre_m = std::stod(value());
+    } else if (s == "--verbose") {
+      a.verbose = true;
+    } else if (s == "--window") {
+      a.window = std::stoi(value());
+    } else {
+      throw std::invalid_argument("unknown option '" + s + "'");
+    }
+  }
+  if (a.data.empty() && a.eval.empty()) throw std::invalid_argument("need --data or --eval");
+  if (!a.data.empty() && a.out.empty()) throw std::invalid_argument("--data needs --out");
+  if (a.data.empty() && a.model.empty()) throw std::invalid_argument("--eval needs --model or --data");
+  if (a.train.folds < 2) throw std::invalid_argument("--folds must be >= 2");
+  return a;
+}
+
+bool usable(const dataset::RobotTruth& t, const Args& a) {
+  return t.visible_fraction >= a.min_visible && !t.fallen && t.box.height >= a.min_box_h &&
+         t.box.width >= 4.0F;
+}
+
+cv::Rect2f jittered(const cv::Rect2f& b, double f, std::mt19937& rng) {
+  if (f <= 0.0) return b;
+  std::uniform_real_distribution<double> u(-f, f);
+  const double x0 = b.x + u(rng) * b.width, x1 = b.x + b.width + u(rng) * b.width;
+  const double y0 = b.y + u(rng) * b.height, y1 = b.y + b.height + u(rng) * b.height;
+  return cv::Rect2f(static_cast<float>(x0), static_cast<float>(y0),
+                    static_cast<float>(std::max(2.0, x1 - x0)), static_cast<float>(std::max(2.0, y1 - y0)));
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+int train(const Args& a, const heading::FeatureLayout& layout) {
+  const heading::FeatureExtractor fx(layout);
+  std::vector<std::vector<float>> features;
+  std::vector<int> labels;
+  std::mt19937 rng(static_cast<std::uint32_t>(a.train.seed));
+  std::string from;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const std::string& dir : a.data) {
+    const dataset::Sequence seq = dataset::load_sequence(dir);
+    from += (from.empty() ? "" : " ") + dir;
+    int used = 0;
+    for (std::size_t f = 0; f < seq.frames.size(); f += static_cast<std::size_t>(a.every)) {
+      bool any = false;
+      for (const auto& t : seq.truth[f]) any = any || usable(t, a);
+      // Sequences written with `sim --every N` hold images of some frames only.
+      if (!any || !std::filesystem::exists(seq.frame_path(static_cast<int>(f)))) continue;
+      const cv::Mat img = seq.load_frame(static_cast<int>(f));
+      if (img.empty()) continue;
+      cv::Mat flipped;
+      if (a.mirror) cv::flip(img, flipped, 1);
+      for (const auto& t : seq.truth[f]) {
+        if (!usable(t, a)) continue;
+        std::vector<float> x;
+        const cv::Rect2f box = jittered(t.box, a.jitter, rng);
+        if (fx.extract(img, box, x) == heading::CropStatus::kEmpty) continue;
+        features.push_back(x);
+        labels.push_back(heading::heading_class(t.rel_heading_rad));
+        ++used;
+        if (a.mirror) {
+          const cv::Rect2f m(static_cast<float>(img.cols) - box.x - box.width, box.y, box.width,
+                             box.height);
+          if (fx.extract(flipped, m, x) == heading::CropStatus::kEmpty) continue;
+          features.push_back(x);
+          labels.push_back(heading::heading_class(-t.rel_heading_rad));
+        }
+      }
+    }
+    std::printf("%s: %d robot crops\n", dir.c_str(), used);
+    std::fflush(stdout);
+  }
+  std::vector<int> per_class(heading::kNumClasses, 0);
+  for (const int l : labels) ++per_class[l];
+  std::printf("samples: %zu (per class:", labels.size());
+  for (const int c : per_class) std::printf(" %d", c);
+  std::printf("), features: %d, extraction %.1f s\n", layout.feature_length(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  if (labels.empty()) {
+    std::fprintf(stderr, "train-heading: no usable samples\n");
+    return 1;
+  }
+  heading::TrainOptions opt = a.train;
+  opt.trained_from = from;
+  const auto t1 = std::chrono::steady_clock::now();
+  heading::TrainReport report;
+  const heading::HeadingModel model = heading::train_heading_model(
+      features, labels, layout, opt, &report,
+      [&](int done, int total, const heading::GridPoint& g) {
+        std::printf("[%2d/%2d] log2C=%5.1f log2gamma=%5.1f cv_accuracy=%.4f  (%.0f s)\n", done,
+                    total, g.log2_c, g.log2_gamma, g.cv_accuracy,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+        std::fflush(stdout);
+      });
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  std::printf("best: C=2^%.1f gamma=2^%.1f cv_accuracy=%.4f; grid search + final training %.1f s on %d threads\n",
+              report.best.log2_c, report.best.log2_gamma, report.best.cv_accuracy, secs,
+              opt.threads);
+  model.save(a.out);
+  std::printf("wrote %s.svm and %s.yaml\n", a.out.c_str(), a.out.c_str());
+  return 0;
+}
+
+int evaluate(const Args& a, const std::string& model_path) {
+  const heading::HeadingEstimator est = heading::HeadingEstimator::load(model_path);
+  std::mt19937 rng(static_cast<std::uint32_t>(a.train.seed) + 1000U);
+  int n_head = 0, head_ok = 0, n_foot = 0, foot_ok = 0, bottom_ok = 0, foot_segmented = 0;
+  int n_gt_foot = 0, gt_box_bottom_ok = 0, foot_v_ok = 0;
+  double head_abs = 0.0, head_conf = 0.0, class_abs = 0.0;
+  std::vector<double> radial_m, lateral_m, ground_rel_gtfoot, ground_rel_ourfoot, per_box_us, frame_us;
+  for (const std::string& dir : a.eval) {
+    const dataset::Sequence seq = dataset::load_sequence(dir);
+    const geometry::CameraCalibration calib = geometry::CameraCalibration::load(seq.camera_path());
+    geometry::CameraModel cam(calib, {});
+    foot::FootDetector feet;
+    for (std::size_t f = 0; f < seq.frames.size(); f += static_cast<std::size_t>(a.every)) {
+      bool any = false;
+      for (const auto& t : seq.truth[f]) any = any || usable(t, a);
+      // Sequences written with `sim --every N` hold images of some frames only.
+      if (!any || !std::filesystem::exists(seq.frame_path(static_cast<int>(f)))) continue;
+      const cv::Mat img = seq.load_frame(static_cast<int>(f));
+      if (img.empty()) continue;
+      const auto& fi = seq.frames[f];
+      cam.set_pose({fi.cam_height_m, fi.cam_pitch_rad, fi.cam_roll_rad, 0.0});
+      const auto tf0 = std::chrono::steady_clock::now();
+      feet.observe_frame(img);
+      frame_us.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - tf0).count());
+      // Detector-like boxes of every visible robot of the frame.
+      std::vector<cv::Rect2f> boxes;
+      for (const auto& t : seq.truth[f]) {
+        boxes.push_back(t.visible_fraction > 0.0 ? jittered(t.box, a.eval_jitter, rng) : cv::Rect2f());
+      }
+      for (std::size_t ti = 0; ti < seq.truth[f].size(); ++ti) {
+        const auto& t = seq.truth[f][ti];
+        if (!usable(t, a)) continue;
+        Observation obs;
+        obs.box = boxes[ti];
+        const auto tb0 = std::chrono::steady_clock::now();
+        heading::HeadingPrediction p;
+        const heading::HeadingStatus hs = est.predict(img, obs.box, p);
+        feet.refine(img, obs, boxes);
+        per_box_us.push_back(
+            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - tb0).count());
+        if (hs != heading::HeadingStatus::kOutsideImage) {
+          ++n_head;
+          const double err = angle_distance(p.rel_heading_rad, t.rel_heading_rad);
+          head_abs += err;
+          head_conf += p.confidence;
+          class_abs += angle_distance(heading::class_centre_rad(p.best_class), t.rel_heading_rad);
+          if (err < deg_to_rad(18.0)) ++head_ok;
+        }
+        ++n_foot;
+        if (std::abs(obs.foot_px.y - t.foot_px.y) <= 8.0) ++foot_v_ok;
+        if (cv::norm(obs.foot_px - t.foot_px) <= 8.0) {
+          ++foot_ok;
+        } else if (a.verbose) {
+          std::printf("foot miss: %s frame %zu robot %d box %.0f,%.0f,%.0fx%.0f gt (%.1f,%.1f) ours "
+                      "(%.1f,%.1f) status %d\n",
+                      dir.c_str(), f, t.robot_id, obs.box.x, obs.box.y, obs.box.width,
+                      obs.box.height, t.foot_px.x, t.foot_px.y, obs.foot_px.x, obs.foot_px.y,
+                      static_cast<int>(obs.foot_status));
+        }
+        const cv::Point2f bottom(obs.box.x + 0.5F * obs.box.width, obs.box.y + obs.box.height);
+        if (cv::norm(bottom - t.foot_px) <= 8.0) ++bottom_ok;
+        if (obs.foot_status == FootStatus::kSegmented) ++foot_segmented;
+        ++n_gt_foot;
+        const cv::Point2f gt_bottom(t.box.x + 0.5F * t.box.width, t.box.y + t.box.height);
+        if (std::abs(gt_bottom.y - t.foot_px.y) <= 8.0) ++gt_box_bottom_ok;
+        const double dist = std::hypot(t.ground_xy_m.x, t.ground_xy_m.y);
+        if (dist >= 1.0 && dist <= 5.0) {
+          if (const auto g = cam.pixel_to_ground(t.foot_px)) {
+            ground_rel_gtfoot.push_back(cv::norm(*g - t.ground_xy_m) / dist);
+            const cv::Point2d ray = t.ground_xy_m / dist;
+            const cv::Point2d e = t.ground_xy_m - *g;
+            radial_m.push_back(e.dot(ray));
+            lateral_m.push_back(e.x * -ray.y + e.y * ray.x);
+          }
+          if (cam.locate(obs, 0.0, a.foot_to_centre_m) == GroundStatus::kValid) {
+            ground_rel_ourfoot.push_back(cv::norm(obs.ground_xy_m - t.ground_xy_m) / dist);
+          }
+        }
+      }
+    }
+  }
+  if (n_foot == 0) {
+    std::fprintf(stderr, "train-heading: no usable robots in the evaluation sequences\n");
+    return 1;
+  }
+  std::printf("evaluation on %d robot boxes (eval jitter %.2f):\n", n_foot, a.eval_jitter);
+  std::printf("  heading: success (<18 deg) %.1f %%, MAE %.1f deg (class centre only: %.1f deg), "
+              "mean confidence %.2f, on %d boxes\n",
+              100.0 * head_ok / std::max(1, n_head), rad_to_deg(head_abs / std::max(1, n_head)),
+              rad_to_deg(class_abs / std::max(1, n_head)), head_conf / std::max(1, n_head), n_head);
+  std::printf("  foot: within 8 px %.1f %% (|dv| <= 8 px: %.1f %%; segmented %.1f %%; jittered box bottom alone %.1f %%; "
+              "exact gt box bottom row within 8 px %.1f %%)\n",
+              100.0 * foot_ok / n_foot, 100.0 * foot_v_ok / n_foot, 100.0 * foot_segmented / n_foot, 100.0 * bottom_ok / n_foot,
+              100.0 * gt_box_bottom_ok / std::max(1, n_gt_foot));
+  std::printf("  ground (1-5 m): median error / distance %.2f %% from the true foot pixel (%zu), "
+              "%.2f %% from our foot pixel + %.2f m to the centre (%zu)\n",
+              100.0 * median(ground_rel_gtfoot), ground_rel_gtfoot.size(),
+              100.0 * median(ground_rel_ourfoot), a.foot_to_centre_m, ground_rel_ourfoot.size());
+  std::printf("  ground from the true foot pixel: median radial offset (true - projected) %.3f m, "
+              "median lateral %.3f m\n",
+              median(radial_m), median(lateral_m));
+  std::printf("  time: heading+foot median %.0f us per box; field-colour update median %.0f us per frame\n",
+              median(per_box_us), median(frame_us));
+  return 0;
+}
+
+}  // namespace
+
+int cmd_train_heading(int argc, char** argv) {
+  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  try {
+    const Args a = parse_args(argc, argv);
+    heading::FeatureLayout layout;
+    layout.window_px = a.window;
+    if (!a.data.empty()) {
+      const int rc = train(a, layout);
+      if (rc != 0) return rc;
+    }
+    if (!a.eval.empty()) return evaluate(a, a.model.empty() ? a.out : a.model);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "train-heading: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace twinsight::tools

@@ -1,0 +1,155 @@
+#include "twinsight/foot/foot.hpp"
+
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+namespace twinsight::foot {
+namespace {
+
+// Field green with noise; a dark robot-like blob (body + two legs) whose
+// lowest pixel row is `bottom_v`.
+cv::Mat field(cv::Scalar green = cv::Scalar(40, 150, 45), std::uint32_t seed = 1) {
+  cv::Mat img(480, 640, CV_8UC3, green);
+  cv::Mat noise(img.size(), CV_8UC3);
+  cv::theRNG().state = seed;
+  cv::randn(noise, 0, 8);
+  img += noise;
+  return img;
+}
+
+void draw_robot(cv::Mat& img, int cx, int top_v, int bottom_v) {
+  const int h = bottom_v - top_v;
+  cv::rectangle(img, cv::Point(cx - 20, top_v), cv::Point(cx + 20, top_v + h / 2),
+                cv::Scalar(60, 60, 60), cv::FILLED);
+  cv::rectangle(img, cv::Point(cx - 16, top_v + h / 2), cv::Point(cx - 6, bottom_v),
+                cv::Scalar(30, 30, 30), cv::FILLED);
+  cv::rectangle(img, cv::Point(cx + 6, top_v + h / 2), cv::Point(cx + 16, bottom_v),
+                cv::Scalar(220, 220, 220), cv::FILLED);
+}
+
+TEST(Foot, FindsLowestNonGreenRowWhenBoxBottomIsOff) {
+  FootDetector det;
+  for (const int offset : {-12, -6, 0, 8, 15}) {
+    cv::Mat img = field();
+    draw_robot(img, 320, 200, 330);
+    EXPECT_EQ(det.observe_frame(img), FieldColourState::kReliable);
+    Observation obs;
+    obs.box = cv::Rect2f(296, 196, 48, static_cast<float>(330 - 196 + offset));
+    ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented) << offset;
+    EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F) << "box bottom offset " << offset;
+    EXPECT_NEAR(obs.foot_px.x, 320.0F, 6.0F);
+  }
+}
+
+TEST(Foot, IgnoresFieldLineBelowTheRobot) {
+  FootDetector det;
+  cv::Mat img = field();
+  cv::rectangle(img, cv::Point(0, 345), cv::Point(639, 350), cv::Scalar(235, 235, 235), cv::FILLED);
+  draw_robot(img, 320, 200, 330);
+  det.observe_frame(img);
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 140);
+  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
+}
+
+TEST(Foot, NearerRobotBelowIsMaskedWithTheOtherBoxes) {
+  FootDetector det;
+  cv::Mat img = field();
+  draw_robot(img, 320, 200, 330);  // Far robot.
+  draw_robot(img, 335, 300, 440);  // Nearer robot, its body just below the far one's feet.
+  det.observe_frame(img);
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 134);
+  const std::vector<cv::Rect2f> boxes = {obs.box, cv::Rect2f(311, 296, 48, 144)};
+  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_GT(obs.foot_px.y, 340.0F);  // Without the other boxes: the nearer robot's body.
+  ASSERT_EQ(det.refine(img, obs, boxes), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);  // Its left leg shows beside the near box.
+}
+
+TEST(Foot, UnreliableFieldFallsBackToBoxBottom) {
+  FootDetector det;
+  cv::Mat img = field(cv::Scalar(120, 120, 130));  // Grey carpet: no field green.
+  draw_robot(img, 320, 200, 330);
+  EXPECT_EQ(det.observe_frame(img), FieldColourState::kUnreliable);
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 120);
+  EXPECT_EQ(det.refine(img, obs), FootStatus::kBoxBottom);
+  EXPECT_FLOAT_EQ(obs.foot_px.y, 316.0F);
+  EXPECT_FLOAT_EQ(obs.foot_px.x, 320.0F);
+}
+
+TEST(Foot, StaticThresholdsStillCheckTheRoi) {
+  FootConfig cfg;
+  cfg.auto_green = false;
+  FootDetector det(cfg);
+  EXPECT_EQ(det.observe_frame(field()), FieldColourState::kStatic);
+  cv::Mat img = field(cv::Scalar(120, 120, 130));
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 120);
+  EXPECT_EQ(det.refine(img, obs), FootStatus::kBoxBottom);
+  img = field();
+  draw_robot(img, 320, 200, 330);
+  EXPECT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
+}
+
+TEST(Foot, AutomaticGreenFollowsTheLightSlowly) {
+  FootConfig cfg;
+  cfg.auto_update_rate = 0.2;
+  FootDetector det(cfg);
+  // Yellowish green (hue ~45 in OpenCV units), then bluish green (~75).
+  det.observe_frame(field(cv::Scalar(30, 160, 95)));
+  const double first = det.field().hue_centre;
+  EXPECT_NEAR(first, 45.0, 6.0);
+  det.observe_frame(field(cv::Scalar(95, 160, 30)));
+  const double second = det.field().hue_centre;
+  EXPECT_GT(second, first);
+  EXPECT_LT(second, 70.0);  // Slow: one frame moves it only part of the way.
+  for (int i = 0; i < 40; ++i) det.observe_frame(field(cv::Scalar(95, 160, 30), 2 + i));
+  EXPECT_NEAR(det.field().hue_centre, 75.0, 6.0);
+  // A robot on the new green is still found.
+  cv::Mat img = field(cv::Scalar(95, 160, 30));
+  draw_robot(img, 200, 100, 260);
+  Observation obs;
+  obs.box = cv::Rect2f(176, 96, 48, 150);
+  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 260.0F, 1.5F);
+}
+
+TEST(Foot, BoxesOutsideTheImageNeverCrash) {
+  FootDetector det;
+  cv::Mat img = field();
+  draw_robot(img, 620, 380, 479);
+  det.observe_frame(img);
+  for (const cv::Rect2f box :
+       {cv::Rect2f(596, 376, 80, 140), cv::Rect2f(-50, -50, 40, 60), cv::Rect2f(700, 500, 40, 60),
+        cv::Rect2f(10, 10, 0, 0), cv::Rect2f(NAN, 10, 20, 20), cv::Rect2f(600, 470, 40, 60)}) {
+    Observation obs;
+    obs.box = box;
+    const FootStatus s = det.refine(img, obs);
+    EXPECT_TRUE(s == FootStatus::kSegmented || s == FootStatus::kBoxBottom);
+  }
+  Observation obs;
+  obs.box = cv::Rect2f(10, 10, 20, 20);
+  EXPECT_EQ(det.refine(cv::Mat(), obs), FootStatus::kBoxBottom);
+}
+
+TEST(FootConfig, ParsesAndRejects) {
+  const FootConfig c = parse_foot_config(
+      config::Map::load_string("hue_min: 40\nhue_max: 80\nauto_green: false\n", "t.yaml"));
+  EXPECT_EQ(c.hue_min, 40);
+  EXPECT_FALSE(c.auto_green);
+  EXPECT_THROW(parse_foot_config(config::Map::load_string("hue_min: 200\n", "t.yaml")),
+               config::ConfigError);
+  EXPECT_THROW(parse_foot_config(config::Map::load_string("hue_min: 80\nhue_max: 40\n", "t.yaml")),
+               config::ConfigError);
+  EXPECT_THROW(parse_foot_config(config::Map::load_string("colour: 3\n", "t.yaml")),
+               config::ConfigError);
+}
+
+}  // namespace
+}  // namespace twinsight::foot
