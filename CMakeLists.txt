@@ -108,6 +108,12 @@ twinsight_component(io       DEPS core config sim)
 twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io)
 twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon)
 
+# The embedded default config is config/twinsight.yaml, compiled in.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/twinsight.yaml)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/config/twinsight.yaml TWINSIGHT_DEFAULT_CONFIG)
+configure_file(cmake/default_config.cpp.in ${CMAKE_BINARY_DIR}/generated/default_config.cpp @ONLY)
+target_sources(twinsight_daemon PRIVATE ${CMAKE_BINARY_DIR}/generated/default_config.cpp)
+
 # The whole library, all code but the main()s.
 add_library(twinsight INTERFACE)
 target_link_libraries(twinsight INTERFACE ${TWINSIGHT_ALL_COMPONENTS})
@@ -141,4 +147,5 @@ include(GNUInstallDirs)
 install(TARGETS twinsightd twinsight_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES config/twinsight.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/twinsight OPTIONAL)
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/twinsight)
+install(DIRECTORY config/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/twinsight/scenarios)
 install(FILES systemd/twinsight.service DESTINATION lib/systemd/system OPTIONAL)

@@ -133,7 +133,11 @@ std::string check_config_file(const std::string& path) {
 
 const std::vector<std::string>& restart_only_keys() {
   // The lead adds e.g. "network.port", "pose_output.group", "pose_output.port".
-  static const std::vector<std::string> keys = {"source", "pipeline.queue_capacity_frames"};
+  // Models and calibration are loaded once; sockets are bound once.
+  static const std::vector<std::string> keys = {
+      "source",           "pipeline.queue_capacity_frames", "detector.model_path",
+      "heading",          "camera.calibration_file",        "heading_receiver",
+      "pose_output",      "identifier.robot_ids"};
   return keys;
 }
 

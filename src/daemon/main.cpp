@@ -32,6 +32,10 @@
 #include "twinsight/daemon/status.hpp"
 #include "twinsight/io/capture_thread.hpp"
 #include "twinsight/io/spsc_queue.hpp"
+#include "twinsight/net/heading_receiver.hpp"
+#include "twinsight/pipeline/pose_builder.hpp"
+#include "twinsight/pose/key.hpp"
+#include "twinsight/pose/pose_sender.hpp"
 
 namespace twinsight::daemon {
 namespace {
@@ -156,14 +160,42 @@ class Daemon {
       return 2;
     }
     spdlog::info("source {} open", capture.describe());
-    // Lead: bind the heading receiver (net) and the pose sender (pose::PoseSender,
-    // posting to io_) here, before READY=1; a bind/join failure returns 2.
+    // Heading input: bound only when the team is configured (only configured
+    // senders are accepted, so with none there is nothing to receive).
+    std::unique_ptr<net::HeadingReceiver> receiver;
+    if (!cfg->heading_receiver.robots.empty()) {
+      receiver = std::make_unique<net::HeadingReceiver>(io_, cfg->heading_receiver);
+      receiver->start();
+      spdlog::info("heading receiver on {}:{} for {} robots", cfg->heading_receiver.bind_address,
+                   receiver->local_endpoint().port(), cfg->heading_receiver.robots.size());
+    }
+    receiver_ = receiver.get();
+    // Pose output: the team key must be private to us (refused otherwise).
+    std::unique_ptr<pose::PoseSender> sender;
+    if (cfg->pose_output.enabled) {
+      sender = std::make_unique<pose::PoseSender>(io_, cfg->pose_output,
+                                                  pose::load_team_key(cfg->pose_output.key_file));
+      if (const Status st = sender->open(); !st.is_ok()) {
+        spdlog::error("pose_output: {}", st.message);
+        return 2;
+      }
+      spdlog::info("pose output to {}:{} via {}", cfg->pose_output.group, cfg->pose_output.port,
+                   cfg->pose_output.interface_address);
+    }
+    sender_ = sender.get();
 
     Pipeline pipeline(cfg, handover_.generation());
-    add_default_stages(pipeline, *cfg);
-    pipeline.set_output([](const FrameResult& /*result*/) {
-      // Lead: the pose sender goes here: build the packet from `result` on the
-      // pipeline thread and asio::post it to io_ for sending.
+    add_default_stages(pipeline, *cfg, receiver.get());
+    pose::PoseSender* out = sender.get();
+    pipeline.set_output([this, out, observer_heading = cfg->camera.observer_heading_rad](
+                            const FrameResult& result) {
+      if (out == nullptr) return;
+      pipeline::ObserverPose observer;
+      observer.heading_known = true;  // fixed camera: camera.observer_heading_rad
+      observer.heading_rad = observer_heading;
+      if (out->send(pipeline::build_pose_packet(result.out, observer)) == pose::SendResult::kQueued) {
+        packets_.out.fetch_add(1, std::memory_order_relaxed);
+      }
     });
     pipeline_ = &pipeline;
 
@@ -191,6 +223,9 @@ class Daemon {
     notify("STOPPING=1");
     capture.stop();  // closes the queue: the pipeline thread drains and ends
     pipeline_thread.join();
+    if (receiver) receiver->stop();
+    receiver_ = nullptr;
+    sender_ = nullptr;
     spdlog::info("stopped: {} frames captured, {} processed, {} dropped, {} source failures",
                  capture.frames(), pipeline.stats().frames.load(), queue.dropped(),
                  capture.read_failures() + capture.open_failures());
@@ -296,6 +331,13 @@ class Daemon {
     t.packets_in = packets_.in.load();
     t.packets_out = packets_.out.load();
     t.packets_bad = packets_.bad.load();
+    if (receiver_ != nullptr) {
+      const net::HeadingReceiverCounters c = receiver_->counters();
+      t.packets_in += c.datagrams;
+      t.packets_bad += c.unknown_sender + c.bad_header + c.bad_message + c.unknown_topic +
+                       c.bad_type + c.bad_fragment + c.inbox_overflow;
+    }
+    if (sender_ != nullptr) t.packets_bad += sender_->counters().send_errors;
     return t;
   }
 
@@ -379,6 +421,8 @@ class Daemon {
   std::chrono::microseconds watchdog_period_{0};
   PacketCounters packets_;
   io::CaptureThread* capture_ = nullptr;
+  net::HeadingReceiver* receiver_ = nullptr;  // null when no robots are configured
+  pose::PoseSender* sender_ = nullptr;        // null when pose_output is disabled
   Pipeline* pipeline_ = nullptr;
   io::SpscQueue<Frame>* queue_ = nullptr;
   Totals last_;

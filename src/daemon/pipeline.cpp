@@ -33,7 +33,8 @@ void Pipeline::process(const Frame& frame) {
   result_.seq = frame.seq;
   result_.stamp_ns = frame.stamp_ns;
   result_.config_generation = generation_;
-  result_.observations.clear();
+  result_.out.observations.clear();
+  result_.out.stamp_ns = frame.stamp_ns;
   TimeNs t0 = start;
   for (std::size_t i = 0; i < stages_.size(); ++i) {
     const Status st = stages_[i]->run(frame, result_);

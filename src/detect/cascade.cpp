@@ -1,5 +1,6 @@
 #include "twinsight/detect/cascade.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/core/persistence.hpp>
@@ -8,6 +9,7 @@ namespace twinsight::detect {
 
 namespace {
 constexpr const char* kEndMarker = "twinsight-detector-end";
+constexpr float kBoundSlack = 1e-3F;
 }
 
 float linear_projection(const float* weights, const float* v) {
@@ -23,6 +25,15 @@ ScaledModel scale_model(const CascadeModel& m, double scale, int row_stride) {
   sm.scale = scale;
   sm.blocks.reserve(m.blocks.size());
   for (const Block& b : m.blocks) sm.blocks.push_back(scale_block(b, scale, row_stride));
+  for (const Stage& st : m.stages) {
+    std::vector<float> rest(st.weak.size(), 0.0F);
+    float acc = 0.0F;
+    for (std::size_t i = st.weak.size(); i-- > 0;) {
+      rest[i] = acc;
+      acc += std::max(st.weak[i].left, st.weak[i].right);
+    }
+    sm.rest_max.push_back(std::move(rest));
+  }
   return sm;
 }
 
@@ -50,7 +61,19 @@ int eval_cascade(const CascadeModel& m, const ScaledModel& sm, const std::uint32
   for (int s = 0; s < n; ++s) {
     const Stage& st = m.stages[s];
     float sum = 0.0F;
-    for (const WeakLearner& w : st.weak) sum += eval_weak(w, origin, sm.blocks[w.block]);
+    const float* rest = s < static_cast<int>(sm.rest_max.size()) ? sm.rest_max[s].data() : nullptr;
+    const std::size_t nw = st.weak.size();
+    for (std::size_t i = 0; i < nw; ++i) {
+      const WeakLearner& w = st.weak[i];
+      sum += eval_weak(w, origin, sm.blocks[w.block]);
+      // Early rejection: even the best outputs of the remaining learners
+      // cannot reach the threshold (kBoundSlack covers float rounding, so the
+      // accept/reject decision equals that of the full sum).
+      if (rest != nullptr && i + 1 < nw && sum + rest[i] < st.threshold - kBoundSlack) {
+        score = sum + rest[i] - st.threshold;
+        return s;
+      }
+    }
     score = sum - st.threshold;
     if (sum < st.threshold) return s;
   }

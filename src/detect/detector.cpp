@@ -15,6 +15,8 @@ DetectorConfig parse_detector_config(const config::Map& m) {
   m.read("max_window_h_px", c.max_window_h_px, 8.0, 10000.0);
   m.read("scale_factor", c.scale_factor, 1.01, 4.0);
   m.read("stride_px", c.stride_px, 1, 64);
+  m.read("coarse_stride_px", c.coarse_stride_px, 0, 64);
+  m.read("refine_stages", c.refine_stages, 1, 1000);
   m.read("roi_v_min_px", c.roi_v_min_px, 0, 100000);
   m.read("roi_px", c.roi_px, 0, 0.0, 100000.0);
   if (!c.roi_px.empty() && c.roi_px.size() != 4) m.fail("roi_px", "[x, y, w, h] or empty");
@@ -160,14 +162,52 @@ void Detector::detect_raw(const cv::Mat& bgr, std::vector<RawHit>& hits) const {
     const float to_img = static_cast<float>(std::ldexp(1.0, octave));
     const float ww = static_cast<float>(W * s) * to_img;
     const float whh = static_cast<float>(H * s) * to_img;
-    for (int y = 0; y + ext_y <= level.rows; y += step) {
-      for (int x = 0; x + ext_x <= level.cols; x += step) {
+    const int nstages = static_cast<int>(model_.stages.size());
+    auto full = [&](int x, int y) {
+      ++last_windows_;
+      float margin = 0.0F;
+      if (eval_cascade(model_, sm, hog_.at(x, y), -1, margin) < nstages) return;
+      const cv::Rect2f win(x * to_img + roi.x, y * to_img + roi.y, ww, whh);
+      hits.push_back({window_to_box(model_, win), margin});
+    };
+    const int span_x = level.cols - ext_x;  // window origins x in [0, span_x]
+    const int span_y = level.rows - ext_y;
+    if (span_x < 0 || span_y < 0) continue;
+    const int cstep = cfg_.coarse_stride_px > 0
+                          ? std::max(1, static_cast<int>(std::lround(cfg_.coarse_stride_px * s)))
+                          : 0;
+    if (cstep <= step) {
+      for (int y = 0; y <= span_y; y += step) {
+        for (int x = 0; x <= span_x; x += step) full(x, y);
+      }
+      continue;
+    }
+    // Coarse-to-fine: screen a cstep grid with the first refine_stages
+    // stages; the fine (step) windows of every grid cell with a passing
+    // corner get the whole cascade.
+    const int ncx = span_x / cstep + 1;
+    const int ncy = span_y / cstep + 1;
+    pass_.assign(static_cast<std::size_t>(ncx + 1) * (ncy + 1), 0);
+    const int k = std::min(cfg_.refine_stages, nstages);
+    for (int j = 0; j < ncy; ++j) {
+      for (int i = 0; i < ncx; ++i) {
         ++last_windows_;
         float margin = 0.0F;
-        const int passed = eval_cascade(model_, sm, hog_.at(x, y), -1, margin);
-        if (passed < static_cast<int>(model_.stages.size())) continue;
-        const cv::Rect2f win(x * to_img + roi.x, y * to_img + roi.y, ww, whh);
-        hits.push_back({window_to_box(model_, win), margin});
+        const bool ok = eval_cascade(model_, sm, hog_.at(i * cstep, j * cstep), k, margin) >= k;
+        pass_[static_cast<std::size_t>(j) * (ncx + 1) + i] = ok ? 1 : 0;
+      }
+    }
+    for (int j = 0; j < ncy; ++j) {
+      for (int i = 0; i < ncx; ++i) {
+        const std::size_t c = static_cast<std::size_t>(j) * (ncx + 1) + i;
+        if (!(pass_[c] | pass_[c + 1] | pass_[c + ncx + 1] | pass_[c + ncx + 2])) continue;
+        // Cells touching a passing corner from the left/top are covered by
+        // its own cell and the ones before it.
+        const int y_end = std::min((j + 1) * cstep, span_y + 1);
+        const int x_end = std::min((i + 1) * cstep, span_x + 1);
+        for (int y = j * cstep; y < y_end; y += step) {
+          for (int x = i * cstep; x < x_end; x += step) full(x, y);
+        }
       }
     }
   }

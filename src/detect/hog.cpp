@@ -2,7 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace twinsight::detect {
 
@@ -135,6 +140,44 @@ ScaledBlock scale_block(const Block& b, double scale, int row_stride) {
 
 void block_feature(const std::uint32_t* origin, const ScaledBlock& sb, float* out36) {
   const auto& c = sb.corner;
+#if defined(__SSE2__)
+  // Same arithmetic as the scalar path below, 4 lanes at a time: integer cell
+  // sums (wrap-around exact), float conversion, one multiply by 1 / (total +
+  // eps), IEEE sqrt: the features are bit-identical. Per corner three loads:
+  // bins 0..3, 4..7 and 6..9 (bins 6, 7, 8 and the total).
+  __m128i a[9];
+  __m128i b[9];
+  __m128i t[9];
+  for (int k = 0; k < 9; ++k) {
+    const std::uint32_t* p = origin + c[k];
+    a[k] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+    b[k] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 4));
+    t[k] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 6));
+  }
+  const float total = static_cast<float>(origin[c[8] + kHogBins] - origin[c[6] + kHogBins] -
+                                         origin[c[2] + kHogBins] + origin[c[0] + kHogBins]);
+  const __m128 inv = _mm_set1_ps(1.0F / (total + kHogEps));
+  auto cell_sum = [](const __m128i* v, int k00, int k01, int k10, int k11) {
+    return _mm_add_epi32(_mm_sub_epi32(_mm_sub_epi32(v[k11], v[k10]), v[k01]), v[k00]);
+  };
+  auto feat = [&](__m128i sum) { return _mm_sqrt_ps(_mm_mul_ps(_mm_cvtepi32_ps(sum), inv)); };
+  alignas(16) float buf[kBlockDims + 4];
+  for (int cell = 0; cell < 4; ++cell) {
+    const int cx = cell & 1;
+    const int cy = cell >> 1;
+    const int k00 = cy * 3 + cx;
+    const int k01 = k00 + 1;
+    const int k10 = k00 + 3;
+    const int k11 = k00 + 4;
+    float* o = buf + cell * kHogBins;
+    // Lanes 6..9 first: lane 9 (the total) spills into the next cell's bin 0,
+    // which the next stores overwrite (buf has 4 floats of slack at the end).
+    _mm_storeu_ps(o + 6, feat(cell_sum(t, k00, k01, k10, k11)));
+    _mm_storeu_ps(o, feat(cell_sum(a, k00, k01, k10, k11)));
+    _mm_storeu_ps(o + 4, feat(cell_sum(b, k00, k01, k10, k11)));
+  }
+  std::memcpy(out36, buf, sizeof(float) * kBlockDims);
+#else
   const float total = static_cast<float>(origin[c[8] + kHogBins] - origin[c[6] + kHogBins] -
                                          origin[c[2] + kHogBins] + origin[c[0] + kHogBins]);
   const float inv = 1.0F / (total + kHogEps);
@@ -149,6 +192,7 @@ void block_feature(const std::uint32_t* origin, const ScaledBlock& sb, float* ou
     for (int b = 0; b < kHogBins; ++b) sums[cell * kHogBins + b] = p11[b] - p10[b] - p01[b] + p00[b];
   }
   for (int i = 0; i < kBlockDims; ++i) out36[i] = std::sqrt(static_cast<float>(sums[i]) * inv);
+#endif
 }
 
 }  // namespace twinsight::detect

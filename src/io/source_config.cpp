@@ -2,6 +2,7 @@
 
 #include <string_view>
 
+#include "twinsight/io/sim_source.hpp"
 #include "twinsight/io/sources.hpp"
 
 namespace twinsight::io {
@@ -53,6 +54,15 @@ SourceConfig parse_source_config(const config::Map& m) {
     ctl.read("white_balance_temperature_k", c.controls.white_balance_temperature_k, -1, 20000);
     ctl.finish();
   }
+  {
+    const config::Map sim = m.map("sim");
+    sim.read("heading_address", c.sim.heading_address);
+    sim.read("heading_port", c.sim.heading_port, 1, 65535);
+    sim.read("first_source_port", c.sim.first_source_port, 0, 65000);
+    sim.read("paced", c.sim.paced);
+    sim.read("seed", c.sim.seed, -1, 1 << 30);
+    sim.finish();
+  }
   m.read("read_timeout_ms", c.read_timeout_ms, 10, 60000);
   m.read("playback_fps", c.playback_fps, 0.0, 1000.0);
   std::string end = "reopen";
@@ -79,10 +89,9 @@ MadeSource make_source(const SourceConfig& cfg) {
     case SourceKind::kGstreamer:
       return {std::make_unique<GstreamerSource>(cfg.target), Status::ok()};
     case SourceKind::kSim:
-      break;
+      return {std::make_unique<SimSource>(cfg), Status::ok()};
   }
-  return {nullptr, Status::error(StatusCode::kUnavailable,
-                                 cfg.uri + ": the synthetic world source is not available yet")};
+  return {nullptr, Status::error(StatusCode::kInvalidInput, cfg.uri + ": unknown source kind")};
 }
 
 }  // namespace twinsight::io

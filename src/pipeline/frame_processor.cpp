@@ -122,12 +122,17 @@ void FrameProcessor::estimate_headings(const cv::Mat& bgr, FrameOutput& out) {
 void FrameProcessor::refine_feet(const cv::Mat& bgr, FrameOutput& out) {
   Timer t(out, Step::kFoot);
   foot_.observe_frame(bgr);
-  for (Observation& obs : out.observations) foot_.refine(bgr, obs);
+  std::vector<cv::Rect2f> boxes;
+  boxes.reserve(out.observations.size());
+  for (const Observation& obs : out.observations) boxes.push_back(obs.box);
+  for (Observation& obs : out.observations) foot_.refine(bgr, obs, boxes);
 }
 
 void FrameProcessor::locate(FrameOutput& out) {
   Timer t(out, Step::kGround);
-  for (Observation& obs : out.observations) camera_.locate(obs, observer_heading_rad_);
+  for (Observation& obs : out.observations) {
+    camera_.locate(obs, observer_heading_rad_, cfg_.camera.foot_to_centre_m);
+  }
 }
 
 void FrameProcessor::track(TimeNs stamp, FrameOutput& out) {

@@ -31,6 +31,7 @@ void detect_usage(std::FILE* out) {
       "  --baseline FILE    run the OpenCV HOG+SVM baseline instead\n"
       "  --config FILE      detector YAML (keys of parse_detector_config)\n"
       "  --min-h PX / --max-h PX / --scale F / --stride N / --roi-v-min PX / --neighbors N\n"
+      "  --coarse-stride N / --refine-stages K   coarse-to-fine screening (0: off)\n"
       "  --data SEQ_DIR     every frame with an image; --frames A:B limits the range\n"
       "  --eval             score against gt.csv (needs --data); --quiet: no boxes\n"
       "  --draw DIR         write images with boxes\n"
@@ -53,7 +54,7 @@ int cmd_detect(int argc, char** argv) {
   bool eval = false, quiet = false;
   DetectorConfig dc;
   bool have_min = false, have_max = false, have_scale = false, have_stride = false, have_roi = false,
-       have_nb = false;
+       have_nb = false, have_coarse = false, have_refine = false;
   DetectorConfig over;
   try {
     for (int i = 1; i < argc; ++i) {
@@ -99,6 +100,12 @@ int cmd_detect(int argc, char** argv) {
       } else if (a == "--stride") {
         over.stride_px = std::stoi(next());
         have_stride = true;
+      } else if (a == "--coarse-stride") {
+        over.coarse_stride_px = std::stoi(next());
+        have_coarse = true;
+      } else if (a == "--refine-stages") {
+        over.refine_stages = std::stoi(next());
+        have_refine = true;
       } else if (a == "--roi-v-min") {
         over.roi_v_min_px = std::stoi(next());
         have_roi = true;
@@ -118,6 +125,8 @@ int cmd_detect(int argc, char** argv) {
     if (have_stride) dc.stride_px = over.stride_px;
     if (have_roi) dc.roi_v_min_px = over.roi_v_min_px;
     if (have_nb) dc.min_neighbors = over.min_neighbors;
+    if (have_coarse) dc.coarse_stride_px = over.coarse_stride_px;
+    if (have_refine) dc.refine_stages = over.refine_stages;
     if (!model_path.empty()) dc.model_path = model_path;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twinsight detect: %s\n\n", e.what());

@@ -50,6 +50,9 @@ const char* kUsage =
     "  --log2c A:B:S          grid of log2 C (1:9:2)\n"
     "  --log2g A:B:S          grid of log2 gamma (-9:-1:2)\n"
     "  --max-grid-samples N   grid search on at most N samples (0 = all)\n"
+    "  --max-samples N        train (grid and final model) on at most N samples, drawn\n"
+    "                         at random, at most N/10 per class (0 = all); bounds the\n"
+    "                         support vectors, hence model size and time per box\n"
     "  --every N              use every Nth frame (1)\n"
     "  --min-visible F        minimum visible fraction (0.5)\n"
     "  --min-box-h PX         minimum box height (24)\n"
@@ -65,6 +68,7 @@ struct Args {
   std::string out, model;
   heading::TrainOptions train;
   int every = 1;
+  int max_samples = 0;
   double min_visible = 0.5;
   double min_box_h = 24.0;
   bool mirror = false;
@@ -120,6 +124,8 @@ Args parse_args(int argc, char** argv) {
       a.train.log2_gamma = parse_range(value());
     } else if (s == "--max-grid-samples") {
       a.train.max_grid_samples = std::stoi(value());
+    } else if (s == "--max-samples") {
+      a.max_samples = std::max(0, std::stoi(value()));
     } else if (s == "--every") {
       a.every = std::max(1, std::stoi(value()));
     } else if (s == "--min-visible") {
@@ -208,6 +214,31 @@ int train(const Args& a, const heading::FeatureLayout& layout) {
     }
     std::printf("%s: %d robot crops\n", dir.c_str(), used);
     std::fflush(stdout);
+  }
+  if (a.max_samples > 0 && static_cast<int>(labels.size()) > a.max_samples) {
+    // Balanced random subsample: at most max_samples / classes per class,
+    // drawn with a seeded Fisher-Yates (std::shuffle's algorithm is unspecified).
+    std::vector<std::vector<std::size_t>> by_class(heading::kNumClasses);
+    for (std::size_t i = 0; i < labels.size(); ++i) by_class[labels[i]].push_back(i);
+    const std::size_t cap =
+        static_cast<std::size_t>(std::max(1, a.max_samples / heading::kNumClasses));
+    std::vector<std::size_t> keep;
+    for (auto& members : by_class) {
+      for (std::size_t i = members.size(); i > 1; --i) std::swap(members[i - 1], members[rng() % i]);
+      if (members.size() > cap) members.resize(cap);
+      keep.insert(keep.end(), members.begin(), members.end());
+    }
+    std::sort(keep.begin(), keep.end());
+    std::vector<std::vector<float>> kept_features;
+    std::vector<int> kept_labels;
+    for (const std::size_t i : keep) {
+      kept_features.push_back(std::move(features[i]));
+      kept_labels.push_back(labels[i]);
+    }
+    std::printf("max-samples %d: kept %zu of %zu samples\n", a.max_samples, keep.size(),
+                labels.size());
+    features = std::move(kept_features);
+    labels = std::move(kept_labels);
   }
   std::vector<int> per_class(heading::kNumClasses, 0);
   for (const int l : labels) ++per_class[l];

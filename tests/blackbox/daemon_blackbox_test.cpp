@@ -173,7 +173,7 @@ TEST_F(Blackbox, EveryShippedConfigChecksOk) {
   for (const auto& e : fs::recursive_directory_iterator(root)) {
     const std::string p = e.path().string();
     if (p.find("/config/scenarios/") != std::string::npos || e.path().extension() != ".yaml") continue;
-    if (p.find("/config/track_mot.yaml") != std::string::npos) continue;  // tracker: not wired yet
+    if (p.find("/config/track_mot.yaml") != std::string::npos) continue;  // a `twinsight track` config
     args.push_back(p);
   }
   ASSERT_GE(args.size(), 7U);  // twinsight.yaml + 4 examples

@@ -20,12 +20,13 @@ std::string read(const fs::path& p) {
 TEST(AppConfig, EmbeddedDefaultIsTheShippedFile) {
   const fs::path file = fs::path(TWINSIGHT_SOURCE_DIR) / "config" / "twinsight.yaml";
   EXPECT_EQ(std::string(embedded_default_config()), read(file))
-      << "src/daemon/default_config.cpp must be a copy of config/twinsight.yaml";
+      << "the build must embed the current config/twinsight.yaml (re-run cmake)";
 }
 
 TEST(AppConfig, DefaultParses) {
   const AppConfig c = load_app_config_text(embedded_default_config(), kEmbeddedConfigName);
-  EXPECT_EQ(c.source.kind, io::SourceKind::kGstreamer);
+  EXPECT_EQ(c.source.kind, io::SourceKind::kSim);  // the synthetic demo
+  EXPECT_EQ(c.identifier.robot_ids.size(), 3U);
   EXPECT_EQ(c.source.width_px, 1280);
   EXPECT_EQ(c.source.height_px, 720);
   EXPECT_EQ(c.source.fps_hz, 30);
@@ -41,11 +42,9 @@ TEST(AppConfig, EmptyDocumentGivesDefaults) {
   EXPECT_EQ(c.pipeline.consume, ConsumePolicy::kNewest);
 }
 
-// Sections that other components define; a file using one that is not wired
-// into TWINSIGHT_APP_SECTIONS yet is reported, not failed. Lead: remove a name
-// here when its section is added.
-const char* const kPendingSections[] = {"detector", "heading", "foot", "camera", "tracker",
-                                         "identifier", "network", "pose_output"};
+// Tool configs under config/ carry sections the daemon does not have; they are
+// reported, not failed (their own tests load them).
+const char* const kPendingSections[] = {"mot"};  // `twinsight track` configs (track_mot.yaml)
 
 TEST(AppConfig, EveryShippedConfigFileParses) {
   const fs::path root = fs::path(TWINSIGHT_SOURCE_DIR) / "config";
@@ -64,7 +63,7 @@ TEST(AppConfig, EveryShippedConfigFileParses) {
       if (err.find(": " + std::string(s) + ": unknown key") != std::string::npos) pending = true;
     }
     if (pending) {
-      std::printf("note: %s uses a section not wired yet: %s\n", it->path().c_str(), err.c_str());
+      std::printf("note: %s is a tool config: %s\n", it->path().c_str(), err.c_str());
       continue;
     }
     EXPECT_EQ(err, "") << it->path();

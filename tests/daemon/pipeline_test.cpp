@@ -25,7 +25,7 @@ class ProbeStage final : public Stage {
   }
   Status run(const Frame& frame, FrameResult& result) override {
     log_.push_back(std::string(name_) + ":" + std::to_string(frame.seq));
-    result.observations.emplace_back();
+    result.out.observations.emplace_back();
     return fail_ ? Status::error(StatusCode::kInternal, "probe") : Status::ok();
   }
 
@@ -35,12 +35,12 @@ class ProbeStage final : public Stage {
   bool fail_;
 };
 
-TEST(Pipeline, NoStagesGivesEmptyResults) {
-  Pipeline p(config(""));
-  add_default_stages(p, p.config());
+TEST(Pipeline, DefaultStagesMakeNothingUpFromAnEmptyFrame) {
+  Pipeline p(config("heading: {enabled: false}"));
+  add_default_stages(p, p.config(), nullptr);
   int outputs = 0;
   p.set_output([&](const FrameResult& r) {
-    EXPECT_TRUE(r.observations.empty());  // no made-up data
+    EXPECT_TRUE(r.out.observations.empty());  // no made-up data
     EXPECT_EQ(r.seq, 7U);
     EXPECT_EQ(r.stamp_ns, 123);
     ++outputs;
@@ -52,6 +52,8 @@ TEST(Pipeline, NoStagesGivesEmptyResults) {
   EXPECT_EQ(outputs, 1);
   EXPECT_EQ(p.stats().frames.load(), 1U);
   EXPECT_EQ(p.stats().busy_since_ns.load(), 0);
+  ASSERT_EQ(p.stage_count(), 7U);  // config, detect, heading, foot, ground, track, identify
+  EXPECT_EQ(p.stats().stages[1].failures.load(), 1U);  // detect refused the empty frame
 }
 
 TEST(Pipeline, RunsStagesInOrderCountsAndReconfigures) {
@@ -60,7 +62,7 @@ TEST(Pipeline, RunsStagesInOrderCountsAndReconfigures) {
   p.add_stage(std::make_unique<ProbeStage>("a", log, false));
   p.add_stage(std::make_unique<ProbeStage>("b", log, true));
   std::size_t seen_obs = 0;
-  p.set_output([&](const FrameResult& r) { seen_obs = r.observations.size(); });
+  p.set_output([&](const FrameResult& r) { seen_obs = r.out.observations.size(); });
   Frame f;
   f.seq = 1;
   p.process(f);

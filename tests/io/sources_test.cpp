@@ -193,11 +193,29 @@ TEST(SourceConfig, RejectsBadValuesNamingTheKey) {
   }
 }
 
-TEST(MakeSource, SimIsNotAvailableYet) {
-  MadeSource s = make_source(parse("uri: sim:two_robots"));
-  EXPECT_EQ(s.source, nullptr);
-  EXPECT_EQ(s.status.code, StatusCode::kUnavailable);
-  EXPECT_NE(s.status.message.find("sim:two_robots"), std::string::npos);
+TEST(MakeSource, SimRendersTheSyntheticWorld) {
+  // An unknown scenario fails at open with its name.
+  MadeSource bad = make_source(parse("uri: sim:no_such_scenario"));
+  ASSERT_NE(bad.source, nullptr);
+  const Status st = bad.source->open();
+  EXPECT_FALSE(st.is_ok());
+  EXPECT_NE(st.message.find("no_such_scenario"), std::string::npos) << st.message;
+
+  MadeSource s = make_source(parse(
+      "uri: sim:crossing\nwidth_px: 320\nheight_px: 180\n"
+      "sim: {heading_address: '', paced: false, first_source_port: 0}"));
+  ASSERT_NE(s.source, nullptr);
+  EXPECT_EQ(s.source->describe(), "sim:crossing");
+  ASSERT_TRUE(s.source->open().is_ok());
+  Frame a, b;
+  ASSERT_TRUE(s.source->read(a).is_ok());
+  ASSERT_TRUE(s.source->read(b).is_ok());
+  EXPECT_EQ(a.bgr.cols, 320);
+  EXPECT_EQ(a.bgr.rows, 180);
+  EXPECT_GT(b.stamp_ns, a.stamp_ns);
+  EXPECT_EQ(b.seq, a.seq + 1);
+  s.source->close();
+
   MadeSource f = make_source(parse("uri: folder:/tmp"));
   ASSERT_NE(f.source, nullptr);
   EXPECT_EQ(f.source->describe(), "folder:/tmp");

@@ -14,7 +14,16 @@
 #include <vector>
 
 #include "twinsight/config/reader.hpp"
+#include "twinsight/detect/detector.hpp"
+#include "twinsight/foot/foot.hpp"
+#include "twinsight/geometry/camera.hpp"
+#include "twinsight/ident/identifier.hpp"
 #include "twinsight/io/source_config.hpp"
+#include "twinsight/net/heading_receiver.hpp"
+#include "twinsight/net/heading_store.hpp"
+#include "twinsight/pipeline/frame_processor.hpp"
+#include "twinsight/pose/pose_sender.hpp"
+#include "twinsight/track/tracker.hpp"
 
 namespace twinsight::daemon {
 
@@ -44,12 +53,25 @@ PipelineConfig parse_pipeline_config(const config::Map& m);
 #define TWINSIGHT_APP_SECTIONS(X)                                         \
   X(source, ::twinsight::io::SourceConfig, ::twinsight::io::parse_source_config) \
   X(logging, ::twinsight::daemon::LoggingConfig, ::twinsight::daemon::parse_logging_config) \
-  X(pipeline, ::twinsight::daemon::PipelineConfig, ::twinsight::daemon::parse_pipeline_config)
+  X(pipeline, ::twinsight::daemon::PipelineConfig, ::twinsight::daemon::parse_pipeline_config) \
+  X(detector, ::twinsight::detect::DetectorConfig, ::twinsight::detect::parse_detector_config) \
+  X(heading, ::twinsight::pipeline::HeadingStageConfig, ::twinsight::pipeline::parse_heading_stage_config) \
+  X(foot, ::twinsight::foot::FootConfig, ::twinsight::foot::parse_foot_config) \
+  X(camera, ::twinsight::geometry::CameraConfig, ::twinsight::geometry::parse_camera_config) \
+  X(tracker, ::twinsight::track::TrackerConfig, ::twinsight::track::parse_tracker_config) \
+  X(identifier, ::twinsight::ident::IdentifierConfig, ::twinsight::ident::parse_identifier_config) \
+  X(heading_store, ::twinsight::net::HeadingStoreConfig, ::twinsight::net::parse_heading_store_config) \
+  X(heading_receiver, ::twinsight::net::HeadingReceiverConfig, ::twinsight::net::parse_heading_receiver_config) \
+  X(pose_output, ::twinsight::pose::PoseOutputConfig, ::twinsight::pose::parse_pose_output_config)
 
 struct AppConfig {
 #define TWINSIGHT_APP_MEMBER(key, Type, parse) Type key;
   TWINSIGHT_APP_SECTIONS(TWINSIGHT_APP_MEMBER)
 #undef TWINSIGHT_APP_MEMBER
+  /// The processor's sections as one struct (detector .. identifier).
+  [[nodiscard]] pipeline::ProcessorConfig processor() const {
+    return {detector, heading, foot, camera, tracker, identifier};
+  }
   std::string file;           ///< Where it came from ("<embedded default>" for the built-in one).
   std::string document_yaml;  ///< The document as parsed (for reload diffs).
 };

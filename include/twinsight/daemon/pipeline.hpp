@@ -20,6 +20,8 @@
 #include "twinsight/core/observation.hpp"
 #include "twinsight/core/status.hpp"
 #include "twinsight/daemon/app_config.hpp"
+#include "twinsight/net/heading_receiver.hpp"
+#include "twinsight/pipeline/frame_processor.hpp"
 
 namespace twinsight::daemon {
 
@@ -29,9 +31,8 @@ struct FrameResult {
   TimeNs stamp_ns = 0;                ///< Frame::stamp_ns (exposure time).
   TimeNs done_ns = 0;                 ///< CLOCK_MONOTONIC when the last stage finished.
   std::uint64_t config_generation = 0;
-  std::vector<Observation> observations;  ///< detector -> heading -> foot -> ground.
-  // The lead adds here what the tracker and identifier produce (tracklets,
-  // labelled poses) for the pose sender.
+  /// detector -> heading -> foot -> ground -> tracklets -> identified robots.
+  pipeline::FrameOutput out;
 };
 
 /// One processing step. Runs on the pipeline thread only.
@@ -91,7 +92,11 @@ class Pipeline {
   FrameResult result_;  // reused between frames (keeps vector capacity)
 };
 
-/// The daemon's stage list for `cfg` (none yet; the lead wires the vision stages here).
-void add_default_stages(Pipeline& pipeline, const AppConfig& cfg);
+/// The daemon's stage list: detect, heading, foot, ground, track, identify, all
+/// running one pipeline::FrameProcessor (the same code as the offline tools).
+/// Loads the models and the calibration now (throws std::runtime_error naming
+/// the file: a start-up failure). `receiver` (may be null) is drained into the
+/// pipeline's heading store once per frame; it must outlive the pipeline.
+void add_default_stages(Pipeline& pipeline, const AppConfig& cfg, net::HeadingReceiver* receiver);
 
 }  // namespace twinsight::daemon

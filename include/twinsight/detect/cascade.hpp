@@ -70,6 +70,9 @@ struct CascadeModel {
 struct ScaledModel {
   double scale = 1.0;
   std::vector<ScaledBlock> blocks;  ///< Parallel to CascadeModel::blocks.
+  /// Per stage, per weak learner i: sum over j > i of max(left_j, right_j)
+  /// (early rejection bound; empty = no early rejection).
+  std::vector<std::vector<float>> rest_max;
 };
 
 ScaledModel scale_model(const CascadeModel& m, double scale, int row_stride);
@@ -82,7 +85,9 @@ float linear_projection(const float* weights, const float* v);
 float eval_weak(const WeakLearner& w, const std::uint32_t* origin, const ScaledBlock& sb);
 
 /// Runs the first `num_stages` stages (-1 = all). Returns the number of stages
-/// passed; `score` = sum of the last evaluated stage minus its threshold.
+/// passed; `score` = sum of the last evaluated stage minus its threshold
+/// (for a rejected window a negative upper bound of it: a stage stops as soon
+/// as the best outputs of its remaining learners cannot reach its threshold).
 int eval_cascade(const CascadeModel& m, const ScaledModel& sm, const std::uint32_t* origin,
                  int num_stages, float& score);
 

@@ -5,6 +5,7 @@
 // (detect() reuses internal buffers; one Detector must not be used by two
 // threads at once).
 #pragma once
+#include <cstdint>
 #include <string>
 #include <variant>
 #include <vector>
@@ -24,6 +25,12 @@ struct DetectorConfig {
   double max_window_h_px = 720.0;  ///< Largest scanned window height.
   double scale_factor = 1.2;       ///< Between window heights, > 1.
   int stride_px = 4;               ///< Window step in base-window px (scales with the window).
+  /// Coarse-to-fine screening: windows on a coarse_stride_px grid run the
+  /// first refine_stages stages; the stride_px windows of the grid cells
+  /// around a passing one run the whole cascade. 0 (or <= stride_px): every
+  /// stride_px window runs the whole cascade.
+  int coarse_stride_px = 0;
+  int refine_stages = 2;           ///< Stages a coarse window must pass to be refined.
   int roi_v_min_px = 0;            ///< Rows above are not scanned (e.g. the horizon).
   std::vector<double> roi_px;      ///< [x, y, w, h] rectangle to scan; empty = whole image.
   double nms_iou = 0.3;            ///< Windows grouped / boxes suppressed above this IoU.
@@ -32,7 +39,7 @@ struct DetectorConfig {
 };
 
 /// detector: { model_path, min_window_h_px, max_window_h_px, scale_factor,
-/// stride_px, roi_v_min_px, roi_px: [x,y,w,h], nms_iou, min_neighbors, min_score }
+/// stride_px, coarse_stride_px, refine_stages, roi_v_min_px, roi_px: [x,y,w,h], nms_iou, min_neighbors, min_score }
 DetectorConfig parse_detector_config(const config::Map& m);
 
 /// The model shipped with twinsight: <data dir>/models/detector.yml when
@@ -76,6 +83,7 @@ class Detector {
   mutable cv::Mat grey_;
   mutable std::vector<cv::Mat> levels_;
   mutable IntegralHog hog_;
+  mutable std::vector<std::uint8_t> pass_;  ///< Coarse grid: passed refine_stages.
   mutable long long last_windows_ = 0;
 };
 

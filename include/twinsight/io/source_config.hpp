@@ -47,6 +47,14 @@ struct SourceConfig {
   EndAction on_end = EndAction::kReopen;
   int reopen_initial_ms = 100;          ///< First reopen delay; doubles per failure.
   int reopen_max_ms = 5000;             ///< Backoff ceiling.
+  /// sim: only (section `source.sim`): where the simulated robots broadcast.
+  struct Sim {
+    std::string heading_address = "127.0.0.1";  ///< "" = no broadcasts.
+    int heading_port = 17001;
+    int first_source_port = 17101;  ///< Robot i (from 0) sends from this + i.
+    bool paced = true;              ///< Real time (false: as fast as rendered).
+    int seed = -1;                  ///< -1 = the scenario's seed.
+  } sim;
 };
 
 /// Parses the `source:` mapping (all keys optional, defaults above); ends with m.finish().
@@ -54,8 +62,7 @@ struct SourceConfig {
 /// an unknown uri scheme.
 SourceConfig parse_source_config(const config::Map& m);
 
-/// Builds the source the config names (not opened yet). `sim:` gives nullptr
-/// and a kUnavailable status until the synthetic world is wired.
+/// Builds the source the config names (not opened yet).
 struct MadeSource {
   std::unique_ptr<FrameSource> source;
   Status status;

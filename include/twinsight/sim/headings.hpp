@@ -1,0 +1,53 @@
+// Heading broadcasts of the simulated robots: magnetometer heading (true
+// heading + white noise + per-robot bias + position-dependent disturbance)
+// sent at a fixed rate through a network model (latency with jitter,
+// Gilbert-Elliott random/burst loss, multi-second outages, sender clock
+// offset). Deterministic by seed; thread-compatible, owned by the World.
+#pragma once
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "twinsight/core/time.hpp"
+#include "twinsight/sim/scenario.hpp"
+
+namespace twinsight::sim {
+
+/// One broadcast as sent (a row of headings.csv).
+struct HeadingMessage {
+  int robot_id = 0;
+  TimeNs send_stamp_ns = 0;    ///< Sim (observer) clock.
+  TimeNs recv_stamp_ns = 0;    ///< Sim clock; meaningless when lost.
+  TimeNs sender_stamp_ns = 0;  ///< Sender's clock (send time + its offset): the message stamp.
+  double heading_rad = 0.0;    ///< Measured heading, field frame, wrapped.
+  bool lost = false;
+};
+
+enum class LinkState : std::uint8_t { kGood, kBurst, kOutage };
+
+class HeadingChannel {
+ public:
+  HeadingChannel(int robot_id, const NetworkConfig& config, std::uint64_t seed, TimeNs start_ns);
+
+  /// Messages whose send time lies in (t0, t1]; the robot's true heading and
+  /// position are interpolated linearly between the two instants.
+  void generate(TimeNs t0, TimeNs t1, double yaw0_rad, double yaw1_rad, double x0_m, double y0_m,
+                double x1_m, double y1_m, std::vector<HeadingMessage>& out);
+
+  [[nodiscard]] TimeNs clock_offset_ns() const { return offset_ns_; }
+  [[nodiscard]] double bias_rad() const { return bias_rad_; }
+
+ private:
+  int id_;
+  NetworkConfig c_;
+  std::mt19937_64 rng_;
+  TimeNs next_send_ns_;
+  TimeNs offset_ns_;
+  double bias_rad_;
+  double dist_phase_x_, dist_phase_y_;
+  LinkState state_ = LinkState::kGood;
+  TimeNs outage_end_ns_ = 0;
+  TimeNs next_outage_ns_;
+};
+
+}  // namespace twinsight::sim
