@@ -342,3 +342,31 @@ TEST_F(Blackbox, SystemdNotifyReadyStatusAndWatchdog) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Blackbox, ListenReceivesTheDaemonsAuthenticatedPosePackets) {
+  const std::string key = write("team.key", "00112233445566778899aabbccddeeff0011223344556677\n");
+  fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
+  const int port = 17600 + static_cast<int>(::getpid() % 300);
+  const std::string cfg = write(
+      "pose.yaml", live_config() + "pose_output:\n  enabled: true\n  port: " +
+                       std::to_string(port) + "\n  key_file: " + key + "\n");
+  Proc listen({TWINSIGHT_CLI_PATH, "listen", "--key", key, "--port", std::to_string(port),
+               "--count", "3", "--timeout-s", "60"});
+  Proc d({TWINSIGHTD_PATH, "--config", cfg, "--run-for-s", "30"});
+  ASSERT_NE(d.wait_for("pose output to", 30), std::string::npos) << d.output();
+  EXPECT_EQ(listen.wait_exit(60), 0) << listen.output();
+  EXPECT_NE(listen.output().find("accepted=3"), std::string::npos) << listen.output();
+  EXPECT_NE(listen.output().find("team=0 observer=0"), std::string::npos) << listen.output();
+  d.signal(SIGTERM);
+  EXPECT_EQ(d.wait_exit(30), 0) << d.output();
+
+  // A key that others can read is refused at start-up, naming the file.
+  fs::permissions(key, fs::perms::group_read, fs::perm_options::add);
+  Proc bad({TWINSIGHTD_PATH, "--config", cfg, "--run-for-s", "5"});
+  EXPECT_EQ(bad.wait_exit(30), 2) << bad.output();
+  EXPECT_NE(bad.output().find(key), std::string::npos) << bad.output();
+}
+
+}  // namespace
