@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 #include <unistd.h>
 
 #include "twinsight/detect/baseline.hpp"
@@ -211,6 +212,70 @@ TEST_F(TrainedCascade, RoiLimitsTheScannedRows) {
   for (const Observation& o : out) EXPECT_GE(o.box.y + o.box.height, 120.0F);
 }
 
+TEST_F(TrainedCascade, CoarseToFineKeepsTheDetectionsWithFewerWindows) {
+  DetectorConfig full;
+  full.min_window_h_px = 64;
+  full.max_window_h_px = 200;
+  full.stride_px = 2;
+  full.coarse_stride_px = 0;
+  DetectorConfig coarse = full;
+  coarse.coarse_stride_px = 8;
+  coarse.refine_stages = 1;
+  const Detector a(result_->model, full);
+  const Detector b(result_->model, coarse);
+  int kept = 0;
+  int total = 0;
+  long long windows_a = 0;
+  long long windows_b = 0;
+  for (const LabeledImage& li : synth_set(91000, 6)) {
+    std::vector<Observation> oa;
+    std::vector<Observation> ob;
+    a.detect(li.bgr, oa);
+    windows_a += a.last_window_count();
+    b.detect(li.bgr, ob);
+    windows_b += b.last_window_count();
+    for (const Observation& o : oa) {
+      ++total;
+      bool hit = false;
+      for (const Observation& p : ob) hit = hit || box_iou(o.box, p.box) >= 0.5F;
+      kept += hit ? 1 : 0;
+    }
+  }
+  ASSERT_GT(total, 0);
+  EXPECT_GE(kept * 10, total * 9) << kept << " of " << total;
+  EXPECT_LT(windows_b * 2, windows_a) << windows_b << " vs " << windows_a;
+}
+
+TEST_F(TrainedCascade, EarlyRejectionBoundKeepsEveryDecision) {
+  const CascadeModel& m = result_->model;
+  IntegralHog hog;
+  const LabeledImage li = synth_set(92000, 1)[0];
+  cv::Mat grey;
+  cv::cvtColor(li.bgr, grey, cv::COLOR_BGR2GRAY);
+  hog.compute(grey);
+  ScaledModel with = scale_model(m, 1.3, hog.row_stride());
+  ScaledModel without = with;
+  without.rest_max.clear();
+  int passed_any = 0;
+  for (int y = 0; y + 90 <= grey.rows; y += 3) {
+    for (int x = 0; x + 45 <= grey.cols; x += 3) {
+      float sa = 0.0F;
+      float sb = 0.0F;
+      const int pa = eval_cascade(m, with, hog.at(x, y), -1, sa);
+      const int pb = eval_cascade(m, without, hog.at(x, y), -1, sb);
+      ASSERT_EQ(pa, pb) << x << "," << y;
+      if (pa == static_cast<int>(m.stages.size())) {
+        EXPECT_EQ(sa, sb);
+      } else {
+        EXPECT_LT(sa, 0.0F);
+        EXPECT_GE(sa, sb - 1e-5F);  // an upper bound of the rejected stage's margin
+      }
+      passed_any += pa > 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(passed_any, 0);
+}
+
 TEST(StumpCascade, StumpLearnerAlsoMeetsStageTargets) {
   TrainerConfig cfg = small_config(WeakKind::kStump);
   cfg.stages = 2;
@@ -250,13 +315,18 @@ TEST(Baseline, TrainsAndSeparatesItsCrops) {
 TEST(DetectorConfigTest, ParsesAndValidates) {
   const auto m = config::Map::load_string(
       "model_path: x.yml\nmin_window_h_px: 80\nmax_window_h_px: 400\nscale_factor: 1.3\n"
-      "stride_px: 3\nroi_v_min_px: 100\nnms_iou: 0.4\nmin_neighbors: 3\n",
+      "stride_px: 3\nroi_v_min_px: 100\nnms_iou: 0.4\nmin_neighbors: 3\n"
+      "coarse_stride_px: 0\nrefine_stages: 2\n",
       "det.yaml");
   const DetectorConfig c = parse_detector_config(m);
   EXPECT_EQ(c.model_path, "x.yml");
   EXPECT_EQ(c.min_window_h_px, 80.0);
   EXPECT_EQ(c.stride_px, 3);
   EXPECT_EQ(c.min_neighbors, 3);
+  EXPECT_EQ(c.coarse_stride_px, 0);
+  EXPECT_EQ(c.refine_stages, 2);
+  EXPECT_THROW(parse_detector_config(config::Map::load_string("refine_stages: 0\n", "d.yaml")),
+               config::ConfigError);
   EXPECT_THROW(parse_detector_config(config::Map::load_string("scale_factor: 0.5\n", "d.yaml")),
                config::ConfigError);
   EXPECT_THROW(parse_detector_config(config::Map::load_string("bogus: 1\n", "d.yaml")),

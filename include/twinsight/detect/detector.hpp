@@ -24,17 +24,17 @@ struct DetectorConfig {
   double min_window_h_px = 104.0;  ///< Smallest scanned window height (104: from the half-res octave).
   double max_window_h_px = 720.0;  ///< Largest scanned window height.
   double scale_factor = 1.2;       ///< Between window heights, > 1.
-  int stride_px = 4;               ///< Window step in base-window px (scales with the window).
+  int stride_px = 2;               ///< Window step in base-window px (scales with the window).
   /// Coarse-to-fine screening: windows on a coarse_stride_px grid run the
   /// first refine_stages stages; the stride_px windows of the grid cells
   /// around a passing one run the whole cascade. 0 (or <= stride_px): every
   /// stride_px window runs the whole cascade.
-  int coarse_stride_px = 0;
-  int refine_stages = 2;           ///< Stages a coarse window must pass to be refined.
+  int coarse_stride_px = 8;
+  int refine_stages = 3;           ///< Stages a coarse window must pass to be refined.
   int roi_v_min_px = 0;            ///< Rows above are not scanned (e.g. the horizon).
   std::vector<double> roi_px;      ///< [x, y, w, h] rectangle to scan; empty = whole image.
-  double nms_iou = 0.3;            ///< Windows grouped / boxes suppressed above this IoU.
-  int min_neighbors = 2;           ///< Raw windows needed for a detection.
+  double nms_iou = 0.4;            ///< Windows grouped / boxes suppressed above this IoU.
+  int min_neighbors = 3;           ///< Raw windows needed for a detection.
   double min_score = 0.0;          ///< Detections with a lower score are dropped.
 };
 
