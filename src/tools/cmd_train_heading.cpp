@@ -224,7 +224,9 @@ int train(const Args& a, const heading::FeatureLayout& layout) {
         static_cast<std::size_t>(std::max(1, a.max_samples / heading::kNumClasses));
     std::vector<std::size_t> keep;
     for (auto& members : by_class) {
-      for (std::size_t i = members.size(); i > 1; --i) std::swap(members[i - 1], members[rng() % i]);
+      for (std::size_t i = members.size(); i > 1; --i) {
+        std::swap(members[i - 1], members[rng() % i]);
+      }
       if (members.size() > cap) members.resize(cap);
       keep.insert(keep.end(), members.begin(), members.end());
     }
@@ -278,6 +280,7 @@ int evaluate(const Args& a, const std::string& model_path) {
   int n_gt_foot = 0, gt_box_bottom_ok = 0, foot_v_ok = 0;
   double head_abs = 0.0, head_conf = 0.0, class_abs = 0.0;
   std::vector<double> radial_m, lateral_m, ground_rel_gtfoot, ground_rel_ourfoot, per_box_us, frame_us;
+  std::vector<double> heading_us;
   for (const std::string& dir : a.eval) {
     const dataset::Sequence seq = dataset::load_sequence(dir);
     const geometry::CameraCalibration calib = geometry::CameraCalibration::load(seq.camera_path());
@@ -309,6 +312,8 @@ int evaluate(const Args& a, const std::string& model_path) {
         const auto tb0 = std::chrono::steady_clock::now();
         heading::HeadingPrediction p;
         const heading::HeadingStatus hs = est.predict(img, obs.box, p);
+        heading_us.push_back(
+            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - tb0).count());
         feet.refine(img, obs, boxes);
         per_box_us.push_back(
             std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - tb0).count());
@@ -373,8 +378,9 @@ int evaluate(const Args& a, const std::string& model_path) {
   std::printf("  ground from the true foot pixel: median radial offset (true - projected) %.3f m, "
               "median lateral %.3f m\n",
               median(radial_m), median(lateral_m));
-  std::printf("  time: heading+foot median %.0f us per box; field-colour update median %.0f us per frame\n",
-              median(per_box_us), median(frame_us));
+  std::printf("  time: heading+foot median %.0f us per box (heading alone %.0f us); field-colour "
+              "update median %.0f us per frame\n",
+              median(per_box_us), median(heading_us), median(frame_us));
   return 0;
 }
 
