@@ -24,6 +24,7 @@
 #include <string>
 #include <thread>
 
+#include <opencv2/core/utility.hpp>
 #include <spdlog/spdlog.h>
 
 #include "twinsight/daemon/app_config.hpp"
@@ -455,6 +456,9 @@ int daemon_main(int argc, char** argv) {
     return 2;
   }
   setup_logging();
+  // The pipeline thread runs single-threaded (DESIGN.md section 2): no OpenCV
+  // worker pool competing with the capture and network threads on 2 cores.
+  cv::setNumThreads(0);
   std::shared_ptr<AppConfig> cfg;
   try {
     std::error_code ec;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core/utility.hpp>
+
 #include "twinsight/config/reader.hpp"
 #include "twinsight/core/paths.hpp"
 #include "twinsight/dataset/sequence.hpp"
@@ -82,6 +84,7 @@ int cmd_bench(int argc, char** argv) {
     usage();
     return 2;
   }
+  cv::setNumThreads(0);  // one thread: OpenCV's own parallel loops off (baseline included)
   try {
     pipeline::ProcessorConfig cfg;
     net::HeadingStoreConfig hcfg;
