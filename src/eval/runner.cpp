@@ -6,12 +6,48 @@
 
 namespace twinsight::eval {
 
-double RunResult::median_frame_ms() const {
-  if (frame_ms.empty()) return 0.0;
-  std::vector<double> v = frame_ms;
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
   return v[v.size() / 2];
 }
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size()));
+  return v[std::min(v.size() - 1, i)];
+}
+
+std::vector<int> team_of(const dataset::Sequence& seq) {
+  std::set<int> ids;
+  for (const auto& f : seq.truth) {
+    for (const auto& r : f) ids.insert(r.robot_id);
+  }
+  return {ids.begin(), ids.end()};
+}
+
+geometry::CameraPose camera_pose_of(const dataset::FrameInfo& f) {
+  return {f.cam_height_m, f.cam_pitch_rad, f.cam_roll_rad, 0.0};
+}
+
+HeadingFeed::HeadingFeed(const dataset::Sequence& seq) {
+  for (const auto& h : seq.headings) {
+    if (!h.lost) arrivals_.push_back(h);
+  }
+  std::stable_sort(arrivals_.begin(), arrivals_.end(), [](const auto& a, const auto& b) {
+    return a.recv_stamp_ns < b.recv_stamp_ns;
+  });
+}
+
+void HeadingFeed::feed_until(TimeNs t, net::HeadingStore& store) {
+  while (next_ < arrivals_.size() && arrivals_[next_].recv_stamp_ns <= t) {
+    const auto& h = arrivals_[next_++];
+    store.add(h.robot_id, h.recv_stamp_ns, h.sender_stamp_ns, h.heading_rad);
+  }
+}
+
+double RunResult::median_frame_ms() const { return median(frame_ms); }
 
 RunResult run_sequence(const dataset::Sequence& seq, pipeline::ProcessorConfig cfg,
                        const net::HeadingStoreConfig& heading_cfg, const ScoreOptions& score,
@@ -20,26 +56,12 @@ RunResult run_sequence(const dataset::Sequence& seq, pipeline::ProcessorConfig c
   const cv::Mat first = seq.load_frame(0);
   if (first.empty()) throw std::runtime_error(seq.frame_path(0) + ": cannot read frame");
   if (run.use_sequence_camera) cfg.camera.calibration_file = seq.camera_path();
-  if (cfg.identifier.robot_ids.empty()) {
-    std::set<int> ids;
-    for (const auto& f : seq.truth) {
-      for (const auto& r : f) ids.insert(r.robot_id);
-    }
-    cfg.identifier.robot_ids.assign(ids.begin(), ids.end());
-  }
+  if (cfg.identifier.robot_ids.empty()) cfg.identifier.robot_ids = team_of(seq);
   pipeline::FrameProcessor proc(cfg, first.size());
   net::HeadingStore store(heading_cfg);
   const pipeline::StoreLookup lookup(store, cfg.identifier.robot_ids);
 
-  // Broadcasts in arrival order.
-  std::vector<dataset::HeadingRecord> arrivals;
-  for (const auto& h : seq.headings) {
-    if (!h.lost) arrivals.push_back(h);
-  }
-  std::stable_sort(arrivals.begin(), arrivals.end(), [](const auto& a, const auto& b) {
-    return a.recv_stamp_ns < b.recv_stamp_ns;
-  });
-  std::size_t next_arrival = 0;
+  HeadingFeed feed(seq);
 
   RunResult result;
   Scorer scorer(score);
@@ -50,14 +72,8 @@ RunResult run_sequence(const dataset::Sequence& seq, pipeline::ProcessorConfig c
     const dataset::FrameInfo& f = seq.frames[static_cast<std::size_t>(i)];
     const cv::Mat img = i == 0 ? first : seq.load_frame(i);
     if (img.empty()) throw std::runtime_error(seq.frame_path(i) + ": cannot read frame");
-    while (next_arrival < arrivals.size() && arrivals[next_arrival].recv_stamp_ns <= f.stamp_ns) {
-      const auto& h = arrivals[next_arrival++];
-      store.add(h.robot_id, h.recv_stamp_ns, h.sender_stamp_ns, h.heading_rad);
-    }
-    if (run.use_sequence_camera) {
-      proc.set_camera_pose({f.cam_height_m, f.cam_pitch_rad, f.cam_roll_rad, 0.0},
-                           f.observer_heading_rad);
-    }
+    feed.feed_until(f.stamp_ns, store);
+    if (run.use_sequence_camera) proc.set_camera_pose(camera_pose_of(f), f.observer_heading_rad);
     const TimeNs t0 = monotonic_now();
     proc.process(img, f.stamp_ns, lookup, out);
     result.frame_ms.push_back(to_seconds(monotonic_now() - t0) * 1e3);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "twinsight/core/angle.hpp"
+#include "twinsight/eval/runner.hpp"
 #include "twinsight/track/assignment.hpp"
 
 namespace twinsight::eval {
@@ -31,12 +32,7 @@ metrics::MotRow mot_row(int frame, int id, const cv::Rect2f& box) {
 
 }  // namespace
 
-double Table1::ground_median_rel_error() const {
-  if (ground_rel_errors.empty()) return 0.0;
-  std::vector<double> v = ground_rel_errors;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
+double Table1::ground_median_rel_error() const { return median(ground_rel_errors); }
 
 int Table1::total_id_switches() const {
   int n = 0;

@@ -14,6 +14,7 @@
 #include "twinsight/core/paths.hpp"
 #include "twinsight/dataset/sequence.hpp"
 #include "twinsight/detect/baseline.hpp"
+#include "twinsight/eval/runner.hpp"
 #include "twinsight/eval/scorer.hpp"
 #include "twinsight/net/heading_store.hpp"
 #include "twinsight/pipeline/frame_processor.hpp"
@@ -22,17 +23,8 @@
 namespace twinsight::tools {
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
-}
+using eval::median;
+using eval::percentile;
 
 struct DetectorRun {
   std::vector<double> ms;
@@ -124,25 +116,20 @@ int cmd_bench(int argc, char** argv) {
     }
 
     // 2. Whole chain, heading + foot per detection.
-    std::set<int> ids;
-    for (const auto& f : seq.truth) for (const auto& r : f) ids.insert(r.robot_id);
-    if (cfg.identifier.robot_ids.empty()) cfg.identifier.robot_ids.assign(ids.begin(), ids.end());
+    if (cfg.identifier.robot_ids.empty()) cfg.identifier.robot_ids = eval::team_of(seq);
     pipeline::FrameProcessor proc(cfg, frames[0].size());
     net::HeadingStore store(hcfg);
     const pipeline::StoreLookup lookup(store, cfg.identifier.robot_ids);
     std::vector<double> chain_ms, per_det_us;
     std::array<std::vector<double>, static_cast<std::size_t>(pipeline::Step::kCount)> steps;
-    std::size_t next = 0;
+    eval::HeadingFeed feed(seq);
     std::vector<std::uint8_t> buf;
     const std::vector<std::uint8_t> key(32, 0x5A);
     pipeline::FrameOutput out;
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const auto& f = seq.frames[i];
-      while (next < seq.headings.size() && seq.headings[next].recv_stamp_ns <= f.stamp_ns) {
-        const auto& h = seq.headings[next++];
-        if (!h.lost) store.add(h.robot_id, h.recv_stamp_ns, h.sender_stamp_ns, h.heading_rad);
-      }
-      proc.set_camera_pose({f.cam_height_m, f.cam_pitch_rad, f.cam_roll_rad, 0.0}, f.observer_heading_rad);
+      feed.feed_until(f.stamp_ns, store);
+      proc.set_camera_pose(eval::camera_pose_of(f), f.observer_heading_rad);
       const TimeNs t0 = monotonic_now();
       proc.process(frames[i], f.stamp_ns, lookup, out);
       pose::PosePacket p = pipeline::build_pose_packet(out, {});

@@ -12,6 +12,29 @@
 
 namespace twinsight::eval {
 
+/// Median and q-quantile (q in [0, 1]) of `v`; 0 for an empty vector.
+double median(std::vector<double> v);
+double percentile(std::vector<double> v, double q);
+
+/// The robot ids of a sequence's ground truth, ascending.
+std::vector<int> team_of(const dataset::Sequence& seq);
+
+/// The camera pose a sequence recorded for one frame.
+geometry::CameraPose camera_pose_of(const dataset::FrameInfo& f);
+
+/// Replays a sequence's broadcasts into a heading store in arrival order
+/// (headings.csv is grouped per frame, not sorted; lost ones are dropped).
+class HeadingFeed {
+ public:
+  explicit HeadingFeed(const dataset::Sequence& seq);
+  /// Adds every broadcast received at or before `t` that was not added yet.
+  void feed_until(TimeNs t, net::HeadingStore& store);
+
+ private:
+  std::vector<dataset::HeadingRecord> arrivals_;
+  std::size_t next_ = 0;
+};
+
 struct RunOptions {
   int max_frames = -1;  ///< -1: all.
   bool use_sequence_camera = true;  ///< Calibration and pose from the sequence.
