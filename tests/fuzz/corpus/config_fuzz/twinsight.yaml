@@ -1,0 +1,128 @@
+# twinsight daemon configuration (default). Validate with:
+#   twinsightd --check-config FILE      or      twinsight check-config FILE...
+# This file is the daemon's embedded default (the synthetic demo: sim:crossing
+# with its three robots). Every key is optional; a key left out takes the
+# component's built-in default (see the component's header). Unknown keys,
+# wrong types and out-of-range values are rejected with the key path.
+# SIGHUP re-reads the file: tunables apply from the next frame; keys marked
+# [restart] are reported as "needs restart" and keep their running value.
+
+source:                       # [restart] the whole section
+  # Where frames come from:
+  #   v4l2:/dev/videoN   camera (mmap streaming)     file:PATH    video file (OpenCV/FFmpeg)
+  #   folder:PATH        images sorted by name        gst:PIPELINE GStreamer, must end in appsink
+  #   sim:SCENARIO       the synthetic world, rendered live (a name under config/scenarios/ or a path);
+  #                      its robots broadcast their headings to source.sim.heading_port
+  uri: "sim:crossing"
+  width_px: 1280              # v4l2 frame width, pixels, [16, 8192]
+  height_px: 720              # v4l2 frame height, pixels, [16, 8192]
+  fps_hz: 30                  # v4l2 frame rate, frames per second, [1, 1000]
+  pixel_format: yuyv          # v4l2 pixel format: yuyv | mjpeg
+  buffer_count: 4             # v4l2 mmap buffers, count, [2, 32]
+  controls:                   # v4l2 camera controls; auto modes stay off for stable colours
+    exposure_auto: false      # true | false
+    exposure_100us: -1        # manual exposure, units of 100 us, [-1, 1000000]; -1 = leave as is
+    gain: -1                  # sensor gain, driver units, [-1, 100000]; -1 = leave as is
+    white_balance_auto: false # true | false
+    white_balance_temperature_k: -1  # kelvin, [-1, 20000]; -1 = leave as is
+  read_timeout_ms: 2000       # v4l2: no frame for this long counts as a failure, ms, [10, 60000]
+  playback_fps: 0             # file/folder pacing, frames per second, [0, 1000]; 0 = as fast as read
+  on_end: reopen              # when a finite source ends: reopen (loop) | stop (the daemon exits 0)
+  reopen_initial_ms: 100      # first reopen delay after a failure, ms, [1, 60000]; doubles per failure
+  reopen_max_ms: 5000         # reopen delay ceiling, ms, [1, 600000], >= reopen_initial_ms
+  sim:                        # sim: only
+    heading_address: 127.0.0.1  # where the simulated robots send their NimbRo heading datagrams ("" = none)
+    heading_port: 17001       # UDP port, [1, 65535]
+    first_source_port: 17101  # robot i (from 0) sends from this port + i, [0, 65000]; 0 = ephemeral
+    paced: true               # true: real time; false: as fast as rendered
+    seed: -1                  # world seed, [-1, 2^30]; -1 = the scenario's seed
+
+logging:
+  level: info                 # trace | debug | info | warn | error | critical | off (--log-level wins)
+  status_period_s: 5          # period of the one-line status log and systemd STATUS=, s, [0.05, 3600]
+
+pipeline:
+  queue_capacity_frames: 2    # [restart] frame queue length, frames, [1, 64]; newest frame wins
+  consume: newest             # newest (skip to the newest queued frame) | oldest (in order)
+  watchdog_stall_s: 5         # one frame taking longer withholds the systemd WATCHDOG=1, s, [0.1, 600]
+
+detector:                     # HOG-feature AdaBoost cascade (docs/detector.md)
+  model_path: ""              # [restart] cascade model file; "" = the shipped data/models/detector.yml
+  min_window_h_px: 104        # smallest scanned window height, pixels, [8, 10000]
+  max_window_h_px: 720        # largest scanned window height, pixels, [8, 10000]
+  scale_factor: 1.2           # ratio between scanned window heights, [1.01, 4]
+  stride_px: 2                # window step of the fine scan, base-window pixels, [1, 64]
+  coarse_stride_px: 8         # coarse scan step for the first refine_stages stages, pixels, [0, 64]; 0 = off
+  refine_stages: 3            # stages run on the coarse grid before refining around hits, [1, 1000]
+  roi_v_min_px: 0             # rows above are not scanned, pixels, [0, 100000]
+  nms_iou: 0.4                # windows grouped / boxes suppressed above this IoU, [0, 1]
+  min_neighbors: 3            # raw windows needed for a detection, [1, 1000]
+  min_score: 0                # detections with a lower score are dropped, [-1e9, 1e9]
+
+heading:                      # heading SVM (docs/heading_foot_geometry.md)
+  enabled: true               # [restart] false: no heading estimation (identification by position only)
+  model_path: data/models/heading  # [restart] prefix of PREFIX.svm + PREFIX.yaml
+
+foot:                         # field-green segmentation and foot scan
+  hue_min: 30                 # static field green, OpenCV hue, [0, 179]
+  hue_max: 90                 # [0, 179]
+  sat_min: 50                 # saturation floor, [0, 255]
+  val_min: 25                 # value floor (low, shadows stay green), [0, 255]
+  val_max: 255                # [0, 255]
+  auto_green: true            # estimate the field green from each frame
+  auto_hue_halfwidth: 14      # green = estimated hue +- this, OpenCV hue, [1, 60]
+  auto_update_rate: 0.05      # weight of each new frame in the estimate, [0, 1]
+  min_roi_green_fraction: 0.15  # less green around a box: unreliable, fall back to the box bottom, [0, 1]
+
+camera:                       # the observer's camera (here: the sim scenario's camera)
+  calibration_file: data/camera/sim_1280x720.yaml  # [restart] OpenCV FileStorage calibration
+  height_m: 1.0               # optical centre above the ground, m, [0, 100]
+  pitch_rad: 0.314159         # > 0 looks down, rad, [-pi, pi] (18 deg)
+  roll_rad: 0.0               # rad, [-pi, pi]
+  yaw_rad: 0.0                # > 0 looks left of the observer's x axis, rad, [-pi, pi]
+  observer_heading_rad: 0.0   # fixed camera: its absolute heading psi_obs, rad, [-pi, pi]
+  foot_to_centre_m: 0.12      # lowest visible pixel -> robot centre along the ray, m, [0, 1]
+
+tracker:                      # Kalman + Hungarian tracklets (docs/tracking.md)
+  cost: centre                # centre (the paper) | centre_iou
+  max_distance_px: 80         # D_max, pixels, [0, 1e5]
+  min_hits_frames: 3          # lazy initialisation near an existing tracklet, frames, [1, 1000]
+  min_hits_far_frames: 1      # initialisation elsewhere, frames, [1, 1000]; 1 = greedy
+  lazy_init_radius_px: 100    # "near" for lazy initialisation, pixels, [0, 1e5]
+  max_misses_frames: 10       # lazy deletion, frames, [0, 100000]
+  buffer_length_frames: 30    # T_pos / T_rot length, frames, [1, 100000]
+  measurement_noise_px: 4     # box centre noise, pixels, [1e-3, 1e4]
+  jerk_psd_px2_s5: 20000      # process noise (white jerk PSD), px^2/s^5, [0, 1e12]
+
+identifier:                   # heading matching (docs/identification.md)
+  mode: improved              # paper (G exactly as published) | improved
+  tau_frames: 5               # tau: heading pairs needed, frames, [1, 1000]
+  buffer_length_frames: 10    # slots of T_rot / R_rot compared, frames, [1, 1000], <= tracker's
+  robot_ids: [1, 2, 3]        # [restart] the team (ids as in heading_receiver.robots)
+  label_memory_s: 10          # a robot unseen this long is lost, s, [0, 3600]
+  position_time_constant_s: 0.2  # low-pass of ground positions, s, [0, 100]
+
+heading_store:                # received headings per robot (docs/nimbro.md)
+  stale_after_ms: 500         # no heading for this long: stream stale, ms, [1, 3.6e6]
+  max_gap_ms: 250             # interpolate only between samples this close, ms, [1, 60000]
+  max_extrapolation_ms: 100   # beyond the newest sample by at most this, ms, [0, 60000]
+  offset_window_ms: 10000     # sliding window of the clock offset estimate, ms, [1, 3.6e6]
+
+heading_receiver:             # [restart] NimbRo topic transport v1 input (UDP)
+  bind_address: 0.0.0.0       # local address
+  port: 17001                 # UDP port, [0, 65535] (the robots' launch files use 17001)
+  robots:                     # only these senders are accepted; none: no receiver
+    - {id: 1, address: 127.0.0.1, port: 17101}
+    - {id: 2, address: 127.0.0.1, port: 17102}
+    - {id: 3, address: 127.0.0.1, port: 17103}
+
+pose_output:                  # [restart] fused poses, UDP multicast (docs/pose_packet.md)
+  enabled: false              # true needs key_file (mode 0600; refused if group/others can read it)
+  group: 239.255.43.21        # IPv4 multicast group
+  port: 17010                 # UDP port, [1, 65535]
+  ttl: 1                      # multicast TTL, hops, [0, 255]
+  interface_address: 127.0.0.1  # outgoing interface address (the robot's Wi-Fi address on a robot)
+  loopback: true              # also deliver to listeners on this machine
+  key_file: /etc/twinsight/team.key  # team HMAC key, hex or raw, >= 16 bytes
+  team_id: 1                  # [0, 65535]
+  observer_id: 1              # [0, 65535]
