@@ -155,9 +155,9 @@ HeadingModel HeadingModel::load(const std::string& path) {
   }
   const cv::FileNode root = fs.root();
   const int version = read_int(root, yaml, "format_version");
-  if (version != kModelFormatVersion) {
+  if (version < 1 || version > kModelFormatVersion) {
     throw HeadingModelError(yaml + ": format_version " + std::to_string(version) +
-                            ", this build reads " + std::to_string(kModelFormatVersion));
+                            ", this build reads 1.." + std::to_string(kModelFormatVersion));
   }
   const cv::FileNode l = root["layout"];
   if (l.empty() || !l.isMap()) throw HeadingModelError(yaml + ": missing map 'layout'");
@@ -167,6 +167,21 @@ HeadingModel HeadingModel::load(const std::string& path) {
   m.layout_.block_stride_px = read_int(l, yaml, "block_stride_px");
   m.layout_.nbins = read_int(l, yaml, "nbins");
   m.layout_.crop_top_fraction = read_real(l, yaml, "crop_top_fraction");
+  // Version 1 files predate layout ids: they are all the paper's layout.
+  if (version >= 2) {
+    const cv::FileNode id = l["id"];
+    if (id.empty() || !id.isString()) throw HeadingModelError(yaml + ": layout: missing string 'id'");
+    const std::string name = static_cast<std::string>(id);
+    if (!parse_layout_kind(name, m.layout_.kind)) {
+      throw HeadingModelError(yaml + ": layout: unknown id '" + name +
+                              "' (expected paper or body_cells)");
+    }
+    if (m.layout_.kind == LayoutKind::kBodyCells) {
+      m.layout_.body_cols = read_int(l, yaml, "body_cols");
+      m.layout_.body_rows = read_int(l, yaml, "body_rows");
+      m.layout_.hue_hog = read_int(l, yaml, "hue_hog") != 0;
+    }
+  }
   try {
     m.layout_.validate();
   } catch (const std::invalid_argument& e) {
@@ -212,10 +227,19 @@ void HeadingModel::save(const std::string& prefix) const {
   fs.writeComment("twinsight heading model; the SVM is in the .svm file beside this one.");
   fs << "format_version" << kModelFormatVersion;
   fs << "layout" << "{";
+  fs << "id" << layout_kind_name(layout_.kind);
   fs << "window_px" << layout_.window_px << "cell_px" << layout_.cell_px;
   fs << "block_px" << layout_.block_px << "block_stride_px" << layout_.block_stride_px;
   fs << "nbins" << layout_.nbins << "crop_top_fraction" << layout_.crop_top_fraction;
-  fs << "channels" << "grey_hog,hue_hog,box_centre_u,box_centre_v";
+  if (layout_.kind == LayoutKind::kBodyCells) {
+    fs << "body_cols" << layout_.body_cols << "body_rows" << layout_.body_rows;
+    fs << "hue_hog" << (layout_.hue_hog ? 1 : 0);
+    fs << "channels"
+       << (layout_.hue_hog ? "grey_hog,hue_hog,body_cells(grey,accent,dark),box_centre_u,box_centre_v"
+                           : "grey_hog,body_cells(grey,accent,dark),box_centre_u,box_centre_v");
+  } else {
+    fs << "channels" << "grey_hog,hue_hog,box_centre_u,box_centre_v";
+  }
   fs << "}";
   fs << "feature_length" << layout_.feature_length();
   fs << "num_classes" << kNumClasses << "class_width_deg" << 36.0;

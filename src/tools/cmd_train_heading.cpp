@@ -60,6 +60,10 @@ const char* kUsage =
     "  --jitter F             training box jitter, fraction of box size (0)\n"
     "  --eval-jitter F        box jitter for the evaluation, fraction (0.1)\n"
     "  --window PX            feature window (32)\n"
+    "  --layout ID            paper (default: HOG of the upper box + box centre) or\n"
+    "                         body_cells (also a colour-cell map of the whole box)\n"
+    "  --body-grid CxR        body_cells grid, columns x rows (6x12)\n"
+    "  --no-hue-hog           body_cells without the hue HOG\n"
     "  --foot-to-centre-m M   ground correction from foot pixel to robot centre (0.12)\n"
     "  --verbose              print every foot miss\n";
 
@@ -75,6 +79,10 @@ struct Args {
   double jitter = 0.0;
   double eval_jitter = 0.1;
   int window = 32;
+  heading::LayoutKind layout = heading::LayoutKind::kPaper;
+  int body_cols = heading::FeatureLayout{}.body_cols;
+  int body_rows = heading::FeatureLayout{}.body_rows;
+  bool hue_hog = true;
   bool verbose = false;
   double foot_to_centre_m = geometry::CameraConfig{}.foot_to_centre_m;
 };
@@ -144,6 +152,18 @@ Args parse_args(int argc, char** argv) {
       a.verbose = true;
     } else if (s == "--window") {
       a.window = std::stoi(value());
+    } else if (s == "--layout") {
+      const std::string id = value();
+      if (!heading::parse_layout_kind(id, a.layout)) {
+        throw std::invalid_argument("--layout: unknown id '" + id + "' (paper or body_cells)");
+      }
+    } else if (s == "--no-hue-hog") {
+      a.hue_hog = false;
+    } else if (s == "--body-grid") {
+      const std::string g = value();
+      if (std::sscanf(g.c_str(), "%dx%d", &a.body_cols, &a.body_rows) != 2) {
+        throw std::invalid_argument("--body-grid: expected COLSxROWS, got '" + g + "'");
+      }
     } else {
       throw std::invalid_argument("unknown option '" + s + "'");
     }
@@ -395,6 +415,11 @@ int cmd_train_heading(int argc, char** argv) {
     const Args a = parse_args(argc, argv);
     heading::FeatureLayout layout;
     layout.window_px = a.window;
+    layout.kind = a.layout;
+    layout.body_cols = a.body_cols;
+    layout.body_rows = a.body_rows;
+    layout.hue_hog = a.hue_hog;
+    layout.validate();
     if (!a.data.empty()) {
       const int rc = train(a, layout);
       if (rc != 0) return rc;

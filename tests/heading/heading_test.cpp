@@ -299,14 +299,113 @@ TEST(Model, BadFilesGiveClearErrors) {
   std::ofstream(prefix + "_c.svm") << "this is not a libsvm model\n";
   expect_load_error(prefix + "_c", "_c.svm: not a valid libsvm model");
 
-  std::ofstream(prefix + "_v.yaml") << std::string(yaml).replace(yaml.find("format_version: 1"), 17,
+  std::ofstream(prefix + "_v.yaml") << std::string(yaml).replace(yaml.find("format_version: 2"), 17,
                                                                  "format_version: 9");
   std::ofstream(prefix + "_v.svm") << svm;
-  expect_load_error(prefix + "_v", "format_version 9");
+  expect_load_error(prefix + "_v", "format_version 9, this build reads 1..2");
+
+  std::ofstream(prefix + "_id.yaml") << std::string(yaml).replace(yaml.find("id: paper"), 9,
+                                                                  "id: torso");
+  std::ofstream(prefix + "_id.svm") << svm;
+  expect_load_error(prefix + "_id", "layout: unknown id 'torso'");
 
   std::ofstream(prefix + "_g.yaml") << "%YAML:1.0\n---\n: [ {\n";
   std::ofstream(prefix + "_g.svm") << svm;
   expect_load_error(prefix + "_g", "_g.yaml");
+}
+
+TEST(Model, VersionOneFileLoadsAsThePaperLayout) {
+  // Models written before layout ids (format_version 1, e.g. an older shipped
+  // model) have no 'id' and are the paper's layout.
+  const std::string prefix = temp_prefix("v1");
+  trained().save(prefix);
+  std::string yaml = read_text(prefix + ".yaml");
+  yaml.replace(yaml.find("format_version: 2"), 17, "format_version: 1");
+  yaml.erase(yaml.find("id: paper"), std::string("id: paper").size());
+  std::ofstream(prefix + "_1.yaml") << yaml;
+  std::ofstream(prefix + "_1.svm") << read_text(prefix + ".svm");
+  const HeadingModel back = HeadingModel::load(prefix + "_1");
+  EXPECT_EQ(back.layout().kind, LayoutKind::kPaper);
+  EXPECT_EQ(back.layout().feature_length(), 650);
+}
+
+TEST(Features, BodyCellsLayoutAddsColourCells) {
+  FeatureLayout l;
+  l.kind = LayoutKind::kBodyCells;
+  l.body_cols = 4;
+  l.body_rows = 8;
+  EXPECT_EQ(l.cell_length(), 96);
+  EXPECT_EQ(l.feature_length(), 650 + 96);
+  const FeatureExtractor fx(l);
+  std::mt19937 rng(1);
+  const Drawn d = draw_robot(0, rng);  // Face dot at the top of the head.
+  std::vector<float> f;
+  ASSERT_EQ(fx.extract(d.bgr, d.box, f), CropStatus::kOk);
+  ASSERT_EQ(static_cast<int>(f.size()), 650 + 96);
+  // The red dot (saturated, not green) shows as accent in the top rows only;
+  // the grey body and the green field have none.
+  double accent_top = 0.0, accent_bottom = 0.0;
+  for (int cy = 0; cy < 8; ++cy) {
+    for (int cx = 0; cx < 4; ++cx) {
+      const float a = f[648 + 3 * (cy * 4 + cx) + 1];
+      EXPECT_GE(a, 0.0F);
+      EXPECT_LE(a, 1.0F);
+      (cy < 2 ? accent_top : accent_bottom) += a;
+    }
+  }
+  EXPECT_GT(accent_top, 0.2);
+  EXPECT_EQ(accent_bottom, 0.0);
+  // The box centre stays last.
+  EXPECT_NEAR(f[650 + 96 - 2], (d.box.x + d.box.width / 2) / 320.0, 1e-6);
+  FeatureLayout no_hue = l;
+  no_hue.hue_hog = false;
+  EXPECT_EQ(no_hue.feature_length(), 324 + 96 + 2);
+  std::vector<float> g;
+  ASSERT_EQ(FeatureExtractor(no_hue).extract(d.bgr, d.box, g), CropStatus::kOk);
+  ASSERT_EQ(static_cast<int>(g.size()), 324 + 96 + 2);
+  for (int i = 0; i < 324; ++i) EXPECT_EQ(g[i], f[i]) << i;          // Same grey HOG,
+  for (int i = 0; i < 96; ++i) EXPECT_EQ(g[324 + i], f[648 + i]) << i;  // same cells.
+  FeatureLayout bad = l;
+  bad.body_rows = 0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+TEST(Model, BodyCellsModelRoundTrip) {
+  FeatureLayout l;
+  l.kind = LayoutKind::kBodyCells;
+  l.window_px = 24;
+  l.body_cols = 4;
+  l.body_rows = 8;
+  l.hue_hog = false;
+  const FeatureExtractor fx(l);
+  const DataSet train = make_set(12, 21, fx);
+  TrainOptions o = small_grid();
+  o.log2_c = {3};
+  o.log2_gamma = {-5};
+  const HeadingModel m = train_heading_model(train.features, train.labels, l, o);
+  const std::string prefix = temp_prefix("cells");
+  m.save(prefix);
+  EXPECT_NE(read_text(prefix + ".yaml").find("id: body_cells"), std::string::npos);
+  const HeadingModel back = HeadingModel::load(prefix);
+  EXPECT_EQ(back.layout().kind, LayoutKind::kBodyCells);
+  EXPECT_EQ(back.layout().body_cols, 4);
+  EXPECT_EQ(back.layout().body_rows, 8);
+  EXPECT_EQ(back.layout().window_px, 24);
+  EXPECT_FALSE(back.layout().hue_hog);
+  const DataSet test = make_set(2, 8, fx);
+  for (const auto& f : test.features) {
+    HeadingPrediction a, b;
+    ASSERT_TRUE(m.predict(f, a));
+    ASSERT_TRUE(back.predict(f, b));
+    EXPECT_EQ(a.best_class, b.best_class);
+    for (int k = 0; k < kNumClasses; ++k) EXPECT_NEAR(a.probability[k], b.probability[k], 1e-5);
+  }
+  // A paper-layout feature vector does not fit this model.
+  const FeatureExtractor paper{FeatureLayout{}};
+  std::vector<float> x;
+  ASSERT_EQ(paper.extract(test.drawn[0].bgr, test.drawn[0].box, x), CropStatus::kOk);
+  HeadingPrediction p;
+  EXPECT_FALSE(back.predict(x, p));
 }
 
 TEST(Estimator, FillsObservationAndFlagsClippedBoxes) {

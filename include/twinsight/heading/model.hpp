@@ -1,7 +1,7 @@
 // Trained heading classifier: a libsvm C-SVC (RBF, probability outputs) plus
 // its feature layout and [0, 1] scaling. Stored as two files beside each other:
 //   PREFIX.svm   libsvm model (svm_save_model)
-//   PREFIX.yaml  cv::FileStorage: format_version, feature layout,
+//   PREFIX.yaml  cv::FileStorage: format_version, feature layout (with its id),
 //                feature_length, scale_min/scale_max, classes, metadata
 // Classes (DESIGN.md section 3): 10 classes of 36 deg; class k is centred on
 // k * 36 deg of the relative heading rho (rho = pi: faces the camera).
@@ -22,7 +22,8 @@ struct svm_node;
 namespace twinsight::heading {
 
 constexpr int kNumClasses = 10;
-constexpr int kModelFormatVersion = 1;
+/// Written by save(); load() reads 1 (the paper's layout, no layout id) to this.
+constexpr int kModelFormatVersion = 2;
 
 /// Centre of class k (k * 36 deg), wrapped to (-pi, pi].
 double class_centre_rad(int k);
@@ -63,7 +64,7 @@ class HeadingModel {
 
   /// Loads PREFIX.svm + PREFIX.yaml; `path` may be the prefix or either file.
   /// Throws HeadingModelError for missing/corrupt files, a format version
-  /// other than kModelFormatVersion, a model without probability outputs, or
+  /// outside 1..kModelFormatVersion, an unknown layout id, a model without probability outputs, or
   /// a feature length that disagrees with the layout / scaling / SVs.
   static HeadingModel load(const std::string& path);
   /// Writes PREFIX.svm and PREFIX.yaml. Throws HeadingModelError on failure.
