@@ -36,10 +36,15 @@ source:                       # [restart] the whole section
     first_source_port: 17101  # robot i (from 0) sends from this port + i, [0, 65000]; 0 = ephemeral
     paced: true               # true: real time; false: as fast as rendered
     seed: -1                  # world seed, [-1, 2^30]; -1 = the scenario's seed
+  fault:                      # fault injection (tests, soak): the source vanishes and comes back
+    vanish_after_frames: 0    # good frames before read() fails as if unplugged, frames, [0, 1e9]; 0 = off
+    vanish_for_ms: 2000       # then open() fails for this long, ms, [0, 600000]; the capture thread reopens with backoff
+    repeat: false             # true: vanish again every vanish_after_frames frames after each return
 
 logging:
   level: info                 # trace | debug | info | warn | error | critical | off (--log-level wins)
   status_period_s: 5          # period of the one-line status log and systemd STATUS=, s, [0.05, 3600]
+  latency_histogram_path: ""  # at exit: capture-to-output latency histogram as CSV (0.1 ms bins); "" = off
 
 pipeline:
   queue_capacity_frames: 2    # [restart] frame queue length, frames, [1, 64]; newest frame wins
@@ -126,3 +131,4 @@ pose_output:                  # [restart] fused poses, UDP multicast (docs/pose_
   key_file: /etc/twinsight/team.key  # team HMAC key, hex or raw, >= 16 bytes
   team_id: 1                  # [0, 65535]
   observer_id: 1              # [0, 65535]
+  fault_fail_every_n_sends: 0 # fault injection: every Nth datagram goes to port 0 and fails in the socket (counted), [0, 1e6]; 0 = off

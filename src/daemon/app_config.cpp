@@ -85,6 +85,7 @@ LoggingConfig parse_logging_config(const config::Map& m) {
   LoggingConfig c;
   m.read_choice("level", c.level, {"trace", "debug", "info", "warn", "error", "critical", "off"});
   m.read("status_period_s", c.status_period_s, 0.05, 3600.0);
+  m.read("latency_histogram_path", c.latency_histogram_path);
   m.finish();
   return c;
 }

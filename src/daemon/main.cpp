@@ -27,6 +27,7 @@
 #include <opencv2/core/utility.hpp>
 #include <spdlog/spdlog.h>
 
+#include "twinsight/core/histogram.hpp"
 #include "twinsight/daemon/app_config.hpp"
 #include "twinsight/daemon/config_handover.hpp"
 #include "twinsight/daemon/pipeline.hpp"
@@ -190,12 +191,16 @@ class Daemon {
     pose::PoseSender* out = sender.get();
     pipeline.set_output([this, out, observer_heading = cfg->camera.observer_heading_rad](
                             const FrameResult& result) {
-      if (out == nullptr) return;
+      if (out == nullptr) {
+        record_latency(result.captured_ns, monotonic_now());  // output off: the pipeline's end
+        return;
+      }
       pipeline::ObserverPose observer;
       observer.heading_known = true;  // fixed camera: camera.observer_heading_rad
       observer.heading_rad = observer_heading;
       if (out->send(pipeline::build_pose_packet(result.out, observer)) == pose::SendResult::kQueued) {
         packets_.out.fetch_add(1, std::memory_order_relaxed);
+        record_latency(result.captured_ns, 0);  // stamped once the datagram is on the socket
       }
     });
     pipeline_ = &pipeline;
@@ -230,6 +235,7 @@ class Daemon {
     spdlog::info("stopped: {} frames captured, {} processed, {} dropped, {} source failures",
                  capture.frames(), pipeline.stats().frames.load(), queue.dropped(),
                  capture.read_failures() + capture.open_failures());
+    finish_latency();
     capture_ = nullptr;
     pipeline_ = nullptr;
     queue_ = nullptr;
@@ -378,12 +384,49 @@ class Daemon {
     s.packets_out = now.packets_out - last_.packets_out;
     s.packets_bad = now.packets_bad - last_.packets_bad;
     s.config_generation = handover_.generation();
+    s.source_reopens_total = capture_->reopens();
+    if (receiver_ != nullptr) s.unknown_senders_total = receiver_->counters().unknown_sender;
+    if (sender_ != nullptr) s.send_errors_total = sender_->counters().send_errors;
+    s.latency = summarize(latency_period_);
+    s.latency_total = summarize(latency_total_);
+    latency_period_.reset();
     last_ = now;
     spdlog::info("{}", format_status(s));
     if (capture_->state() == io::CaptureState::kReopening) {
       spdlog::warn("source {} is being reopened: {}", capture_->describe(), capture_->last_error());
     }
     notify("STATUS=" + format_systemd_status(s));
+  }
+
+  /// Pipeline thread: hands one frame's capture-to-output latency to the Asio thread, which
+  /// owns the histograms. done_ns == 0: the end is stamped there, after the pose datagram
+  /// posted just before (same io_context, FIFO) was handed to the socket.
+  void record_latency(TimeNs captured_ns, TimeNs done_ns) {
+    if (captured_ns == 0) return;
+    asio::post(io_, [this, captured_ns, done_ns] {
+      const TimeNs end = done_ns != 0 ? done_ns : monotonic_now();
+      const double ms = static_cast<double>(end - captured_ns) * 1e-6;
+      latency_period_.add(ms);
+      latency_total_.add(ms);
+    });
+  }
+
+  static StatusSample::Latency summarize(const Histogram& h) {
+    return {h.count(), h.percentile(0.5), h.percentile(0.99), h.max()};
+  }
+
+  /// Asio thread, at exit: logs the totals and writes logging.latency_histogram_path.
+  void finish_latency() {
+    const StatusSample::Latency t = summarize(latency_total_);
+    spdlog::info("latency capture -> output over {} frames: p50 {:.2f} ms, p99 {:.2f} ms, max "
+                 "{:.2f} ms", t.count, t.p50_ms, t.p99_ms, t.max_ms);
+    const std::string& path = handover_.current()->logging.latency_histogram_path;
+    if (path.empty()) return;
+    if (const std::string err = write_histogram_csv_file(latency_total_, "ms", path); !err.empty()) {
+      spdlog::error("logging.latency_histogram_path: {}", err);
+    } else {
+      spdlog::info("latency histogram written to {}", path);
+    }
   }
 
   void start_watchdog() {
@@ -427,6 +470,9 @@ class Daemon {
   Pipeline* pipeline_ = nullptr;
   io::SpscQueue<Frame>* queue_ = nullptr;
   Totals last_;
+  // Capture-to-output latency, ms, 0.1 ms bins up to 500 ms (Asio thread only).
+  Histogram latency_period_{0.1, 5000};
+  Histogram latency_total_{0.1, 5000};
   bool stopping_ = false;  // Asio thread only
   int exit_code_ = 0;
 };

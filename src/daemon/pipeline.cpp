@@ -32,6 +32,7 @@ void Pipeline::process(const Frame& frame) {
   }
   result_.seq = frame.seq;
   result_.stamp_ns = frame.stamp_ns;
+  result_.captured_ns = frame.captured_ns;
   result_.config_generation = generation_;
   result_.out.observations.clear();
   result_.out.stamp_ns = frame.stamp_ns;

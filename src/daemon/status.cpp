@@ -26,6 +26,17 @@ std::string format_status(const StatusSample& s) {
                 static_cast<unsigned long long>(s.packets_out),
                 static_cast<unsigned long long>(s.packets_bad),
                 static_cast<unsigned long long>(s.config_generation));
+  out += buf;
+  for (const auto& [name, l] : {std::pair{"latency_ms", &s.latency},
+                                std::pair{"latency_total_ms", &s.latency_total}}) {
+    std::snprintf(buf, sizeof buf, " %s[p50=%.2f p99=%.2f max=%.2f n=%llu]", name, l->p50_ms,
+                  l->p99_ms, l->max_ms, static_cast<unsigned long long>(l->count));
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, " faults[reopens=%llu unknown_sender=%llu send_errors=%llu]",
+                static_cast<unsigned long long>(s.source_reopens_total),
+                static_cast<unsigned long long>(s.unknown_senders_total),
+                static_cast<unsigned long long>(s.send_errors_total));
   return out + buf;
 }
 

@@ -120,7 +120,8 @@ void CaptureThread::run() {
     if (stop_.load()) break;
     if (s.is_ok()) {
       io_errors = 0;
-      if (frame.stamp_ns == 0) frame.stamp_ns = monotonic_now();
+      frame.captured_ns = monotonic_now();
+      if (frame.stamp_ns == 0) frame.stamp_ns = frame.captured_ns;
       queue_.push(std::move(frame));
       frame = Frame{};
       frames_.fetch_add(1);

@@ -63,6 +63,13 @@ SourceConfig parse_source_config(const config::Map& m) {
     sim.read("seed", c.sim.seed, -1, 1 << 30);
     sim.finish();
   }
+  {
+    const config::Map fault = m.map("fault");
+    fault.read("vanish_after_frames", c.fault.vanish_after_frames, 0, 1'000'000'000);
+    fault.read("vanish_for_ms", c.fault.vanish_for_ms, 0, 600'000);
+    fault.read("repeat", c.fault.repeat);
+    fault.finish();
+  }
   m.read("read_timeout_ms", c.read_timeout_ms, 10, 60000);
   m.read("playback_fps", c.playback_fps, 0.0, 1000.0);
   std::string end = "reopen";
@@ -78,7 +85,8 @@ SourceConfig parse_source_config(const config::Map& m) {
   return c;
 }
 
-MadeSource make_source(const SourceConfig& cfg) {
+namespace {
+MadeSource make_plain_source(const SourceConfig& cfg) {
   switch (cfg.kind) {
     case SourceKind::kV4l2:
       return {std::make_unique<V4l2Source>(cfg), Status::ok()};
@@ -92,6 +100,15 @@ MadeSource make_source(const SourceConfig& cfg) {
       return {std::make_unique<SimSource>(cfg), Status::ok()};
   }
   return {nullptr, Status::error(StatusCode::kInvalidInput, cfg.uri + ": unknown source kind")};
+}
+}  // namespace
+
+MadeSource make_source(const SourceConfig& cfg) {
+  MadeSource made = make_plain_source(cfg);
+  if (made.source && cfg.fault.vanish_after_frames > 0) {
+    made.source = std::make_unique<FaultySource>(std::move(made.source), cfg.fault);
+  }
+  return made;
 }
 
 }  // namespace twinsight::io

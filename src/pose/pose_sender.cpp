@@ -37,6 +37,7 @@ PoseOutputConfig parse_pose_output_config(const config::Map& m) {
   m.read("key_file", c.key_file);
   m.read("team_id", c.team_id, 0, 65535);
   m.read("observer_id", c.observer_id, 0, 65535);
+  m.read("fault_fail_every_n_sends", c.fault_fail_every_n_sends, 0, 1'000'000);
   std::string error;
   if (!detail::parse_group(c.group, m.where("group"), error)) {
     m.fail("group", "an IPv4 multicast address (224.0.0.0/4, e.g. 239.255.43.21)");
@@ -136,10 +137,13 @@ SendResult PoseSender::send(PosePacket packet) {
     return SendResult::kEncodeError;
   }
   st.pending.fetch_add(1, std::memory_order_relaxed);
-  st.queued.fetch_add(1, std::memory_order_relaxed);
-  asio::post(st.socket.get_executor(), [state = state_, bytes]() {
+  const std::uint64_t n = st.queued.fetch_add(1, std::memory_order_relaxed) + 1;
+  const bool fail = config_.fault_fail_every_n_sends > 0 &&
+                    n % static_cast<std::uint64_t>(config_.fault_fail_every_n_sends) == 0;
+  asio::post(st.socket.get_executor(), [state = state_, bytes, fail]() {
     State& s = *state;
-    s.socket.async_send_to(asio::buffer(*bytes), s.destination,
+    const udp::endpoint to = fail ? udp::endpoint(s.destination.address(), 0) : s.destination;
+    s.socket.async_send_to(asio::buffer(*bytes), to,
                            [state, bytes](const boost::system::error_code& ec, std::size_t n) {
                              if (ec || n != bytes->size()) {
                                state->send_errors.fetch_add(1, std::memory_order_relaxed);

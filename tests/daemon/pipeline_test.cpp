@@ -120,9 +120,17 @@ TEST(Status, FormatsOneLine) {
   s.total_ms = 13.0;
   s.packets_out = 58;
   s.config_generation = 3;
+  s.latency = {58, 14.2, 20.5, 22.25};
+  s.latency_total = {1000, 14.1, 21.0, 40.0};
+  s.source_reopens_total = 1;
+  s.unknown_senders_total = 7;
+  s.send_errors_total = 2;
   EXPECT_EQ(format_status(s),
             "status: src=gst:x state=streaming fps_in=30.0 fps_out=29.0 drops=2 (total 5) "
-            "src_failures=0 ms[total=13.00 detect=12.50] packets in/out/bad=0/58/0 cfg=3");
+            "src_failures=0 ms[total=13.00 detect=12.50] packets in/out/bad=0/58/0 cfg=3 "
+            "latency_ms[p50=14.20 p99=20.50 max=22.25 n=58] "
+            "latency_total_ms[p50=14.10 p99=21.00 max=40.00 n=1000] "
+            "faults[reopens=1 unknown_sender=7 send_errors=2]");
   EXPECT_EQ(format_systemd_status(s), "streaming: 30.0 fps in, 29.0 fps out, 5 drops, 13.0 ms/frame");
 }
 

@@ -31,6 +31,9 @@ namespace twinsight::daemon {
 struct LoggingConfig {
   std::string level = "info";   ///< trace, debug, info, warn, error, critical, off.
   double status_period_s = 5.0; ///< Period of the one-line status log and STATUS=.
+  /// Where the daemon writes its cumulative capture-to-output latency histogram (CSV,
+  /// bin_lo_ms,bin_hi_ms,count) at exit; "" = not written.
+  std::string latency_histogram_path;
 };
 LoggingConfig parse_logging_config(const config::Map& m);
 

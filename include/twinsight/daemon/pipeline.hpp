@@ -29,6 +29,7 @@ namespace twinsight::daemon {
 struct FrameResult {
   std::uint64_t seq = 0;              ///< Frame::seq.
   TimeNs stamp_ns = 0;                ///< Frame::stamp_ns (exposure time).
+  TimeNs captured_ns = 0;             ///< Frame::captured_ns (capture thread got it).
   TimeNs done_ns = 0;                 ///< CLOCK_MONOTONIC when the last stage finished.
   std::uint64_t config_generation = 0;
   /// detector -> heading -> foot -> ground -> tracklets -> identified robots.

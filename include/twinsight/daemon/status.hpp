@@ -32,9 +32,23 @@ struct StatusSample {
   double total_ms = 0.0;            ///< Mean pipeline ms per frame (all stages + output).
   std::uint64_t packets_in = 0, packets_out = 0, packets_bad = 0;  ///< In the period.
   std::uint64_t config_generation = 1;
+  /// Capture-to-output latency: from the capture thread getting the frame to its pose packet
+  /// being handed to the socket (the pipeline's end when pose output is off), ms.
+  struct Latency {
+    std::uint64_t count = 0;  ///< Frames measured.
+    double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
+  };
+  Latency latency;        ///< In the period.
+  Latency latency_total;  ///< Since start.
+  // Faults survived, since start (issue 7).
+  std::uint64_t source_reopens_total = 0;   ///< Successful reopens of a failed source.
+  std::uint64_t unknown_senders_total = 0;  ///< Heading datagrams from unconfigured senders.
+  std::uint64_t send_errors_total = 0;      ///< Pose datagrams the socket refused.
 };
 
-/// "status: src=... state=streaming fps_in=30.0 fps_out=30.0 drops=0 (total 0) ..."
+/// "status: src=... state=streaming fps_in=30.0 fps_out=30.0 drops=0 (total 0) ...
+///  latency_ms[p50=.. p99=.. max=.. n=..] latency_total_ms[p50=.. p99=.. max=.. n=..]
+///  faults[reopens=.. unknown_sender=.. send_errors=..]"
 std::string format_status(const StatusSample& s);
 /// Shorter text for sd_notify STATUS=.
 std::string format_systemd_status(const StatusSample& s);

@@ -6,6 +6,7 @@
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/core/status.hpp"
+#include "twinsight/io/fault_source.hpp"
 #include "twinsight/io/frame_source.hpp"
 
 namespace twinsight::io {
@@ -55,6 +56,8 @@ struct SourceConfig {
     bool paced = true;              ///< Real time (false: as fast as rendered).
     int seed = -1;                  ///< -1 = the scenario's seed.
   } sim;
+  /// Section `source.fault`: make the source vanish and return on purpose (fault_source.hpp).
+  SourceFaultConfig fault;
 };
 
 /// Parses the `source:` mapping (all keys optional, defaults above); ends with m.finish().
@@ -62,7 +65,8 @@ struct SourceConfig {
 /// an unknown uri scheme.
 SourceConfig parse_source_config(const config::Map& m);
 
-/// Builds the source the config names (not opened yet).
+/// Builds the source the config names (not opened yet), wrapped in a FaultySource when
+/// source.fault.vanish_after_frames > 0.
 struct MadeSource {
   std::unique_ptr<FrameSource> source;
   Status status;

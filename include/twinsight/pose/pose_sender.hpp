@@ -33,10 +33,13 @@ struct PoseOutputConfig {
   std::string key_file = "/etc/twinsight/team.key";  ///< See key.hpp (mode 0600).
   int team_id = 0;                                   ///< 0..65535.
   int observer_id = 0;  ///< 0..65535; this sender's id within the team.
+  /// Fault injection (issue 7): every Nth datagram is addressed to UDP port 0, which the
+  /// kernel refuses (EINVAL), so it fails in the socket and counts as a send error. 0 = off.
+  int fault_fail_every_n_sends = 0;
 };
 
 /// Reads enabled, group, port, ttl, interface_address, loopback, key_file, team_id,
-/// observer_id from `m` (the `pose_output` mapping); checks the group is IPv4 multicast and the
+/// observer_id, fault_fail_every_n_sends from `m` (the `pose_output` mapping); checks the group is IPv4 multicast and the
 /// interface an IPv4 address; calls m.finish(). Throws config::ConfigError.
 PoseOutputConfig parse_pose_output_config(const config::Map& m);
 
