@@ -93,6 +93,7 @@ twinsight_component(core)
 twinsight_component(config   DEPS core)
 twinsight_component(geometry DEPS core config)
 twinsight_component(dataset  DEPS core config)
+twinsight_component(plot     DEPS core dataset)
 twinsight_component(net      DEPS core config)
 twinsight_component(pose     DEPS core config)
 twinsight_component(track    DEPS core config)
@@ -107,6 +108,8 @@ twinsight_component(eval     DEPS core config dataset geometry metrics track ide
 twinsight_component(io       DEPS core config sim)
 twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io)
 twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon)
+# eval writes its PNG plots with the plot component (kept as a separate line for easy merges).
+target_link_libraries(twinsight_eval PUBLIC twinsight_plot)
 
 # The embedded default config is config/twinsight.yaml, compiled in.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/twinsight.yaml)

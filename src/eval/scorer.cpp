@@ -141,6 +141,38 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
     ++t_.id_frames;
     if (id_right) ++t_.id_frames_right;
   }
+
+  // Per-robot record for the plots (reads the matching above, changes no metric).
+  for (const auto& g : truth) {
+    RobotFrame rf;
+    rf.frame = frame;
+    rf.robot_id = g.robot_id;
+    rf.distance_m = std::hypot(g.ground_xy_m.x, g.ground_xy_m.y);
+    rf.fallen = g.fallen;
+    const auto vit = std::find(visible.begin(), visible.end(), &g);
+    const int j = vit == visible.end() ? -1 : det_of_truth[static_cast<std::size_t>(vit - visible.begin())];
+    if (vit == visible.end() || j < 0) {
+      rf.state = vit == visible.end() ? RobotFrameState::kNotVisible : RobotFrameState::kMissed;
+      t_.robot_frames.push_back(rf);
+      continue;
+    }
+    const Observation& d = dets[static_cast<std::size_t>(j)];
+    if (d.foot_status != FootStatus::kNotComputed) {
+      rf.foot_error_px = std::hypot(d.foot_px.x - g.foot_px.x, d.foot_px.y - g.foot_px.y);
+    }
+    if (d.has_heading) rf.heading_error_rad = angle_distance(d.rel_heading_rad, g.rel_heading_rad);
+    if (d.ground_status == GroundStatus::kValid) {
+      rf.ground_error_m = std::hypot(d.ground_xy_m.x - g.ground_xy_m.x, d.ground_xy_m.y - g.ground_xy_m.y);
+    }
+    const track::Tracklet* tr = tracklet_of_det(j);
+    if (tr != nullptr) {
+      const auto it = robot_of_tracklet.find(tr->id);
+      rf.label = it == robot_of_tracklet.end() ? -1 : it->second;
+    }
+    rf.state = rf.label < 0 ? RobotFrameState::kUnlabelled
+                            : (rf.label == g.robot_id ? RobotFrameState::kRight : RobotFrameState::kWrong);
+    t_.robot_frames.push_back(rf);
+  }
 }
 
 std::string format_markdown(const Table1& t, const metrics::SequenceReport& mot) {

@@ -2,11 +2,13 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "twinsight/config/reader.hpp"
+#include "twinsight/eval/plots.hpp"
 #include "twinsight/eval/runner.hpp"
 #include "twinsight/metrics/mot_io.hpp"
 #include "twinsight/metrics/mot_metrics.hpp"
@@ -21,7 +23,9 @@ void usage() {
                "       twinsight eval --mot GT_FILE RESULT_FILE\n"
                "Runs the pipeline offline over each sequence (docs/sequence_format.md) and\n"
                "prints the paper's Table 1 (markdown) and MOT metrics; --out writes\n"
-               "DIR/<seq>.md and DIR/<seq>.json. --config takes the processor sections\n"
+               "DIR/<seq>.md, DIR/<seq>.json and the PNG plots DIR/<seq>/error_vs_distance.png,\n"
+               "identity_timeline.png and ms_per_frame.png (docs/evaluation.md, Plots).\n"
+               "--config takes the processor sections\n"
                "(detector, heading, foot, camera, tracker, identifier, heading_store) of a\n"
                "twinsight YAML file; the sequence's own camera.yaml and poses are used.\n");
 }
@@ -101,6 +105,10 @@ int cmd_eval(int argc, char** argv) {
       if (!out_dir.empty()) {
         std::ofstream(out_dir + "/" + name + ".md") << md;
         std::ofstream(out_dir + "/" + name + ".json") << js << "\n";
+        std::vector<std::string> written;
+        const Status st = eval::write_eval_plots(r, name, out_dir + "/" + name, written);
+        if (!st.is_ok()) throw std::runtime_error(st.message);
+        for (const auto& p : written) std::printf("wrote %s\n", p.c_str());
       }
     }
   } catch (const std::exception& e) {

@@ -15,6 +15,8 @@
 //   robot's id. An identity switch is a change of the label a robot carries
 //   between two frames where it carries one.
 #pragma once
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -37,6 +39,29 @@ struct ScoreOptions {
   double ground_max_distance_m = 5.0;
 };
 
+/// What one ground-truth robot was in one frame, for the plots (eval/plots.hpp).
+enum class RobotFrameState : std::uint8_t {
+  kNotVisible,  ///< No visible pixel.
+  kMissed,      ///< Visible, matched by no detection (IoU >= min_iou).
+  kUnlabelled,  ///< Detected; its tracklet carried no label (or no tracklet).
+  kRight,       ///< Its tracklet carried the robot's id.
+  kWrong,       ///< Its tracklet carried another robot's id.
+};
+
+/// One robot in one frame; every truth robot of every frame, any distance or
+/// visibility (no metric of Table1 reads these). Errors are NaN when not measured.
+struct RobotFrame {
+  int frame = 0;
+  int robot_id = 0;
+  double distance_m = 0.0;  ///< True ground distance from the observer.
+  bool fallen = false;
+  RobotFrameState state = RobotFrameState::kNotVisible;
+  int label = -1;  ///< Label its tracklet carried; -1 none.
+  double heading_error_rad = std::numeric_limits<double>::quiet_NaN();  ///< |rho error|.
+  double foot_error_px = std::numeric_limits<double>::quiet_NaN();      ///< Euclidean.
+  double ground_error_m = std::numeric_limits<double>::quiet_NaN();     ///< Valid ground points.
+};
+
 struct Table1 {
   int frames = 0;
   int eligible = 0, detected = 0;
@@ -50,6 +75,7 @@ struct Table1 {
   int id_frames = 0, id_frames_right = 0;
   std::map<int, int> id_switches;         ///< Per robot.
   std::map<int, int> id_labelled_frames;  ///< Per robot: frames it carried a label.
+  std::vector<RobotFrame> robot_frames;   ///< Per robot per frame, for the plots.
 
   [[nodiscard]] double detection_rate() const { return eligible ? double(detected) / eligible : 0; }
   [[nodiscard]] double fp_per_1000_frames() const { return frames ? 1000.0 * false_positives / frames : 0; }

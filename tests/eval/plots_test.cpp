@@ -1,0 +1,154 @@
+#include "twinsight/eval/plots.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "twinsight/core/angle.hpp"
+#include "twinsight/eval/scorer.hpp"
+
+namespace twinsight::eval {
+namespace {
+
+dataset::RobotTruth robot(int id, cv::Rect2f box, double dist_m, double vis = 1.0) {
+  dataset::RobotTruth r;
+  r.robot_id = id;
+  r.box = box;
+  r.visible_fraction = vis;
+  r.ground_xy_m = {dist_m, 0.0};
+  r.foot_px = {box.x + box.width / 2, box.y + box.height};
+  r.rel_heading_rad = 1.0;
+  return r;
+}
+
+Observation detection(cv::Rect2f box, cv::Point2f foot, double rel_heading, double ground_x_m) {
+  Observation o;
+  o.box = box;
+  o.foot_status = FootStatus::kSegmented;
+  o.foot_px = foot;
+  o.has_heading = true;
+  o.rel_heading_rad = rel_heading;
+  o.ground_status = GroundStatus::kValid;
+  o.ground_xy_m = {ground_x_m, 0.0};
+  return o;
+}
+
+track::Tracklet tracklet(int id, const Observation& o) {
+  track::Tracklet t;
+  t.id = id;
+  t.state = track::TrackletState::kConfirmed;
+  track::TrackletSample s;
+  s.detected = true;
+  s.obs = o;
+  t.history.push_front(s);
+  return t;
+}
+
+// Frame with robots 1 (right), 2 (wrong label 1), 3 (detected, no label),
+// 4 (visible, missed), 5 (not visible).
+Scorer scored_frames(int frames) {
+  Scorer sc;
+  const cv::Rect2f a(100, 100, 50, 100), b(400, 100, 50, 100), c(700, 100, 50, 100),
+      d(900, 100, 50, 100);
+  const std::vector<dataset::RobotTruth> truth = {robot(1, a, 2.0), robot(2, b, 3.0),
+                                                  robot(3, c, 4.0), robot(4, d, 5.0),
+                                                  robot(5, {}, 7.0, 0.0)};
+  pipeline::FrameOutput out;
+  out.observations = {detection(a, {125, 200}, 1.1, 2.1), detection(b, {425, 210}, 2.0, 2.7),
+                      detection(c, {725, 200}, 1.0, 4.0)};
+  out.tracklets = {tracklet(10, out.observations[0]), tracklet(11, out.observations[1]),
+                   tracklet(12, out.observations[2])};
+  for (int f = 0; f < frames; ++f) sc.add_frame(f, truth, out, {{10, 1}, {11, 1}, {12, -1}});
+  return sc;
+}
+
+int count_color(const cv::Mat& img, const cv::Scalar& c, int tol = 30) {
+  int n = 0;
+  for (int y = 0; y < img.rows; ++y) {
+    for (int x = 0; x < img.cols; ++x) {
+      const auto& p = img.at<cv::Vec3b>(y, x);
+      if (std::abs(p[0] - c[0]) <= tol && std::abs(p[1] - c[1]) <= tol && std::abs(p[2] - c[2]) <= tol) ++n;
+    }
+  }
+  return n;
+}
+
+TEST(EvalPlots, ScorerRecordsEveryRobotOfEveryFrame) {
+  const Scorer sc = scored_frames(2);
+  const auto& rf = sc.table().robot_frames;
+  ASSERT_EQ(rf.size(), 10U);
+  EXPECT_EQ(rf[0].state, RobotFrameState::kRight);
+  EXPECT_EQ(rf[1].state, RobotFrameState::kWrong);
+  EXPECT_EQ(rf[1].label, 1);
+  EXPECT_EQ(rf[2].state, RobotFrameState::kUnlabelled);
+  EXPECT_EQ(rf[3].state, RobotFrameState::kMissed);
+  EXPECT_EQ(rf[4].state, RobotFrameState::kNotVisible);
+  EXPECT_EQ(rf[9].frame, 1);
+  EXPECT_NEAR(rad_to_deg(rf[0].heading_error_rad), rad_to_deg(0.1), 1e-9);
+  EXPECT_NEAR(rf[1].foot_error_px, 10.0, 1e-6);
+  EXPECT_NEAR(rf[1].ground_error_m, 0.3, 1e-9);
+  EXPECT_DOUBLE_EQ(rf[3].distance_m, 5.0);
+  EXPECT_TRUE(std::isnan(rf[3].heading_error_rad));
+  EXPECT_TRUE(std::isnan(rf[4].foot_error_px));
+  // The metrics are those of the same frames without the records.
+  EXPECT_EQ(sc.table().eligible, 8);
+  EXPECT_EQ(sc.table().detected, 6);
+  EXPECT_EQ(sc.table().id_frames, 2);
+  EXPECT_EQ(sc.table().id_frames_right, 0);
+}
+
+TEST(EvalPlots, BinnedMedianSkipsNanAndSparseBins) {
+  std::vector<double> centres, medians;
+  binned_median({0.1, 0.2, 0.3, 0.4, 1.2, 1.3, NAN}, {1, 5, 3, NAN, 9, 9, 4}, 0.5, 2, centres,
+                medians);
+  ASSERT_EQ(centres.size(), 2U);
+  EXPECT_DOUBLE_EQ(centres[0], 0.25);
+  EXPECT_DOUBLE_EQ(medians[0], 3.0);
+  EXPECT_DOUBLE_EQ(centres[1], 1.25);
+  EXPECT_DOUBLE_EQ(medians[1], 9.0);
+}
+
+TEST(EvalPlots, TimelineShowsRightWrongNoneMissedAndUnseen) {
+  const Scorer sc = scored_frames(50);
+  const cv::Mat img = render_identity_timeline(sc.table(), "t");
+  EXPECT_EQ(img.cols, 900);
+  EXPECT_EQ(img.rows, 120 + 56 * 5);
+  for (const cv::Scalar& c : {cv::Scalar(115, 158, 0), cv::Scalar(0, 94, 213),
+                              cv::Scalar(0, 159, 230), cv::Scalar(160, 160, 160)}) {
+    EXPECT_GT(count_color(img, c, 10), 5000) << c;  // a whole row each, legend aside
+  }
+}
+
+TEST(EvalPlots, ErrorVsDistanceHasThreePanelsAndEmptyDataRenders) {
+  const Scorer sc = scored_frames(5);
+  const cv::Mat img = render_error_vs_distance(sc.table(), "t");
+  EXPECT_EQ(img.size(), cv::Size(900, 900));
+  EXPECT_GT(count_color(img, cv::Scalar(0, 94, 213), 20), 100);  // binned medians
+  const cv::Mat empty = render_error_vs_distance(Table1{}, "empty");
+  EXPECT_EQ(empty.size(), cv::Size(900, 900));
+  EXPECT_EQ(render_ms_per_frame({}, "empty").size(), cv::Size(900, 500));
+}
+
+TEST(EvalPlots, WritesThePngsAndSkipsMsPerFrameWithoutTimes) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("twinsight_eval_plots_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  RunResult r;
+  r.table = scored_frames(3).table();
+  std::vector<std::string> written;
+  ASSERT_TRUE(write_eval_plots(r, "seq", (dir / "a").string(), written).is_ok());
+  EXPECT_EQ(written.size(), 2U);
+  EXPECT_FALSE(std::filesystem::exists(dir / "a" / "ms_per_frame.png"));
+  r.frame_ms = {5.0, 6.0, 5.5};
+  written.clear();
+  ASSERT_TRUE(write_eval_plots(r, "seq", (dir / "b").string(), written).is_ok());
+  ASSERT_EQ(written.size(), 3U);
+  for (const auto& p : written) EXPECT_FALSE(cv::imread(p).empty()) << p;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace twinsight::eval
