@@ -140,6 +140,18 @@ Scenario parse_scenario(const config::Map& m) {
     c.read("ball", S.ball);
     c.read("ball_x_m", S.ball_x_m, -20.0, 20.0);
     c.read("ball_y_m", S.ball_y_m, -20.0, 20.0);
+    c.read("ball_vx_mps", S.ball_vx_mps, -10.0, 10.0);
+    c.read("ball_vy_mps", S.ball_vy_mps, -10.0, 10.0);
+    c.read("ball_friction_mps2", S.ball_friction_mps2, 0.0, 10.0);
+    c.read("ball_kicks", S.ball_kicks, 0, -3600.0, 3600.0);
+    for (std::size_t i = 0; i < S.ball_kicks.size(); i += 3) {
+      const bool bad_t = i + 2 >= S.ball_kicks.size() || S.ball_kicks[i] < 0.0 ||
+                         (i > 0 && S.ball_kicks[i] < S.ball_kicks[i - 3]);
+      const bool bad_v = !bad_t && (std::abs(S.ball_kicks[i + 1]) > 10.0 || std::abs(S.ball_kicks[i + 2]) > 10.0);
+      if (bad_t || bad_v) {
+        c.fail("ball_kicks", "t_s, vx_mps, vy_mps triples, t_s >= 0 ascending, speeds in [-10, 10]");
+      }
+    }
     c.read("people", S.people, 0, 30);
     c.read("tables", S.tables, 0, 10);
     c.read("walls", S.walls);
@@ -177,6 +189,7 @@ Scenario parse_scenario(const config::Map& m) {
     n.read("disturbance_scale_m", N.disturbance_scale_m, 0.1, 100.0);
     n.finish();
   }
+  if (m.has("camera_motion")) s.camera_motion = parse_camera_motion(m.map("camera_motion"));
   for (const config::Map& r : m.list("robots")) s.robots.push_back(parse_robot(r));
   if (s.robots.empty() || s.robots.size() > 6) m.fail("robots", "a list of 1 to 6 robots");
   for (std::size_t i = 0; i < s.robots.size(); ++i) {

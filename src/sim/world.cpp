@@ -11,6 +11,8 @@
 #include <random>
 
 #include "twinsight/core/angle.hpp"
+#include "twinsight/sim/ball.hpp"
+#include "twinsight/sim/camera_motion.hpp"
 #include "twinsight/sim/mesh.hpp"
 #include "twinsight/sim/motion.hpp"
 #include "twinsight/sim/raster.hpp"
@@ -310,6 +312,8 @@ struct World::Impl {
   Referee referee;
   HumanLook referee_look;
   TriMesh ball = make_sphere(0.08F, 14, 9);
+  BallMotion ball_motion{BallMotionConfig{}};
+  bool bg_stale = false;  // the camera moved since build_background()
   std::vector<Eigen::Vector3f> ball_colors;
   Projected scratch;
   std::vector<Projected> robot_proj;
@@ -777,6 +781,19 @@ World::World(const Scenario& scenario, std::uint64_t seed, const WorldOptions& o
   I.referee_look.hair = Eigen::Vector3f(0.15F, 0.1F, 0.05F);
   I.referee_look.shoes = Eigen::Vector3f(0.9F, 0.9F, 0.9F);
   std::mt19937_64 brng(derive_seed(seed, 15, 0));
+  {
+    const SceneConfig& S = scenario.scene;
+    BallMotionConfig b;
+    b.x_m = S.ball_x_m;
+    b.y_m = S.ball_y_m;
+    b.vx_mps = S.ball_vx_mps;
+    b.vy_mps = S.ball_vy_mps;
+    b.friction_mps2 = S.ball_friction_mps2;
+    b.kicks = S.ball_kicks;
+    b.half_length_m = S.field_length_m / 2 + S.border_m;
+    b.half_width_m = S.field_width_m / 2 + S.border_m;
+    I.ball_motion = BallMotion(b);
+  }
   for (std::size_t t = 0; t < I.ball.triangles.size(); ++t) {
     I.ball_colors.push_back((t / 2 + t / 27) % 5 == 0 ? Eigen::Vector3f(0.08F, 0.08F, 0.08F)
                                                       : Eigen::Vector3f(0.95F, 0.95F, 0.95F));
@@ -802,6 +819,16 @@ SimFrame World::Impl::advance(bool render) {
   f.index = I.frame;
   const double t = I.frame * I.dt;
   f.stamp_ns = I.opt.start_ns + from_seconds(t);
+  if (I.sc.camera_motion.enabled) {  // a moving observer: new pose, background re-rendered
+    const ObserverPose p = observer_at(I.sc.observer, I.sc.camera_motion, t);
+    const ObserverPose& c = I.cam.pose();
+    if (p.x_m != c.x_m || p.y_m != c.y_m || p.heading_rad != c.heading_rad ||
+        p.cam_height_m != c.cam_height_m || p.cam_pitch_rad != c.cam_pitch_rad ||
+        p.cam_roll_rad != c.cam_roll_rad) {
+      I.cam = SimCamera(I.cam.intrinsics(), p);
+      I.bg_stale = true;
+    }
+  }
   f.observer = I.cam.pose();
   const TimeNs prev_ns = I.frame == 0 ? I.opt.start_ns - from_seconds(I.dt)
                                       : I.opt.start_ns + from_seconds((I.frame - 1) * I.dt);
@@ -811,6 +838,7 @@ SimFrame World::Impl::advance(bool render) {
       r.prev = r.behaviour.state();
       r.behaviour.step(I.dt);
     }
+    I.ball_motion.step((I.frame - 1) * I.dt, I.dt);
   }
   I.referee.update(t);
   if (!render) {
@@ -823,6 +851,10 @@ SimFrame World::Impl::advance(bool render) {
     return f;
   }
   const LightingConfig& L = I.sc.lighting;
+  if (I.bg_stale) {
+    I.build_background();
+    I.bg_stale = false;
+  }
   // Background with the sun patches of this instant.
   I.bg.depth.copyTo(I.target.depth);
   I.bg.id.copyTo(I.target.id);
@@ -834,11 +866,12 @@ SimFrame World::Impl::advance(bool render) {
     I.bg.color.copyTo(I.target.color);
   }
   // Ball, referee, robots (shadows go down before the bodies).
+  const BallState& ball = I.ball_motion.state();  // the start position unless it rolls
   if (I.sc.scene.ball) {
-    draw_shadow(I.target, I.cam, I.sc.scene.ball_x_m, I.sc.scene.ball_y_m, 0.0, 0.12, 0.12, 0.4F);
+    draw_shadow(I.target, I.cam, ball.x_m, ball.y_m, 0.0, 0.12, 0.12, 0.4F);
     Eigen::Isometry3f tf = Eigen::Isometry3f::Identity();
-    tf.translate(Eigen::Vector3f(static_cast<float>(I.sc.scene.ball_x_m),
-                                 static_cast<float>(I.sc.scene.ball_y_m), 0.08F));
+    tf.translate(Eigen::Vector3f(static_cast<float>(ball.x_m), static_cast<float>(ball.y_m), 0.08F));
+    if (I.ball_motion.animated()) tf.rotate(ball.orientation);
     draw_mesh(I.target, I.cam, I.ball, tf, Eigen::Vector3f::Ones(), I.light, kIdBall, I.scratch,
               &I.ball_colors);
   }
@@ -853,8 +886,7 @@ SimFrame World::Impl::advance(bool render) {
         project_box(I.cam, {rx - 0.45F, ry - 0.45F, 0.0F}, {rx + 0.45F, ry + 0.45F, 1.95F}));
   }
   if (I.sc.scene.ball) {
-    const auto bx = static_cast<float>(I.sc.scene.ball_x_m),
-               by = static_cast<float>(I.sc.scene.ball_y_m);
+    const auto bx = static_cast<float>(ball.x_m), by = static_cast<float>(ball.y_m);
     occluders.push_back(
         project_box(I.cam, {bx - 0.09F, by - 0.09F, 0.0F}, {bx + 0.09F, by + 0.09F, 0.17F}));
   }

@@ -10,6 +10,7 @@
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/sim/camera.hpp"
+#include "twinsight/sim/camera_motion.hpp"
 
 namespace twinsight::sim {
 
@@ -83,6 +84,11 @@ struct SceneConfig {
   bool goals = true;
   bool ball = true;
   double ball_x_m = 0.5, ball_y_m = 0.3;
+  /// Rolling ball (sim/ball.hpp): initial velocity, deceleration, kicks as
+  /// t_s, vx_mps, vy_mps triples. All zero / empty = a static ball.
+  double ball_vx_mps = 0.0, ball_vy_mps = 0.0;
+  double ball_friction_mps2 = 0.35;
+  std::vector<double> ball_kicks;
   int people = 4;  ///< Off-field spectators.
   int tables = 2;
   bool walls = true;
@@ -116,6 +122,7 @@ struct Scenario {
   std::uint64_t seed = 1;
   CameraIntrinsics intrinsics;
   ObserverPose observer;
+  CameraMotionConfig camera_motion;  ///< Disabled unless the scenario has camera_motion.
   LightingConfig lighting;
   EffectsConfig effects;
   SceneConfig scene;
