@@ -105,7 +105,10 @@ twinsight_component(pipeline DEPS core config geometry net pose track ident dete
 twinsight_component(sim      DEPS core config dataset geometry net)
 twinsight_component(eval     DEPS core config dataset geometry metrics track ident detect heading foot pipeline sim)
 twinsight_component(io       DEPS core config sim)
+twinsight_component(view     DEPS core config geometry track ident pipeline)
+twinsight_component(liveview DEPS core config view pipeline)
 twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io)
+target_link_libraries(twinsight_daemon PUBLIC twinsight_liveview)  # live view (docs/live_view.md)
 twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon)
 
 # The embedded default config is config/twinsight.yaml, compiled in.

@@ -126,3 +126,17 @@ pose_output:                  # [restart] fused poses, UDP multicast (docs/pose_
   key_file: /etc/twinsight/team.key  # team HMAC key, hex or raw, >= 16 bytes
   team_id: 1                  # [0, 65535]
   observer_id: 1              # [0, 65535]
+
+live_view:                    # [restart] annotated MJPEG view over HTTP (docs/live_view.md)
+  enabled: false              # off by default; true serves http://bind_address:port/
+  bind_address: 127.0.0.1     # IPv4/IPv6 literal; 127.0.0.1 = this machine only (0.0.0.0: every interface)
+  port: 8765                  # TCP port, [0, 65535]; 0 = any free port (logged)
+  max_fps: 10                 # frames taken from the pipeline at most, per s, [0.01, 60]
+  jpeg_quality: 75            # JPEG quality, [1, 100]
+  max_width_px: 1280          # wider frames are downscaled before annotation, px, [64, 8192]
+  max_clients: 4              # open connections at most (more get 503), [1, 64]
+  client_timeout_s: 10        # a request or a write stuck this long drops the client, s, [0.1, 3600]
+  frame_wait_s: 5             # GET /frame.jpg waits this long for a frame (then 503), s, [0.1, 600]
+  thread_nice: 10             # nice value of the view thread (annotate + encode + serve), [0, 19]
+  map_range_m: 8              # forward extent of the inset top-down map, m, [1, 100]
+  map_size_px: 240            # side of the inset map, px, [0, 2000]; 0 = no map

@@ -29,6 +29,7 @@
 
 #include "twinsight/daemon/app_config.hpp"
 #include "twinsight/daemon/config_handover.hpp"
+#include "twinsight/daemon/live_view_stage.hpp"
 #include "twinsight/daemon/pipeline.hpp"
 #include "twinsight/daemon/status.hpp"
 #include "twinsight/io/capture_thread.hpp"
@@ -185,8 +186,22 @@ class Daemon {
     }
     sender_ = sender.get();
 
+    // Live view (off by default): an HTTP server on its own thread.
+    std::unique_ptr<liveview::LiveViewServer> view;
+    if (cfg->live_view.enabled) {
+      view = std::make_unique<liveview::LiveViewServer>(cfg->live_view,
+                                                        cfg->camera.observer_heading_rad);
+      if (const Status st = view->start(); !st.is_ok()) {
+        spdlog::error("{}", st.message);
+        return 2;
+      }
+      spdlog::info("live view on {}", view->url());
+    }
+    live_view_ = view.get();
+
     Pipeline pipeline(cfg, handover_.generation());
     add_default_stages(pipeline, *cfg, receiver.get());
+    if (view) pipeline.add_stage(make_live_view_stage(*view));
     pose::PoseSender* out = sender.get();
     pipeline.set_output([this, out, observer_heading = cfg->camera.observer_heading_rad](
                             const FrameResult& result) {
@@ -226,6 +241,8 @@ class Daemon {
     pipeline_thread.join();
     if (receiver) receiver->stop();
     receiver_ = nullptr;
+    if (view) view->stop();
+    live_view_ = nullptr;
     sender_ = nullptr;
     spdlog::info("stopped: {} frames captured, {} processed, {} dropped, {} source failures",
                  capture.frames(), pipeline.stats().frames.load(), queue.dropped(),
@@ -380,6 +397,10 @@ class Daemon {
     s.config_generation = handover_.generation();
     last_ = now;
     spdlog::info("{}", format_status(s));
+    if (live_view_ != nullptr) {
+      live_view_->set_status_line(format_status(s));
+      spdlog::info("{}", live_view_->summary());
+    }
     if (capture_->state() == io::CaptureState::kReopening) {
       spdlog::warn("source {} is being reopened: {}", capture_->describe(), capture_->last_error());
     }
@@ -424,6 +445,7 @@ class Daemon {
   io::CaptureThread* capture_ = nullptr;
   net::HeadingReceiver* receiver_ = nullptr;  // null when no robots are configured
   pose::PoseSender* sender_ = nullptr;        // null when pose_output is disabled
+  liveview::LiveViewServer* live_view_ = nullptr;  // null when live_view is disabled
   Pipeline* pipeline_ = nullptr;
   io::SpscQueue<Frame>* queue_ = nullptr;
   Totals last_;

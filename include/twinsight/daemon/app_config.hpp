@@ -19,6 +19,7 @@
 #include "twinsight/geometry/camera.hpp"
 #include "twinsight/ident/identifier.hpp"
 #include "twinsight/io/source_config.hpp"
+#include "twinsight/liveview/config.hpp"
 #include "twinsight/net/heading_receiver.hpp"
 #include "twinsight/net/heading_store.hpp"
 #include "twinsight/pipeline/frame_processor.hpp"
@@ -62,7 +63,8 @@ PipelineConfig parse_pipeline_config(const config::Map& m);
   X(identifier, ::twinsight::ident::IdentifierConfig, ::twinsight::ident::parse_identifier_config) \
   X(heading_store, ::twinsight::net::HeadingStoreConfig, ::twinsight::net::parse_heading_store_config) \
   X(heading_receiver, ::twinsight::net::HeadingReceiverConfig, ::twinsight::net::parse_heading_receiver_config) \
-  X(pose_output, ::twinsight::pose::PoseOutputConfig, ::twinsight::pose::parse_pose_output_config)
+  X(pose_output, ::twinsight::pose::PoseOutputConfig, ::twinsight::pose::parse_pose_output_config) \
+  X(live_view, ::twinsight::liveview::LiveViewConfig, ::twinsight::liveview::parse_live_view_config)
 
 struct AppConfig {
 #define TWINSIGHT_APP_MEMBER(key, Type, parse) Type key;
