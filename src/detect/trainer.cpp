@@ -112,7 +112,7 @@ class Trainer {
   cv::Mat crop_positive(const Source& s, cv::RNG& rng, bool augment, double& scale) const {
     const GreyImage& gi = images_[s.image];
     scale = augment ? rng.uniform(kMinWindowScale, 2.0 * kMinWindowScale) : 1.0;
-    const double q = scale * cfg_.box_h_px / s.box.height;  // crop px per source px
+    double q = scale * cfg_.box_h_px / s.box.height;  // crop px per source px
     const int cw = static_cast<int>(std::lround(cfg_.window_w_px * scale)) + 2 * kMargin;
     const int ch = static_cast<int>(std::lround(cfg_.window_h_px * scale)) + 2 * kMargin;
     double angle = 0.0;
@@ -122,6 +122,15 @@ class Trainer {
       mirror = rng.uniform(0, 2) == 1;
     }
     cv::Point2d c(s.box.x + s.box.width * 0.5, s.box.y + s.box.height * 0.5);
+    if (augment && cfg_.max_shift_px > 0.0) {  // the runtime grid's offsets (base-window px)
+      const double px = s.box.height / cfg_.box_h_px;  // source px per base-window px
+      c.x += rng.uniform(-cfg_.max_shift_px, cfg_.max_shift_px) * px;
+      c.y += rng.uniform(-cfg_.max_shift_px, cfg_.max_shift_px) * px;
+    }
+    if (augment && cfg_.max_scale_jitter > 0.0) {  // the runtime's scale steps
+      const double l = std::log1p(cfg_.max_scale_jitter);
+      q *= std::exp(rng.uniform(-l, l));
+    }
     cv::Mat src = gi.grey;
     double qq = q;
     if (q < 1.0) {  // shrink first (anti-aliased), then rotate at scale 1
@@ -223,7 +232,8 @@ class Trainer {
   };
 
   // Mines `quota` windows that pass the cascade so far.
-  void mine(int stage, int thread, int quota, std::int64_t max_windows, MineOut& out) const {
+  void mine(int stage, int thread, int quota, std::int64_t max_windows, double deadline_s,
+            MineOut& out) const {
     cv::RNG rng(cfg_.seed * 1000003ULL + static_cast<std::uint64_t>(stage) * 7919ULL + thread * 104729ULL + 5);
     IntegralHog ih;
     const int per_visit = std::max(1, quota / 25);
@@ -233,6 +243,7 @@ class Trainer {
     std::vector<float> f(dims_);
     int idle_visits = 0;
     while (out.count < quota && out.scanned < max_windows && idle_visits < 20000) {
+      if (deadline_s > 0.0 && now_s() > deadline_s) break;
       const GreyImage& gi = images_[rng.uniform(0, static_cast<int>(images_.size()))];
       const bool fallen_visit = !gi.fallen.empty() && rng.uniform(0.0, 1.0) < 0.3;
       double hw = 0.0;
@@ -446,6 +457,35 @@ class Trainer {
     return best;
   }
 
+  // Keeps the negatives (rows after n_pos) that the finished stage accepts:
+  // they passed every earlier stage too, so they start the next stage's set.
+  void carry_negatives(const std::vector<const float*>& rows, int n_pos, const Stage& st) {
+    std::vector<float> keep;
+    int kept = 0;
+    for (std::size_t i = static_cast<std::size_t>(n_pos); i < rows.size(); ++i) {
+      float sum = 0.0F;
+      for (const WeakLearner& wl : st.weak) sum += weak_from_features(wl, rows[i]);
+      if (sum < st.threshold) continue;
+      keep.insert(keep.end(), rows[i], rows[i] + dims_);
+      ++kept;
+    }
+    carried_ = std::move(keep);
+    carried_n_ = kept;
+  }
+
+  // Lowers the stage threshold to just above the negative score that must
+  // still be rejected for FP <= max_fp_rate (never above the current one).
+  void relax_threshold(const std::vector<float>& F, int n_pos, Stage& st) const {
+    std::vector<float> fneg(F.begin() + n_pos, F.end());
+    const int n_neg = static_cast<int>(fneg.size());
+    const int allowed = static_cast<int>(std::floor(cfg_.max_fp_rate * n_neg + 1e-9));
+    if (allowed >= n_neg) return;
+    std::nth_element(fneg.begin(), fneg.begin() + allowed, fneg.end(), std::greater<>());
+    const float reject = fneg[allowed];  // the (allowed+1)-th highest negative score
+    const float t = reject + 1e-4F * std::max(1.0F, std::abs(reject));
+    st.threshold = std::min(st.threshold, t);
+  }
+
   // Boosts one stage on rows (positives first). Fills hit/fp of the report.
   Stage boost_stage(int stage_idx, const std::vector<const float*>& rows, int n_pos, StageReport& rep) {
     const int n = static_cast<int>(rows.size());
@@ -507,7 +547,10 @@ class Trainer {
       st.threshold = fpos[keep - 1] - 1e-6F;
       int fp = 0;
       for (int i = n_pos; i < n; ++i) fp += F[i] >= st.threshold ? 1 : 0;
-      if (static_cast<double>(fp) / n_neg <= cfg_.max_fp_rate) break;
+      if (static_cast<double>(fp) / n_neg <= cfg_.max_fp_rate) {
+        if (cfg_.stage_threshold == StageThreshold::kFpRate) relax_threshold(F, n_pos, st);
+        break;
+      }
     }
     // Measured rates with the stored stage (same float path as the model).
     int hits = 0;
@@ -534,7 +577,15 @@ class Trainer {
     result.source_positives = static_cast<int>(sources_.size());
     build_positive_pool();
     result.stop_reason = "stages done";
+    const double deadline = cfg_.max_train_seconds > 0.0 ? t0 + cfg_.max_train_seconds : 0.0;
+    auto over_budget = [&] { return deadline > 0.0 && now_s() > deadline; };
+    const std::string budget_spent =
+        "time budget spent (" + std::to_string(static_cast<int>(cfg_.max_train_seconds)) + " s)";
     for (int s = 0; s < cfg_.stages; ++s) {
+      if (over_budget()) {
+        result.stop_reason = budget_spent;
+        break;
+      }
       const double ts = now_s();
       StageReport rep;
       rep.stage = s;
@@ -549,34 +600,51 @@ class Trainer {
         break;
       }
       const int threads = std::max(1, cfg_.threads);
+      const int n_carried = std::min(cfg_.negatives, carried_n_);
+      for (int i = 0; i < n_carried; ++i) {
+        rows.push_back(carried_.data() + static_cast<std::size_t>(i) * dims_);
+      }
+      const int to_mine = cfg_.negatives - n_carried;
       std::vector<MineOut> mined(threads);
+      const double tm = now_s();
       {
         std::vector<std::thread> pool;
         for (int t = 0; t < threads; ++t) {
-          const int quota = cfg_.negatives / threads + (t < cfg_.negatives % threads ? 1 : 0);
+          const int quota = to_mine / threads + (t < to_mine % threads ? 1 : 0);
           const std::int64_t maxw = cfg_.max_mining_windows / threads;
           if (t == 0) continue;
-          pool.emplace_back([&, t, quota, maxw] { mine(s, t, quota, maxw, mined[t]); });
+          pool.emplace_back([&, t, quota, maxw] { mine(s, t, quota, maxw, deadline, mined[t]); });
         }
-        mine(s, 0, cfg_.negatives / threads + (0 < cfg_.negatives % threads ? 1 : 0),
-             cfg_.max_mining_windows / threads, mined[0]);
+        mine(s, 0, to_mine / threads + (0 < to_mine % threads ? 1 : 0),
+             cfg_.max_mining_windows / threads, deadline, mined[0]);
         for (auto& th : pool) th.join();
       }
+      rep.mining_seconds = now_s() - tm;
       std::int64_t scanned = 0;
-      int n_neg = 0;
+      int n_mined = 0;
       for (const MineOut& m : mined) {
         scanned += m.scanned;
-        n_neg += m.count;
+        n_mined += m.count;
         for (int i = 0; i < m.count; ++i) rows.push_back(m.feats.data() + static_cast<std::size_t>(i) * dims_);
       }
-      rep.acceptance = scanned > 0 ? static_cast<double>(n_neg) / static_cast<double>(scanned) : 0.0;
-      if (n_neg < std::max(10, cfg_.negatives / 2)) {
+      const int n_neg = n_carried + n_mined;
+      rep.scanned_windows = scanned;
+      rep.carried_negatives = n_carried;
+      // Acceptance of freshly scanned windows (carried ones were not rescanned).
+      rep.acceptance = scanned > 0 ? static_cast<double>(n_mined) / static_cast<double>(scanned)
+                                   : (to_mine == 0 ? rep.acceptance : 0.0);
+      if (over_budget() && n_mined < to_mine) {
+        result.stop_reason = budget_spent;
+        break;
+      }
+      if (n_neg < std::max(10, cfg_.negatives / 2) || (to_mine > 0 && n_mined < to_mine / 2)) {
         result.stop_reason = "negative windows exhausted (cascade already rejects them)";
         break;
       }
       rep.positives = n_pos;
       rep.negatives = n_neg;
       Stage st = boost_stage(s, rows, n_pos, rep);
+      if (cfg_.negative_reuse == NegativeReuse::kCarry) carry_negatives(rows, n_pos, st);
       model_.stages.push_back(std::move(st));
       rep.seconds = now_s() - ts;
       result.reports.push_back(rep);
@@ -611,6 +679,12 @@ class Trainer {
     m.metadata["stop_reason"] = result.stop_reason;
     m.metadata["min_hit_rate"] = std::to_string(cfg_.min_hit_rate);
     m.metadata["max_fp_rate"] = std::to_string(cfg_.max_fp_rate);
+    m.metadata["stage_threshold"] = cfg_.stage_threshold == StageThreshold::kFpRate ? "fp" : "hit";
+    m.metadata["negative_reuse"] = cfg_.negative_reuse == NegativeReuse::kCarry ? "carry" : "none";
+    m.metadata["max_mining_windows"] = std::to_string(cfg_.max_mining_windows);
+    m.metadata["max_shift_px"] = std::to_string(cfg_.max_shift_px);
+    m.metadata["max_train_seconds"] = std::to_string(cfg_.max_train_seconds);
+    m.metadata["max_scale_jitter"] = std::to_string(cfg_.max_scale_jitter);
     result.model = std::move(m);
     return result;
   }
@@ -657,6 +731,8 @@ class Trainer {
   std::vector<Source> sources_;
   CascadeModel model_;
   std::vector<float> pos_feat_;
+  std::vector<float> carried_;  ///< Negatives carried to the next stage (kCarry).
+  int carried_n_ = 0;
   std::vector<cv::Mat> pos_crops_;
   int pos_n_ = 0;
 };

@@ -6,17 +6,11 @@
 #include <sstream>
 
 #include "twinsight/core/angle.hpp"
+#include "twinsight/eval/detection_match.hpp"
 #include "twinsight/eval/runner.hpp"
-#include "twinsight/track/assignment.hpp"
 
 namespace twinsight::eval {
 namespace {
-
-double iou(const cv::Rect2f& a, const cv::Rect2f& b) {
-  const float inter = (a & b).area();
-  const float uni = a.area() + b.area() - inter;
-  return uni > 0.0F ? inter / uni : 0.0;
-}
 
 metrics::MotRow mot_row(int frame, int id, const cv::Rect2f& box) {
   metrics::MotRow r;
@@ -45,32 +39,23 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
                        const std::map<int, int>& robot_of_tracklet) {
   ++t_.frames;
   const auto& dets = out.observations;
-  std::vector<const dataset::RobotTruth*> visible;
-  for (const auto& r : truth) {
-    if (r.visible_fraction > 0.0 && r.box.area() > 0.0F) visible.push_back(&r);
-  }
-  // Hungarian on 1 - IoU, pairs under min_iou forbidden.
-  std::vector<int> det_of_truth(visible.size(), -1);
-  std::vector<int> truth_of_det(dets.size(), -1);
-  if (!visible.empty() && !dets.empty()) {
-    Eigen::MatrixXd cost(visible.size(), dets.size());
-    for (std::size_t i = 0; i < visible.size(); ++i) {
-      for (std::size_t j = 0; j < dets.size(); ++j) {
-        const double o = iou(visible[i]->box, dets[j].box);
-        cost(static_cast<long>(i), static_cast<long>(j)) = o >= opt_.min_iou ? 1.0 - o : 10.0;
-      }
-    }
-    const std::vector<int> a = track::solve_assignment(cost);
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      if (a[i] >= 0 && cost(static_cast<long>(i), a[i]) < 10.0) {
-        det_of_truth[i] = a[i];
-        truth_of_det[static_cast<std::size_t>(a[i])] = static_cast<int>(i);
-      }
-    }
-  }
-  for (int t : truth_of_det) {
-    if (t < 0) ++t_.false_positives;
-  }
+  std::vector<cv::Rect2f> boxes;
+  boxes.reserve(dets.size());
+  for (const Observation& d : dets) boxes.push_back(d.box);
+  MatchOptions mo;
+  mo.min_iou = opt_.min_iou;
+  mo.min_visible_fraction = opt_.min_visible_fraction;
+  mo.min_distance_m = opt_.min_distance_m;
+  mo.max_distance_m = opt_.max_distance_m;
+  mo.ignore_min_iou = opt_.ignore_min_iou;
+  mo.ignore_min_cover = opt_.ignore_min_cover;
+  mo.fallen_min_iou = opt_.fallen_min_iou;
+  const FrameMatch fm = match_detections(truth, boxes, mo);
+  t_.false_positives += fm.false_positives;
+  t_.false_positives_strict += fm.false_positives_strict;
+  t_.ignored_detections += fm.ignored;
+  t_.fallen_frames += fm.fallen;
+  t_.fallen_detected += fm.fallen_detected;
   // Tracklet (detected this frame) of each detection, by identical box.
   auto tracklet_of_det = [&](int j) -> const track::Tracklet* {
     for (const auto& tr : out.tracklets) {
@@ -84,19 +69,11 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
 
   bool id_counted = false;
   bool id_right = true;
-  for (std::size_t i = 0; i < visible.size(); ++i) {
-    const dataset::RobotTruth& g = *visible[i];
-    const int j = det_of_truth[i];
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const dataset::RobotTruth& g = truth[i];
+    const int j = fm.det_of_truth[i];
     const double dist = std::hypot(g.ground_xy_m.x, g.ground_xy_m.y);
-    if (g.fallen) {
-      if (g.visible_fraction >= opt_.min_visible_fraction) {
-        ++t_.fallen_frames;
-        if (j >= 0) ++t_.fallen_detected;
-      }
-      continue;
-    }
-    const bool eligible = g.visible_fraction >= opt_.min_visible_fraction &&
-                          dist >= opt_.min_distance_m && dist <= opt_.max_distance_m;
+    const bool eligible = fm.truth_class[i] == TruthClass::kEligible;
     if (eligible) {
       ++t_.eligible;
       gt_rows_.push_back(mot_row(frame, g.robot_id, g.box));
@@ -151,6 +128,7 @@ std::string format_markdown(const Table1& t, const metrics::SequenceReport& mot)
       "|---|---|---|---|\n"
       "| robot detection (IoU >= 0.5, >= 50 %% visible, 1-6 m) | %.1f %% | 88 %% | %d |\n"
       "| false positives per 1000 frames | %.1f | 7 | %d frames |\n"
+      "| false positives per 1000 frames, strict | %.1f | - | %d ignored |\n"
       "| fallen robots detected | %.1f %% | - | %d |\n"
       "| foot detection (within 8 px) | %.1f %% | 89 %% | %d |\n"
       "| heading estimation (error < 18 deg) | %.1f %% | 74 %% | %d |\n"
@@ -160,6 +138,7 @@ std::string format_markdown(const Table1& t, const metrics::SequenceReport& mot)
       "| identity switches | %d | - | |\n"
       "| MOTA / MOTP(1-IoU) / IDF1 / HOTA | %.1f / %.3f / %.1f / %.1f | - | |\n",
       100 * t.detection_rate(), t.eligible, t.fp_per_1000_frames(), t.frames,
+      t.fp_strict_per_1000_frames(), t.ignored_detections,
       100 * t.fallen_rate(), t.fallen_frames, 100 * t.foot_rate(), t.foot_total,
       100 * t.heading_rate(), t.heading_total, rad_to_deg(t.heading_mae_rad()), t.heading_total,
       100 * t.ground_median_rel_error(), t.ground_rel_errors.size(), 100 * t.id_rate(),
@@ -174,6 +153,9 @@ std::string format_json(const Table1& t, const metrics::SequenceReport& mot) {
   s << "{\"frames\": " << t.frames << ", \"detection_rate\": " << t.detection_rate()
     << ", \"eligible\": " << t.eligible << ", \"false_positives\": " << t.false_positives
     << ", \"fp_per_1000_frames\": " << t.fp_per_1000_frames()
+    << ", \"false_positives_strict\": " << t.false_positives_strict
+    << ", \"fp_strict_per_1000_frames\": " << t.fp_strict_per_1000_frames()
+    << ", \"ignored_detections\": " << t.ignored_detections
     << ", \"fallen_rate\": " << t.fallen_rate() << ", \"foot_rate\": " << t.foot_rate()
     << ", \"heading_rate\": " << t.heading_rate()
     << ", \"heading_mae_deg\": " << rad_to_deg(t.heading_mae_rad())

@@ -1,7 +1,8 @@
 // `twinsight detect`: runs a cascade (or the HOG+SVM baseline) on images or a
 // sequence, prints boxes, and with --eval scores it against gt.csv (issue 4's
 // bar: IoU >= 0.5, robots >= 50 % visible, 1..6 m away; false positives per
-// 1000 frames; fallen robots detected).
+// 1000 frames; fallen robots detected), with the rule eval::Scorer uses
+// (eval/detection_match.hpp). --errors lists each miss and false positive.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include "twinsight/dataset/sequence.hpp"
 #include "twinsight/detect/baseline.hpp"
 #include "twinsight/detect/detector.hpp"
+#include "twinsight/eval/detection_match.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -34,6 +36,7 @@ void detect_usage(std::FILE* out) {
       "  --coarse-stride N / --refine-stages K   coarse-to-fine screening (0: off)\n"
       "  --data SEQ_DIR     every frame with an image; --frames A:B limits the range\n"
       "  --eval             score against gt.csv (needs --data); --quiet: no boxes\n"
+      "  --errors           with --eval: print each missed robot and false positive (stderr)\n"
       "  --draw DIR         write images with boxes\n"
       "prints: frame x y w h score (one line per detection), then timing (median ms/frame)\n");
 }
@@ -51,7 +54,7 @@ int cmd_detect(int argc, char** argv) {
   std::string model_path, baseline_path, config_path, data, draw;
   std::vector<std::string> images;
   int first = 0, last = -1;
-  bool eval = false, quiet = false;
+  bool eval = false, quiet = false, errors = false;
   DetectorConfig dc;
   bool have_min = false, have_max = false, have_scale = false, have_stride = false, have_roi = false,
        have_nb = false, have_coarse = false, have_refine = false;
@@ -86,6 +89,8 @@ int cmd_detect(int argc, char** argv) {
         eval = true;
       } else if (a == "--quiet") {
         quiet = true;
+      } else if (a == "--errors") {
+        errors = true;
       } else if (a == "--draw") {
         draw = next();
       } else if (a == "--min-h") {
@@ -193,7 +198,8 @@ int cmd_detect(int argc, char** argv) {
       }
       process(img, path, obs);
     }
-    long long eligible = 0, found = 0, false_pos = 0, frames = 0, fallen_frames = 0, fallen_hit = 0;
+    long long eligible = 0, found = 0, false_pos = 0, false_pos_strict = 0, frames = 0;
+    long long fallen_frames = 0, fallen_hit = 0;
     if (!data.empty()) {
       const dataset::Sequence seq = dataset::load_sequence(data);
       const int end = last < 0 ? static_cast<int>(seq.frames.size()) : std::min<int>(last, seq.frames.size());
@@ -207,44 +213,36 @@ int cmd_detect(int argc, char** argv) {
         process(img, name, obs);
         if (!eval) continue;
         ++frames;
-        std::vector<char> used(obs.size(), 0);
+        std::vector<cv::Rect2f> boxes;
+        boxes.reserve(obs.size());
+        for (const Observation& o : obs) boxes.push_back(o.box);
+        // The rule eval::Scorer uses too (docs/evaluation.md, "Definitions").
+        const eval::FrameMatch m = eval::match_detections(seq.truth[f], boxes);
+        eligible += m.eligible;
+        found += m.detected;
+        false_pos += m.false_positives;
+        false_pos_strict += m.false_positives_strict;
+        fallen_frames += m.fallen;
+        fallen_hit += m.fallen_detected;
+        if (!errors) continue;
         const auto& truth = seq.truth[f];
-        // Eligible robots: matched one-to-one at IoU >= 0.5.
-        for (const auto& t : truth) {
-          const double dist = std::hypot(t.ground_xy_m.x, t.ground_xy_m.y);
-          const bool ok = !t.fallen && t.visible_fraction >= 0.5 && dist >= 1.0 && dist <= 6.0;
-          if (!ok) continue;
-          ++eligible;
-          int best = -1;
-          float best_iou = 0.5F;
-          for (std::size_t i = 0; i < obs.size(); ++i) {
-            const float iou = box_iou(obs[i].box, t.box);
-            if (!used[i] && iou >= best_iou) {
-              best_iou = iou;
-              best = static_cast<int>(i);
-            }
-          }
-          if (best >= 0) {
-            used[best] = 1;
-            ++found;
-          }
+        for (std::size_t i = 0; i < truth.size(); ++i) {
+          const auto& t = truth[i];
+          if (m.truth_class[i] != eval::TruthClass::kEligible || m.det_of_truth[i] >= 0) continue;
+          float best = 0.0F;
+          for (const auto& b : boxes) best = std::max(best, box_iou(b, t.box));
+          std::fprintf(stderr,
+                       "miss %d robot %d box %.0f %.0f %.0f %.0f visible %.2f dist %.2f m"
+                       " best_iou %.2f\n",
+                       f, t.robot_id, t.box.x, t.box.y, t.box.width, t.box.height,
+                       t.visible_fraction, std::hypot(t.ground_xy_m.x, t.ground_xy_m.y), best);
         }
-        // Fallen robots: detected when a detection overlaps it (IoU >= 0.3).
-        for (const auto& t : truth) {
-          if (!t.fallen || t.visible_fraction < 0.5) continue;
-          ++fallen_frames;
-          bool hit = false;
-          for (std::size_t i = 0; i < obs.size(); ++i) hit = hit || box_iou(obs[i].box, t.box) >= 0.3F;
-          fallen_hit += hit ? 1 : 0;
-        }
-        // Unmatched detections that overlap no upright visible robot are false positives.
-        for (std::size_t i = 0; i < obs.size(); ++i) {
-          if (used[i]) continue;
-          bool near_robot = false;
-          for (const auto& t : truth) {
-            near_robot = near_robot || (!t.fallen && t.visible_fraction > 0.0 && box_iou(obs[i].box, t.box) >= 0.3F);
-          }
-          false_pos += near_robot ? 0 : 1;
+        for (std::size_t j = 0; j < boxes.size(); ++j) {
+          if (m.det_class[j] == eval::DetectionClass::kTruePositive) continue;
+          const bool fp = m.det_class[j] == eval::DetectionClass::kFalsePositive;
+          std::fprintf(stderr, "%s %d box %.0f %.0f %.0f %.0f score %.2f\n",
+                       fp ? "fp" : "ignored", f, boxes[j].x, boxes[j].y, boxes[j].width,
+                       boxes[j].height, obs[j].score);
         }
       }
     }
@@ -252,10 +250,12 @@ int cmd_detect(int argc, char** argv) {
                  ms.size(), median(ms), median(cpu_ms));
     if (eval) {
       std::printf("frames %lld\neligible_robots %lld\ndetected %lld\ndetection_rate %.4f\n"
-                  "false_positives %lld\nfp_per_1000_frames %.2f\nfallen_robot_frames %lld\n"
+                  "false_positives %lld\nfp_per_1000_frames %.2f\nfalse_positives_strict %lld\n"
+                  "fp_strict_per_1000_frames %.2f\nfallen_robot_frames %lld\n"
                   "fallen_detected_rate %.4f\nmedian_ms_per_frame %.3f\nmedian_cpu_ms_per_frame %.3f\n",
                   frames, eligible, found, eligible ? static_cast<double>(found) / eligible : 0.0,
-                  false_pos, frames ? 1000.0 * false_pos / frames : 0.0, fallen_frames,
+                  false_pos, frames ? 1000.0 * false_pos / frames : 0.0, false_pos_strict,
+                  frames ? 1000.0 * false_pos_strict / frames : 0.0, fallen_frames,
                   fallen_frames ? static_cast<double>(fallen_hit) / fallen_frames : 0.0, median(ms),
                   median(cpu_ms));
     }

@@ -35,8 +35,29 @@ void train_detector_usage(std::FILE* out) {
       "  --max-weak N       weak learners per stage at most (default 80)\n"
       "  --min-neg-h PX     smallest mined negative window height (default 104)\n"
       "  --max-neg-h PX     largest mined negative window height (default 600)\n"
+      "  --max-mining-windows N  windows scanned per stage at most (default 60000000)\n"
+      "  --stage-threshold hit|fp  hit: keep min hit rate (default); fp: lowest threshold\n"
+      "                     with FP <= 0.5 (hit rate >= the minimum, often higher)\n"
+      "  --negative-reuse none|carry  carry: a stage's negatives that pass it start the\n"
+      "                     next stage's set (bootstrapping); none (default): all mined anew\n"
+      "  --shift-px F       jitter augmented positives' centres by +-F base-window px (0)\n"
+      "  --scale-jitter F   jitter their size by a factor up to 1 + F (0)\n"
+      "  --time-budget-s S  stop after S s of boosting/mining, keeping the stages done (0: none)\n"
       "  --threads N        trainer threads (default 2)\n"
       "  --seed N           random seed (default 1)\n");
+}
+
+// The 1, 5 and 15 minute load averages (Linux), for the timing log.
+std::string load_average() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (f == nullptr) return "unknown";
+  char buf[64] = {0};
+  double a = 0, b = 0, c = 0;
+  const int n = std::fscanf(f, "%lf %lf %lf", &a, &b, &c);
+  std::fclose(f);
+  if (n != 3) return "unknown";
+  std::snprintf(buf, sizeof(buf), "%.2f %.2f %.2f", a, b, c);
+  return buf;
 }
 
 }  // namespace
@@ -85,6 +106,26 @@ int cmd_train_detector(int argc, char** argv) {
         cfg.min_negative_window_h_px = next_int();
       } else if (a == "--max-neg-h") {
         cfg.max_negative_window_h_px = next_int();
+      } else if (a == "--max-mining-windows") {
+        cfg.max_mining_windows = std::stoll(next());
+      } else if (a == "--stage-threshold") {
+        const std::string k = next();
+        if (k != "hit" && k != "fp") {
+          throw std::runtime_error("--stage-threshold: got '" + k + "', expected hit or fp");
+        }
+        cfg.stage_threshold = k == "fp" ? StageThreshold::kFpRate : StageThreshold::kHitRate;
+      } else if (a == "--negative-reuse") {
+        const std::string k = next();
+        if (k != "none" && k != "carry") {
+          throw std::runtime_error("--negative-reuse: got '" + k + "', expected none or carry");
+        }
+        cfg.negative_reuse = k == "carry" ? NegativeReuse::kCarry : NegativeReuse::kNone;
+      } else if (a == "--shift-px") {
+        cfg.max_shift_px = std::stod(next());
+      } else if (a == "--scale-jitter") {
+        cfg.max_scale_jitter = std::stod(next());
+      } else if (a == "--time-budget-s") {
+        cfg.max_train_seconds = std::stod(next());
       } else if (a == "--threads") {
         cfg.threads = next_int();
       } else if (a == "--seed") {
@@ -103,8 +144,12 @@ int cmd_train_detector(int argc, char** argv) {
       }
     }
     if (out.empty()) throw std::runtime_error("--out MODEL.yml is required");
-    if (cfg.stages < 1 || cfg.positives < 10 || cfg.negatives < 10 || cfg.threads < 1) {
-      throw std::runtime_error("--stages >= 1, --positives/--negatives >= 10, --threads >= 1");
+    if (cfg.stages < 1 || cfg.positives < 10 || cfg.negatives < 10 || cfg.threads < 1 ||
+        cfg.max_mining_windows < 1 || cfg.max_shift_px < 0 || cfg.max_scale_jitter < 0 ||
+        cfg.max_train_seconds < 0) {
+      throw std::runtime_error(
+          "--stages >= 1, --positives/--negatives >= 10, --threads >= 1, "
+          "--max-mining-windows >= 1, --shift-px/--scale-jitter/--time-budget-s >= 0");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twinsight train-detector: %s\n\n", e.what());
@@ -141,15 +186,18 @@ int cmd_train_detector(int argc, char** argv) {
     }
     std::size_t boxes = 0;
     for (const auto& li : data) boxes += li.robots.size();
-    std::fprintf(stderr, "train-detector: %zu images, %zu labelled robots, learner %s, seed %llu\n",
+    std::fprintf(stderr,
+                 "train-detector: %zu images, %zu labelled robots, learner %s, seed %llu, "
+                 "load average %s\n",
                  data.size(), boxes, cfg.learner == WeakKind::kLinear ? "linear" : "stump",
-                 static_cast<unsigned long long>(cfg.seed));
+                 static_cast<unsigned long long>(cfg.seed), load_average().c_str());
     const TrainResult r = train_cascade(data, cfg, [](const StageReport& s, int total, double eta) {
       std::fprintf(stderr,
-                   "stage %2d/%d  weak %3d  hit %.4f  fp %.3f  accept %.2e  pos %d neg %d  %.1f s"
-                   "  time left ~%.0f s\n",
+                   "stage %2d/%d  weak %3d  hit %.4f  fp %.3f  accept %.2e  pos %d neg %d"
+                   " (carried %d)  scanned %.3g  mining %.1f s  %.1f s  time left ~%.0f s\n",
                    s.stage + 1, total, s.weak, s.hit_rate, s.fp_rate, s.acceptance, s.positives,
-                   s.negatives, s.seconds, eta);
+                   s.negatives, s.carried_negatives, static_cast<double>(s.scanned_windows),
+                   s.mining_seconds, s.seconds, eta);
     });
     CascadeModel model = r.model;
     model.metadata["data"] = description;
@@ -163,9 +211,10 @@ int cmd_train_detector(int argc, char** argv) {
       std::fprintf(stderr, "twinsight train-detector: %s\n", st.message.c_str());
       return 1;
     }
-    std::fprintf(stderr, "train-detector: %zu stages (%s), %zu blocks, %.1f s -> %s\n",
+    std::fprintf(stderr,
+                 "train-detector: %zu stages (%s), %zu blocks, %.1f s -> %s; load average %s\n",
                  model.stages.size(), r.stop_reason.c_str(), model.blocks.size(), r.seconds,
-                 out.c_str());
+                 out.c_str(), load_average().c_str());
     std::printf("stages %zu\ntrain_seconds %.1f\nstop_reason %s\n", model.stages.size(), r.seconds,
                 r.stop_reason.c_str());
     if (!baseline_out.empty()) {

@@ -1,5 +1,6 @@
 // Trainer stage targets, model round trip, bad model files, detection on
 // held-out procedurally generated scenes, bad input images.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -288,6 +289,44 @@ TEST(StumpCascade, StumpLearnerAlsoMeetsStageTargets) {
   for (const Stage& st : r.model.stages) {
     for (const WeakLearner& w : st.weak) EXPECT_EQ(w.kind, WeakKind::kStump);
   }
+}
+
+TEST(FpRateThreshold, CarriedNegativesAndRelaxedThresholdsKeepTheTargets) {
+  TrainerConfig cfg = small_config(WeakKind::kLinear);
+  const std::vector<LabeledImage> data = synth_set(1000, 40);
+  const TrainResult hit = train_cascade(data, cfg);
+  cfg.stage_threshold = StageThreshold::kFpRate;
+  cfg.negative_reuse = NegativeReuse::kCarry;
+  const TrainResult fp = train_cascade(data, cfg);
+  ASSERT_EQ(fp.reports.size(), 3U) << fp.stop_reason;
+  ASSERT_EQ(hit.reports.size(), 3U) << hit.stop_reason;
+  // Stage 1 sees the same positives and negatives either way: only the threshold differs.
+  EXPECT_EQ(fp.reports[0].weak, hit.reports[0].weak);
+  EXPECT_GE(fp.reports[0].hit_rate, hit.reports[0].hit_rate);
+  EXPECT_GE(fp.reports[0].fp_rate, hit.reports[0].fp_rate);
+  EXPECT_LE(fp.model.stages[0].threshold, hit.model.stages[0].threshold);
+  for (const StageReport& s : fp.reports) {
+    EXPECT_GE(s.hit_rate, cfg.min_hit_rate) << "stage " << s.stage;
+    EXPECT_LE(s.fp_rate, cfg.max_fp_rate) << "stage " << s.stage;
+    EXPECT_EQ(s.negatives, cfg.negatives) << "stage " << s.stage;
+  }
+  EXPECT_EQ(fp.reports[0].carried_negatives, 0);
+  // What stage k accepted of its negatives (fp_rate of them) starts stage k + 1.
+  for (std::size_t k = 1; k < fp.reports.size(); ++k) {
+    const auto expected = static_cast<int>(std::lround(fp.reports[k - 1].fp_rate * cfg.negatives));
+    EXPECT_EQ(fp.reports[k].carried_negatives, expected) << "stage " << k;
+    EXPECT_GT(fp.reports[k].carried_negatives, 0);
+  }
+  EXPECT_EQ(fp.model.metadata.at("stage_threshold"), "fp");
+  EXPECT_EQ(fp.model.metadata.at("negative_reuse"), "carry");
+}
+
+TEST(TimeBudget, SpentBudgetStopsBeforeTheNextStage) {
+  TrainerConfig cfg = small_config(WeakKind::kLinear);
+  cfg.max_train_seconds = 1e-9;  // spent while the positives are cropped
+  const TrainResult r = train_cascade(synth_set(1000, 10), cfg);
+  EXPECT_TRUE(r.reports.empty());
+  EXPECT_NE(r.stop_reason.find("time budget"), std::string::npos) << r.stop_reason;
 }
 
 TEST(Baseline, TrainsAndSeparatesItsCrops) {

@@ -79,7 +79,30 @@ TEST(Scorer, FallenAndPartlyVisibleRobotsAreNotEligible) {
   EXPECT_EQ(sc.table().eligible, 0);
   EXPECT_EQ(sc.table().fallen_frames, 1);
   EXPECT_EQ(sc.table().fallen_detected, 1);
-  EXPECT_EQ(sc.table().false_positives, 0);  // both matched a real robot
+  EXPECT_EQ(sc.table().false_positives, 0);  // both are detections of a real robot
+  EXPECT_EQ(sc.table().false_positives_strict, 2);
+  EXPECT_EQ(sc.table().ignored_detections, 2);
+}
+
+TEST(Scorer, ReportsStrictAndRuleFalsePositivesInMarkdownAndJson) {
+  Scorer sc;
+  const auto far = robot(1, {100, 100, 20, 40}, 8.0);  // too far: not eligible
+  pipeline::FrameOutput out;
+  out.observations = {detection({100, 100, 20, 40}, {110, 140}, 0.0),
+                      detection({600, 300, 40, 80}, {620, 380}, 0.0)};  // on no robot
+  sc.add_frame(0, {far}, out, {});
+  sc.add_frame(1, {far}, out, {});
+  const Table1& t = sc.table();
+  EXPECT_EQ(t.false_positives, 2);
+  EXPECT_EQ(t.false_positives_strict, 4);
+  EXPECT_EQ(t.ignored_detections, 2);
+  EXPECT_DOUBLE_EQ(t.fp_per_1000_frames(), 1000.0);
+  EXPECT_DOUBLE_EQ(t.fp_strict_per_1000_frames(), 2000.0);
+  const metrics::SequenceReport mot;
+  EXPECT_NE(format_markdown(t, mot).find("| false positives per 1000 frames, strict | 2000.0 |"),
+            std::string::npos);
+  EXPECT_NE(format_json(t, mot).find("\"false_positives_strict\": 4"), std::string::npos);
+  EXPECT_NE(format_json(t, mot).find("\"false_positives\": 2"), std::string::npos);
 }
 
 }  // namespace

@@ -17,6 +17,18 @@
 
 namespace twinsight::detect {
 
+/// How a stage's threshold is placed once its learners meet both targets.
+enum class StageThreshold {
+  kHitRate,  ///< Highest threshold keeping min_hit_rate of the positives (Viola-Jones).
+  kFpRate,   ///< Lowest threshold keeping the FP rate <= max_fp_rate: hit rate >= min_hit_rate.
+};
+
+/// What happens to a stage's negatives that the finished stage still accepts.
+enum class NegativeReuse {
+  kNone,   ///< Every stage mines all its negatives afresh.
+  kCarry,  ///< They start the next stage's set (bootstrapping); the rest is mined.
+};
+
 struct TrainerConfig {
   int stages = 20;
   int positives = 500;             ///< Per stage.
@@ -24,6 +36,8 @@ struct TrainerConfig {
   double min_hit_rate = 0.995;     ///< Per-stage target on the training positives.
   double max_fp_rate = 0.5;        ///< Per-stage target on the training negatives.
   int max_weak_per_stage = 80;
+  StageThreshold stage_threshold = StageThreshold::kHitRate;
+  NegativeReuse negative_reuse = NegativeReuse::kNone;
   WeakKind learner = WeakKind::kLinear;
   int candidates_per_round = 48;   ///< Blocks sampled per boosting round (x3 for stumps).
   int window_w_px = 32;
@@ -35,10 +49,19 @@ struct TrainerConfig {
   double max_rotation_deg = 15.0;
   double occlusion_probability = 0.3;
   double max_cut_fraction = 0.3;   ///< Of the box, from the bottom, left or right.
+  // Placement jitter of augmented positives (0 = off): the robot's centre moves by
+  // up to +-max_shift_px base-window px, its size by a factor in
+  // [1 / (1 + max_scale_jitter), 1 + max_scale_jitter] (log-uniform), as the
+  // runtime's stride and scale steps place windows off the robot's centre.
+  double max_shift_px = 0.0;
+  double max_scale_jitter = 0.0;
   // Negative windows (mining), window heights in image px.
   int min_negative_window_h_px = 104;
   int max_negative_window_h_px = 600;
   std::int64_t max_mining_windows = 60'000'000;  ///< Per stage; training stops when exhausted.
+  /// Wall-time budget of the boosting loop, seconds (0 = none): no stage
+  /// starts, and mining stops, once it is spent; the stages done are kept.
+  double max_train_seconds = 0.0;
   int threads = 2;
   std::uint64_t seed = 1;
 };
@@ -51,6 +74,9 @@ struct StageReport {
   double acceptance = 1.0;     ///< Fraction of scanned negative windows the cascade so far passed.
   int positives = 0;
   int negatives = 0;
+  int carried_negatives = 0;   ///< Of `negatives`: kept from the previous stage (kCarry).
+  std::int64_t scanned_windows = 0;  ///< Windows mining evaluated for this stage.
+  double mining_seconds = 0.0; ///< Wall time of the mining part.
   double seconds = 0.0;        ///< Wall time of the stage (mining + boosting).
 };
 

@@ -6,7 +6,14 @@
 // - eligible robot: visible_fraction >= min_visible_fraction and ground
 //   distance in [min_distance_m, max_distance_m]; detection success = eligible
 //   robots matched by a detection (Hungarian on IoU, IoU >= min_iou).
-// - false positive: a detection matched to no robot at all (any visibility).
+// - detections: classified by eval::match_detections (detection_match.hpp),
+//   the one rule `twinsight detect --eval` uses too: false_positives counts
+//   detections of no robot (and second detections of a found robot);
+//   false_positives_strict every detection that is not a true positive;
+//   ignored_detections the difference (detections of robots that are not
+//   eligible or not found: partly visible, too near or far, fallen).
+// - fallen: fallen robots >= min_visible_fraction visible that some detection
+//   overlaps with IoU >= fallen_min_iou.
 // - foot success: matched robots whose foot pixel is within foot_tolerance_px
 //   (Euclidean) of the true bottom pixel; heading success: matched robots with
 //   a heading whose relative heading error is below heading_tolerance_rad.
@@ -31,6 +38,9 @@ struct ScoreOptions {
   double min_visible_fraction = 0.5;
   double min_distance_m = 1.0;
   double max_distance_m = 6.0;
+  double ignore_min_iou = 0.3;    ///< See MatchOptions.
+  double ignore_min_cover = 0.5;  ///< See MatchOptions.
+  double fallen_min_iou = 0.3;
   double foot_tolerance_px = 8.0;
   double heading_tolerance_rad = 18.0 * 3.14159265358979323846 / 180.0;
   double ground_min_distance_m = 1.0;
@@ -40,7 +50,9 @@ struct ScoreOptions {
 struct Table1 {
   int frames = 0;
   int eligible = 0, detected = 0;
-  int false_positives = 0;
+  int false_positives = 0;         ///< Rule (detections of no robot).
+  int false_positives_strict = 0;  ///< Every detection that is not a true positive.
+  int ignored_detections = 0;      ///< strict - rule.
   int fallen_frames = 0, fallen_detected = 0;
   int foot_total = 0, foot_ok = 0;
   int heading_total = 0, heading_ok = 0;
@@ -53,6 +65,7 @@ struct Table1 {
 
   [[nodiscard]] double detection_rate() const { return eligible ? double(detected) / eligible : 0; }
   [[nodiscard]] double fp_per_1000_frames() const { return frames ? 1000.0 * false_positives / frames : 0; }
+  [[nodiscard]] double fp_strict_per_1000_frames() const { return frames ? 1000.0 * false_positives_strict / frames : 0; }
   [[nodiscard]] double fallen_rate() const { return fallen_frames ? double(fallen_detected) / fallen_frames : 0; }
   [[nodiscard]] double foot_rate() const { return foot_total ? double(foot_ok) / foot_total : 0; }
   [[nodiscard]] double heading_rate() const { return heading_total ? double(heading_ok) / heading_total : 0; }
