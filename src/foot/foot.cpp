@@ -34,6 +34,8 @@ FootConfig parse_foot_config(const config::Map& m) {
   m.read("roi_up_fraction", c.roi_up_fraction, 0.0, 1.0);
   m.read("roi_down_fraction", c.roi_down_fraction, 0.0, 2.0);
   m.read("min_row_fraction", c.min_row_fraction, 0.0, 1.0);
+  m.read("knee_gap_fraction", c.knee_gap_fraction, 0.0, 0.5);
+  m.read("u_from_lowest_row", c.u_from_lowest_row);
   m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
   m.read("min_roi_green_fraction", c.min_roi_green_fraction, 0.0, 1.0);
   if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
@@ -175,6 +177,7 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
   }
   // Nearer robots (box bottom lower in the image) in front of this one.
   const float bottom = box.y + box.height;
+  cv::Mat hidden;  // Pixels of nearer robots' boxes (1), lazily allocated.
   for (const cv::Rect2f& o : others) {
     if (o == box || !(o.y + o.height > bottom + 2.0F)) continue;
     const cv::Rect r = cv::Rect(cv::Point(static_cast<int>(std::floor(o.x)) - roi.x,
@@ -184,6 +187,8 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
                        cv::Rect(0, 0, roi.width, roi.height);
     if (r.area() > 0) {
       robot(r).setTo(0);
+      if (hidden.empty()) hidden = cv::Mat::zeros(roi.size(), CV_8U);
+      hidden(r).setTo(1);
       raw(r).setTo(0);
     }
   }
@@ -207,8 +212,43 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
     }
   }
   if (!any) std::fill(keep.begin() + 1, keep.end(), 1);
+  // A standing robot's shins are cut off from its thighs by a thin green gap
+  // at the knee: also keep, transitively, components that start at most
+  // `gap` rows below a kept one and overlap it horizontally. A field line or
+  // the ball below the feet lies farther below (or is caught by the margin
+  // test below).
+  const int gap = std::max(2, static_cast<int>(std::lround(cfg_.knee_gap_fraction * box.height)));
+  for (bool grew = any; grew;) {
+    grew = false;
+    for (int l = 1; l < n; ++l) {
+      if (keep[static_cast<std::size_t>(l)] != 0) continue;
+      const int x = stats.at<int>(l, cv::CC_STAT_LEFT), w = stats.at<int>(l, cv::CC_STAT_WIDTH);
+      const int top = stats.at<int>(l, cv::CC_STAT_TOP);
+      if (!(x < bx1 && x + w > bx0)) continue;
+      for (int k = 1; k < n; ++k) {
+        if (keep[static_cast<std::size_t>(k)] == 0) continue;
+        const int kx = stats.at<int>(k, cv::CC_STAT_LEFT), kw = stats.at<int>(k, cv::CC_STAT_WIDTH);
+        const int kbottom = stats.at<int>(k, cv::CC_STAT_TOP) + stats.at<int>(k, cv::CC_STAT_HEIGHT);
+        if (top >= stats.at<int>(k, cv::CC_STAT_TOP) && top <= kbottom + gap && x < kx + kw &&
+            x + w > kx) {
+          keep[static_cast<std::size_t>(l)] = 1;
+          grew = true;
+          break;
+        }
+      }
+    }
+  }
 
-  const int need = std::max(2, static_cast<int>(std::lround(cfg_.min_row_fraction * box.width)));
+  // The robot pixels a row needs: a fraction of the box width that is not
+  // hidden by a nearer robot's box in that row.
+  const auto need_in_row = [&](int r) {
+    int visible = bx1 - bx0;
+    if (!hidden.empty()) {
+      const auto* h = hidden.ptr<std::uint8_t>(r);
+      for (int c = bx0; c < bx1; ++c) visible -= h[c];
+    }
+    return std::max(2, static_cast<int>(std::lround(cfg_.min_row_fraction * visible)));
+  };
   const int margin_cols = roi.width - (bx1 - bx0);
   for (int r = roi.height - 1; r >= 0; --r) {
     const auto* m = robot.ptr<std::uint8_t>(r);
@@ -221,7 +261,7 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
         sum_u += c;
       }
     }
-    if (count < need) continue;
+    if (count < need_in_row(r)) continue;
     if (margin_cols >= 4) {
       int margin = 0;
       for (int c = 0; c < bx0; ++c) margin += m[c] != 0 ? 1 : 0;
@@ -238,7 +278,7 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
       }
     }
     int best_r = r;
-    const double best_u = sum_u / count;
+    double best_u = sum_u / count;
     for (int rr = r + 1; rr < roi.height && rr <= r + cfg_.morph_kernel_px; ++rr) {
       const auto* q = raw.ptr<std::uint8_t>(rr);
       int k = 0, nlo = roi.width, nhi = -1;
@@ -252,7 +292,11 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
         }
       }
       if (k == 0) break;
-      best_r = rr;  // u stays that of the opened row: the tip alone is too noisy.
+      best_r = rr;
+      // With u_from_lowest_row, u is that of the lowest row reached (as the
+      // true foot pixel: the mean column of the lowest robot row); else it
+      // stays that of the opened row.
+      if (cfg_.u_from_lowest_row) best_u = su / k;
       lo = nlo;
       hi = nhi;
     }

@@ -15,6 +15,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "twinsight/config/reader.hpp"
 #include "twinsight/core/angle.hpp"
 #include "twinsight/dataset/sequence.hpp"
 #include "twinsight/foot/foot.hpp"
@@ -65,6 +66,7 @@ const char* kUsage =
     "  --body-grid CxR        body_cells grid, columns x rows (6x12)\n"
     "  --no-hue-hog           body_cells without the hue HOG\n"
     "  --foot-to-centre-m M   ground correction from foot pixel to robot centre (0.12)\n"
+    "  --foot-config FILE     foot detector settings: the `foot:` section of FILE (defaults)\n"
     "  --verbose              print every foot miss\n";
 
 struct Args {
@@ -84,6 +86,7 @@ struct Args {
   int body_rows = heading::FeatureLayout{}.body_rows;
   bool hue_hog = true;
   bool verbose = false;
+  foot::FootConfig foot;
   double foot_to_centre_m = geometry::CameraConfig{}.foot_to_centre_m;
 };
 
@@ -148,6 +151,8 @@ Args parse_args(int argc, char** argv) {
       a.eval_jitter = std::stod(value());
     } else if (s == "--foot-to-centre-m") {
       a.foot_to_centre_m = std::stod(value());
+    } else if (s == "--foot-config") {
+      a.foot = foot::parse_foot_config(config::Map::load_file(value()).map("foot"));
     } else if (s == "--verbose") {
       a.verbose = true;
     } else if (s == "--window") {
@@ -305,7 +310,7 @@ int evaluate(const Args& a, const std::string& model_path) {
     const dataset::Sequence seq = dataset::load_sequence(dir);
     const geometry::CameraCalibration calib = geometry::CameraCalibration::load(seq.camera_path());
     geometry::CameraModel cam(calib, {});
-    foot::FootDetector feet;
+    foot::FootDetector feet(a.foot);
     for (std::size_t f = 0; f < seq.frames.size(); f += static_cast<std::size_t>(a.every)) {
       bool any = false;
       for (const auto& t : seq.truth[f]) any = any || usable(t, a);

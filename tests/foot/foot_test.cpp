@@ -70,6 +70,38 @@ TEST(Foot, NearerRobotBelowIsMaskedWithTheOtherBoxes) {
   EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);  // Its left leg shows beside the near box.
 }
 
+TEST(Foot, ShinsBelowAGreenKneeGapStillCount) {
+  // A standing robot: thighs and shins drawn apart with a 5 px green gap at
+  // the knee, inside the scanned region. Before knee_gap_fraction only the
+  // component reaching the region's top (the thighs) counted and the foot
+  // came out at the knee (v 287), 43 px too high.
+  FootDetector det;
+  cv::Mat img = field();
+  const cv::Scalar white(220, 220, 220);
+  cv::rectangle(img, cv::Point(300, 200), cv::Point(340, 265), white, cv::FILLED);   // Body.
+  cv::rectangle(img, cv::Point(304, 265), cv::Point(314, 287), white, cv::FILLED);   // Thighs.
+  cv::rectangle(img, cv::Point(326, 265), cv::Point(336, 287), white, cv::FILLED);
+  cv::rectangle(img, cv::Point(304, 293), cv::Point(314, 322), white, cv::FILLED);   // Shins.
+  cv::rectangle(img, cv::Point(326, 293), cv::Point(336, 322), white, cv::FILLED);
+  cv::rectangle(img, cv::Point(300, 322), cv::Point(318, 330), cv::Scalar(30, 30, 30),
+                cv::FILLED);  // Soles.
+  cv::rectangle(img, cv::Point(322, 322), cv::Point(340, 330), cv::Scalar(30, 30, 30),
+                cv::FILLED);
+  det.observe_frame(img);
+  Observation obs;
+  obs.box = cv::Rect2f(300, 200, 41, 131);
+  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
+  EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
+
+  FootConfig no_gap;
+  no_gap.knee_gap_fraction = 0.0;  // Gap 2 px at most: the shins are lost again.
+  FootDetector strict(no_gap);
+  strict.observe_frame(img);
+  ASSERT_EQ(strict.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 287.0F, 1.5F);
+}
+
 TEST(Foot, UnreliableFieldFallsBackToBoxBottom) {
   FootDetector det;
   cv::Mat img = field(cv::Scalar(120, 120, 130));  // Grey carpet: no field green.
@@ -148,6 +180,12 @@ TEST(FootConfig, ParsesAndRejects) {
   EXPECT_THROW(parse_foot_config(config::Map::load_string("hue_min: 80\nhue_max: 40\n", "t.yaml")),
                config::ConfigError);
   EXPECT_THROW(parse_foot_config(config::Map::load_string("colour: 3\n", "t.yaml")),
+               config::ConfigError);
+  const FootConfig k = parse_foot_config(config::Map::load_string(
+      "knee_gap_fraction: 0.1\nu_from_lowest_row: true\n", "t.yaml"));
+  EXPECT_DOUBLE_EQ(k.knee_gap_fraction, 0.1);
+  EXPECT_TRUE(k.u_from_lowest_row);
+  EXPECT_THROW(parse_foot_config(config::Map::load_string("knee_gap_fraction: 0.9\n", "t.yaml")),
                config::ConfigError);
 }
 

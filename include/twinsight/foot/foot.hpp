@@ -44,7 +44,16 @@ struct FootConfig {
   double roi_margin_x_fraction = 0.15;    ///< ROI extends this fraction of box width each side.
   double roi_up_fraction = 0.4;           ///< ROI starts this fraction of box height above the bottom.
   double roi_down_fraction = 0.3;         ///< ... and ends this fraction below it.
-  double min_row_fraction = 0.04;         ///< Non-green pixels a robot row needs (of box width).
+  /// Non-green pixels a robot row needs (of the box width not hidden by a
+  /// nearer robot's box). 0.2 (was 0.04 of the box width): a narrow field
+  /// mark touching the sole from below is not taken for it.
+  double min_row_fraction = 0.2;
+  /// Parts starting this far (of box height) below the kept legs still count
+  /// (the green gap at a standing robot's knee).
+  double knee_gap_fraction = 0.06;
+  /// u of the lowest row followed (as the true foot pixel: the mean column of
+  /// the lowest robot row) instead of the opened row's.
+  bool u_from_lowest_row = true;
   double line_margin_fraction = 0.6;      ///< A row whose side margins are this non-green is a field line.
   double min_roi_green_fraction = 0.15;   ///< Less green in the ROI: unreliable, box bottom.
 };
