@@ -120,16 +120,18 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
   }
 
   // Per-robot record for the plots (reads the matching above, changes no metric).
-  for (const auto& g : truth) {
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const dataset::RobotTruth& g = truth[i];
     RobotFrame rf;
     rf.frame = frame;
     rf.robot_id = g.robot_id;
     rf.distance_m = std::hypot(g.ground_xy_m.x, g.ground_xy_m.y);
     rf.fallen = g.fallen;
-    const auto vit = std::find(visible.begin(), visible.end(), &g);
-    const int j = vit == visible.end() ? -1 : det_of_truth[static_cast<std::size_t>(vit - visible.begin())];
-    if (vit == visible.end() || j < 0) {
-      rf.state = vit == visible.end() ? RobotFrameState::kNotVisible : RobotFrameState::kMissed;
+    const TruthClass tc = fm.truth_class[i];
+    const bool seen = tc != TruthClass::kInvisible && tc != TruthClass::kFallenHidden;
+    const int j = seen ? fm.det_of_truth[i] : -1;
+    if (j < 0) {
+      rf.state = seen ? RobotFrameState::kMissed : RobotFrameState::kNotVisible;
       t_.robot_frames.push_back(rf);
       continue;
     }
