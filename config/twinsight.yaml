@@ -137,6 +137,6 @@ live_view:                    # [restart] annotated MJPEG view over HTTP (docs/l
   max_clients: 4              # open connections at most (more get 503), [1, 64]
   client_timeout_s: 10        # a request or a write stuck this long drops the client, s, [0.1, 3600]
   frame_wait_s: 5             # GET /frame.jpg waits this long for a frame (then 503), s, [0.1, 600]
-  thread_nice: 10             # nice value of the view thread (annotate + encode + serve), [0, 19]
+  thread_nice: 10             # added to the view thread's nice value (annotate + encode + serve), [0, 19]
   map_range_m: 8              # forward extent of the inset top-down map, m, [1, 100]
   map_size_px: 240            # side of the inset map, px, [0, 2000]; 0 = no map

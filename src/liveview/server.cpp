@@ -4,7 +4,9 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <cerrno>
 #include <atomic>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
@@ -495,9 +497,15 @@ Status LiveViewServer::start() {
   m.running.store(true);
   m.thread = std::thread([&m] {
     // Below the pipeline thread: annotation and encoding yield the CPU to it.
-    if (m.cfg.thread_nice > 0 &&
-        ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), m.cfg.thread_nice) != 0) {
-      spdlog::warn("live_view: cannot set the view thread's nice value to {}", m.cfg.thread_nice);
+    // thread_nice is added to the nice value the daemon runs at (Linux: per thread).
+    if (m.cfg.thread_nice > 0) {
+      const auto tid = static_cast<id_t>(::gettid());
+      errno = 0;
+      const int now = ::getpriority(PRIO_PROCESS, tid);
+      const int want = std::min(19, (errno == 0 ? now : 0) + m.cfg.thread_nice);
+      if (::setpriority(PRIO_PROCESS, tid, want) != 0) {
+        spdlog::warn("live_view: cannot set the view thread's nice value to {}", want);
+      }
     }
     for (;;) {
       try {

@@ -21,7 +21,7 @@ struct LiveViewConfig {
                                    ///< drops the client, [0.1, 3600].
   double frame_wait_s =
       5.0;  ///< `frame_wait_s`: /frame.jpg waits this long for a frame (then 503), [0.1, 600].
-  int thread_nice = 10;      ///< `thread_nice`: nice value of the view thread, [0, 19].
+  int thread_nice = 10;      ///< `thread_nice`: added to the view thread's nice value, [0, 19].
   double map_range_m = 8.0;  ///< `map_range_m`: forward extent of the inset map, m, [1, 100].
   int map_size_px = 240;     ///< `map_size_px`: side of the inset map, px, [0, 2000]; 0 = none.
 };
