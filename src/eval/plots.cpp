@@ -50,8 +50,8 @@ cv::Mat error_panel(const std::string& title, const std::string& what, const std
   c.y.min = 0.0;
   c.y.max = y_max;
   c.series.push_back({"matched robot", plot::SeriesKind::kScatter, dist, err, kScatter, 1, 2});
-  c.series.push_back({"median per 0.5 m", plot::SeriesKind::kLineWithDots, centres, medians,
-                      kMedian, 2, 4});
+  c.series.push_back(
+      {"median per 0.5 m", plot::SeriesKind::kLineWithDots, centres, medians, kMedian, 2, 4});
   if (std::isfinite(tolerance)) {
     c.lines.push_back({plot::RefLineKind::kHorizontal, tolerance, tolerance_name, kTolerance});
   }
@@ -126,7 +126,8 @@ cv::Mat render_identity_timeline(const Table1& t, const std::string& title) {
   std::map<int, std::size_t> row_of;
   for (const int id : ids) {
     row_of[id] = c.rows.size();
-    c.rows.push_back({"robot " + std::to_string(id), std::vector<int>(static_cast<std::size_t>(frames), -1),
+    c.rows.push_back({"robot " + std::to_string(id),
+                      std::vector<int>(static_cast<std::size_t>(frames), -1),
                       std::vector<int>(static_cast<std::size_t>(frames), -1)});
   }
   for (const RobotFrame& r : t.robot_frames) {
@@ -134,14 +135,22 @@ cv::Mat render_identity_timeline(const Table1& t, const std::string& title) {
     plot::TimelineRow& row = c.rows[row_of[r.robot_id]];
     const auto f = static_cast<std::size_t>(r.frame);
     switch (r.state) {
-      case RobotFrameState::kRight: row.category[f] = 0; break;
+      case RobotFrameState::kRight:
+        row.category[f] = 0;
+        break;
       case RobotFrameState::kWrong:
         row.category[f] = 1;
         row.value[f] = r.label;
         break;
-      case RobotFrameState::kUnlabelled: row.category[f] = 2; break;
-      case RobotFrameState::kMissed: row.category[f] = 3; break;
-      case RobotFrameState::kNotVisible: row.category[f] = 4; break;
+      case RobotFrameState::kUnlabelled:
+        row.category[f] = 2;
+        break;
+      case RobotFrameState::kMissed:
+        row.category[f] = 3;
+        break;
+      case RobotFrameState::kNotVisible:
+        row.category[f] = 4;
+        break;
     }
   }
   c.width_px = kWidthPx;
@@ -177,7 +186,8 @@ Status write_eval_plots(const RunResult& r, const std::string& sequence_name,
                         const std::string& dir, std::vector<std::string>& written) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return Status::error(StatusCode::kIoError, dir + ": cannot create folder: " + ec.message());
+  if (ec)
+    return Status::error(StatusCode::kIoError, dir + ": cannot create folder: " + ec.message());
   std::vector<std::pair<std::string, cv::Mat>> files = {
       {dir + "/error_vs_distance.png", render_error_vs_distance(r.table, sequence_name)},
       {dir + "/identity_timeline.png", render_identity_timeline(r.table, sequence_name)}};

@@ -150,7 +150,9 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
     rf.distance_m = std::hypot(g.ground_xy_m.x, g.ground_xy_m.y);
     rf.fallen = g.fallen;
     const auto vit = std::find(visible.begin(), visible.end(), &g);
-    const int j = vit == visible.end() ? -1 : det_of_truth[static_cast<std::size_t>(vit - visible.begin())];
+    const int j = vit == visible.end()
+                      ? -1
+                      : det_of_truth[static_cast<std::size_t>(vit - visible.begin())];
     if (vit == visible.end() || j < 0) {
       rf.state = vit == visible.end() ? RobotFrameState::kNotVisible : RobotFrameState::kMissed;
       t_.robot_frames.push_back(rf);
@@ -162,15 +164,19 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
     }
     if (d.has_heading) rf.heading_error_rad = angle_distance(d.rel_heading_rad, g.rel_heading_rad);
     if (d.ground_status == GroundStatus::kValid) {
-      rf.ground_error_m = std::hypot(d.ground_xy_m.x - g.ground_xy_m.x, d.ground_xy_m.y - g.ground_xy_m.y);
+      rf.ground_error_m =
+          std::hypot(d.ground_xy_m.x - g.ground_xy_m.x, d.ground_xy_m.y - g.ground_xy_m.y);
     }
     const track::Tracklet* tr = tracklet_of_det(j);
     if (tr != nullptr) {
       const auto it = robot_of_tracklet.find(tr->id);
       rf.label = it == robot_of_tracklet.end() ? -1 : it->second;
     }
-    rf.state = rf.label < 0 ? RobotFrameState::kUnlabelled
-                            : (rf.label == g.robot_id ? RobotFrameState::kRight : RobotFrameState::kWrong);
+    if (rf.label < 0) {
+      rf.state = RobotFrameState::kUnlabelled;
+    } else {
+      rf.state = rf.label == g.robot_id ? RobotFrameState::kRight : RobotFrameState::kWrong;
+    }
     t_.robot_frames.push_back(rf);
   }
 }

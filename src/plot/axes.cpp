@@ -155,8 +155,8 @@ int text_width(const std::string& text, double scale, int thickness) {
 cv::Scalar palette(std::size_t i) {
   // Okabe-Ito: blue, orange, bluish green, vermillion, reddish purple, sky blue, yellow.
   static const std::array<cv::Scalar, 7> kColors = {
-      cv::Scalar(178, 114, 0),  cv::Scalar(0, 159, 230),  cv::Scalar(115, 158, 0),
-      cv::Scalar(0, 94, 213),   cv::Scalar(167, 121, 204), cv::Scalar(233, 180, 86),
+      cv::Scalar(178, 114, 0), cv::Scalar(0, 159, 230),   cv::Scalar(115, 158, 0),
+      cv::Scalar(0, 94, 213),  cv::Scalar(167, 121, 204), cv::Scalar(233, 180, 86),
       cv::Scalar(66, 228, 240)};
   return kColors[i % kColors.size()];
 }
@@ -170,7 +170,8 @@ Frame draw_frame(cv::Mat& img, const cv::Rect& area, const std::string& title, c
   const double ystep = nice_step(yr.hi - yr.lo, 6);
   int ytick_w = 0;
   if (y.ticks.empty()) {
-    for (const double v : yt) ytick_w = std::max(ytick_w, text_width(format_tick(v, ystep), kTickScale));
+    for (const double v : yt)
+      ytick_w = std::max(ytick_w, text_width(format_tick(v, ystep), kTickScale));
   } else {
     for (const auto& [v, s] : y.ticks) ytick_w = std::max(ytick_w, text_width(s, kLabelScale));
   }
@@ -221,8 +222,8 @@ Frame draw_frame(cv::Mat& img, const cv::Rect& area, const std::string& title, c
   cv::rectangle(img, p, kInk, 1);
 
   if (!x.label.empty()) {
-    put_text(img, x.label, {p.x + p.width / 2 - text_width(x.label, kLabelScale) / 2,
-                            p.y + p.height + 44},
+    put_text(img, x.label,
+             {p.x + p.width / 2 - text_width(x.label, kLabelScale) / 2, p.y + p.height + 44},
              kLabelScale, kInk);
   }
   if (!y.label.empty()) {

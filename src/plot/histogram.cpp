@@ -72,10 +72,11 @@ void draw_whole(const HistogramChart& chart, cv::Mat& img) {
     const double x0 = std::clamp(f.px_x(b.lo), double(p.x), double(p.x + p.width));
     const double x1 = std::clamp(f.px_x(b.hi), double(p.x), double(p.x + p.width));
     const double y1 = std::clamp(f.px_y(b.count), double(p.y), double(p.y + p.height));
-    const cv::Rect bar(cv::Point(static_cast<int>(std::lround(x0)), static_cast<int>(std::lround(y1))),
-                       cv::Point(std::max(static_cast<int>(std::lround(x1)),
-                                          static_cast<int>(std::lround(x0)) + 1),
-                                 p.y + p.height));
+    const cv::Rect bar(
+        cv::Point(static_cast<int>(std::lround(x0)), static_cast<int>(std::lround(y1))),
+        cv::Point(
+            std::max(static_cast<int>(std::lround(x1)), static_cast<int>(std::lround(x0)) + 1),
+            p.y + p.height));
     cv::rectangle(img, bar, chart.color, cv::FILLED);
     if (bar.width >= 6) cv::rectangle(img, bar, kBackground, 1);
   }

@@ -58,7 +58,8 @@ NumericCsv parse_numeric(const std::string& text, const std::string& name,
       lines.push_back(n);
     }
   }
-  if (lines.empty()) throw std::runtime_error(name + ": empty file (expected header '" + header + "')");
+  if (lines.empty())
+    throw std::runtime_error(name + ": empty file (expected header '" + header + "')");
   if (first != header) {
     throw std::runtime_error(name + ":" + std::to_string(lines.front()) + ": header is '" + first +
                              "', expected exactly '" + header + "'");
@@ -115,7 +116,8 @@ std::vector<SoakSample> parse_soak_csv(const std::string& text, const std::strin
   for (std::size_t i = 0; i < csv.rows.size(); ++i) {
     const auto& r = csv.rows[i];
     for (std::size_t c = 1; c < r.size(); ++c) {
-      if (r[c] < 0.0) fail_at(name, csv.line_of[i], c + 1, split_header(kSoakHeader)[c], "negative");
+      if (r[c] < 0.0)
+        fail_at(name, csv.line_of[i], c + 1, split_header(kSoakHeader)[c], "negative");
     }
     out.push_back({r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]});
   }
@@ -167,7 +169,8 @@ Status write_soak_plots(const std::string& dir, SoakPlots& out) {
   XyChart mem = time_chart(buf, "RSS (MiB)");
   mem.series = {{"", SeriesKind::kLine, t, rss, palette(0), 2, 2}};
 
-  XyChart lat = time_chart("Frame latency per sample (p50, p99 and max of each window)", "latency (ms)");
+  XyChart lat =
+      time_chart("Frame latency per sample (p50, p99 and max of each window)", "latency (ms)");
   lat.series = {{"p50", SeriesKind::kLine, t, p50, palette(0), 2, 2},
                 {"p99", SeriesKind::kLine, t, p99, palette(1), 2, 2},
                 {"max", SeriesKind::kLine, t, pmax, palette(3), 1, 2}};

@@ -33,7 +33,8 @@ void draw_whole(const TimelineChart& chart, cv::Mat& img) {
   std::size_t steps = 0;
   for (const auto& r : chart.rows) steps = std::max(steps, r.category.size());
   const double dx = chart.dx > 0.0 && std::isfinite(chart.dx) ? chart.dx : 1.0;
-  const std::vector<double> xs = {chart.x0, chart.x0 + dx * static_cast<double>(std::max<std::size_t>(steps, 1))};
+  const std::vector<double> xs = {
+      chart.x0, chart.x0 + dx * static_cast<double>(std::max<std::size_t>(steps, 1))};
   const Range xr = axis_range(chart.x, xs);
   // Rows at y = n-1 .. 0 from top to bottom, each one unit high.
   const auto n = static_cast<double>(std::max<std::size_t>(chart.rows.size(), 1));
@@ -58,7 +59,8 @@ void draw_whole(const TimelineChart& chart, cv::Mat& img) {
       const double a = chart.x0 + dx * s.begin, b = chart.x0 + dx * s.end;
       if (b < xr.lo || a > xr.hi) continue;
       const int x0 = static_cast<int>(std::lround(std::max(f.px_x(a), double(p.x))));
-      const int x1 = std::max(x0 + 1, static_cast<int>(std::lround(std::min(f.px_x(b), double(p.x + p.width)))));
+      const int x1 = std::max(
+          x0 + 1, static_cast<int>(std::lround(std::min(f.px_x(b), double(p.x + p.width)))));
       const cv::Rect box(x0, y0, x1 - x0, y1 - y0);
       cv::rectangle(img, box, chart.categories[static_cast<std::size_t>(s.category)].color,
                     cv::FILLED);
@@ -66,8 +68,7 @@ void draw_whole(const TimelineChart& chart, cv::Mat& img) {
         const std::string t = std::to_string(s.value);
         const int w = text_width(t, 0.45);
         if (box.width >= w + 6 && box.height >= 14) {
-          put_text(img, t, {box.x + box.width / 2 - w / 2, box.y + box.height / 2 + 5}, 0.45,
-                   kInk);
+          put_text(img, t, {box.x + box.width / 2 - w / 2, box.y + box.height / 2 + 5}, 0.45, kInk);
         }
       }
     }

@@ -99,16 +99,17 @@ void draw_whole(const XyChart& chart, cv::Mat& img) {
   std::vector<LegendEntry> legend;
   for (const auto& s : chart.series) {
     if (s.name.empty()) continue;
-    legend.push_back({s.name, s.color,
-                      s.kind == SeriesKind::kScatter ? LegendMark::kDot : LegendMark::kLine});
+    legend.push_back(
+        {s.name, s.color, s.kind == SeriesKind::kScatter ? LegendMark::kDot : LegendMark::kLine});
   }
   const Frame f = draw_frame(img, area, chart.title, chart.x, xr, chart.y, yr, legend);
   for (const auto& s : chart.series) draw_series(img, f, s);
   for (const auto& l : chart.lines) draw_ref_line(img, f, l);
   if (xs.empty()) {
     const std::string msg = "no data";
-    put_text(img, msg, {f.plot_px.x + f.plot_px.width / 2 - text_width(msg, 0.7) / 2,
-                        f.plot_px.y + f.plot_px.height / 2},
+    put_text(img, msg,
+             {f.plot_px.x + f.plot_px.width / 2 - text_width(msg, 0.7) / 2,
+              f.plot_px.y + f.plot_px.height / 2},
              0.7, kInk);
   }
   cv::rectangle(img, f.plot_px, kInk, 1);

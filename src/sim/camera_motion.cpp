@@ -26,11 +26,10 @@ CameraMotionConfig parse_camera_motion(const config::Map& m) {
 ObserverPose observer_at(const ObserverPose& base, const CameraMotionConfig& m, double t_s) {
   if (!m.enabled) return base;
   ObserverPose p = base;
-  p.heading_rad =
-      wrap_angle(base.heading_rad + deg_to_rad(m.pan_amplitude_deg) *
-                                        std::sin(kTwoPi * t_s / m.pan_period_s));
-  p.cam_pitch_rad =
-      base.cam_pitch_rad + deg_to_rad(m.tilt_amplitude_deg) * std::sin(kTwoPi * t_s / m.tilt_period_s);
+  p.heading_rad = wrap_angle(base.heading_rad + deg_to_rad(m.pan_amplitude_deg) *
+                                                    std::sin(kTwoPi * t_s / m.pan_period_s));
+  p.cam_pitch_rad = base.cam_pitch_rad +
+                    deg_to_rad(m.tilt_amplitude_deg) * std::sin(kTwoPi * t_s / m.tilt_period_s);
   const double dir = deg_to_rad(m.walk_heading_deg);
   double s = 0.0;  // along the walking line: a triangle wave 0 .. walk_distance_m
   if (m.walk_speed_mps > 0.0) {

@@ -147,9 +147,11 @@ Scenario parse_scenario(const config::Map& m) {
     for (std::size_t i = 0; i < S.ball_kicks.size(); i += 3) {
       const bool bad_t = i + 2 >= S.ball_kicks.size() || S.ball_kicks[i] < 0.0 ||
                          (i > 0 && S.ball_kicks[i] < S.ball_kicks[i - 3]);
-      const bool bad_v = !bad_t && (std::abs(S.ball_kicks[i + 1]) > 10.0 || std::abs(S.ball_kicks[i + 2]) > 10.0);
+      const bool bad_v = !bad_t && (std::abs(S.ball_kicks[i + 1]) > 10.0 ||
+                                    std::abs(S.ball_kicks[i + 2]) > 10.0);
       if (bad_t || bad_v) {
-        c.fail("ball_kicks", "t_s, vx_mps, vy_mps triples, t_s >= 0 ascending, speeds in [-10, 10]");
+        c.fail("ball_kicks",
+               "t_s, vx_mps, vy_mps triples, t_s >= 0 ascending, speeds in [-10, 10]");
       }
     }
     c.read("people", S.people, 0, 30);

@@ -870,7 +870,8 @@ SimFrame World::Impl::advance(bool render) {
   if (I.sc.scene.ball) {
     draw_shadow(I.target, I.cam, ball.x_m, ball.y_m, 0.0, 0.12, 0.12, 0.4F);
     Eigen::Isometry3f tf = Eigen::Isometry3f::Identity();
-    tf.translate(Eigen::Vector3f(static_cast<float>(ball.x_m), static_cast<float>(ball.y_m), 0.08F));
+    tf.translate(
+        Eigen::Vector3f(static_cast<float>(ball.x_m), static_cast<float>(ball.y_m), 0.08F));
     if (I.ball_motion.animated()) tf.rotate(ball.orientation);
     draw_mesh(I.target, I.cam, I.ball, tf, Eigen::Vector3f::Ones(), I.light, kIdBall, I.scratch,
               &I.ball_colors);

@@ -68,7 +68,8 @@ TEST(XyChart, LineCoversTheColumnsItSpans) {
 
 TEST(XyChart, NanPointsAreSkippedAndBreakTheLine) {
   XyChart c = chart_0_10();
-  c.series.push_back({"", SeriesKind::kLine, {0.0, 5.0, 10.0}, {1.0, std::nan(""), 9.0}, kRed, 2, 2});
+  c.series.push_back(
+      {"", SeriesKind::kLine, {0.0, 5.0, 10.0}, {1.0, std::nan(""), 9.0}, kRed, 2, 2});
   const cv::Mat img = render(c);
   EXPECT_EQ(count_color(img, kRed, 40), 0);  // no two finite neighbours: nothing drawn
   c.series[0].kind = SeriesKind::kLineWithDots;
@@ -80,8 +81,13 @@ TEST(XyChart, NanPointsAreSkippedAndBreakTheLine) {
 
 TEST(XyChart, AutoRangeIgnoresNanAndKeepsAllFinitePointsVisible) {
   XyChart c;
-  c.series.push_back({"", SeriesKind::kScatter, {1.0, 2.0, 3.0, std::nan("")},
-                      {100.0, std::nan(""), 300.0, 5000.0}, kRed, 2, 3});
+  c.series.push_back({"",
+                      SeriesKind::kScatter,
+                      {1.0, 2.0, 3.0, std::nan("")},
+                      {100.0, std::nan(""), 300.0, 5000.0},
+                      kRed,
+                      2,
+                      3});
   const cv::Mat img = render(c);
   EXPECT_GT(count_color(img, kRed, 40), 20);
 }

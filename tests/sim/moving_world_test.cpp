@@ -94,11 +94,11 @@ TEST(Ball, KicksSetTheVelocityAndEdgesBounce) {
   c.half_width_m = 1.0;
   c.kicks = {1.0, 0.0, 2.0};  // at 1 s: 2 m/s towards +y
   BallMotion b(c);
-  for (int i = 0; i < 29; ++i) b.step(i / 30.0, 1 / 30.0);  // up to t = 29/30 s
+  for (int i = 0; i < 29; ++i) b.step(i / 30.0, 1 / 30.0);   // up to t = 29/30 s
   EXPECT_EQ(b.state().y_m, 0.0);                             // not kicked yet
   for (int i = 29; i < 60; ++i) b.step(i / 30.0, 1 / 30.0);  // kicked in the step ending at 1 s
   EXPECT_LE(b.state().y_m, 1.0 - c.radius_m + 1e-9);  // 2 m travelled inside a 1 m half width
-  EXPECT_LT(b.state().vy_mps, 0.0);                    // bounced back
+  EXPECT_LT(b.state().vy_mps, 0.0);                   // bounced back
   EXPECT_NEAR(b.state().vy_mps, -2.0 * c.restitution, 1e-9);
 }
 
@@ -147,8 +147,8 @@ TEST(CameraMotion, ScenarioKeysParseAndUnknownKeysAreRejected) {
                    "camera_motion: {pan_deg: 3}\nrobots: [{id: 1}]", "bad.yaml")),
                config::ConfigError);
   try {
-    parse_scenario(config::Map::load_string("scene: {ball_kicks: [1.0, 2.0]}\nrobots: [{id: 1}]",
-                                            "bad.yaml"));
+    parse_scenario(
+        config::Map::load_string("scene: {ball_kicks: [1.0, 2.0]}\nrobots: [{id: 1}]", "bad.yaml"));
     FAIL() << "expected an error";
   } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.yaml: scene.ball_kicks"), std::string::npos)

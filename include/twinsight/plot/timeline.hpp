@@ -18,16 +18,16 @@ struct TimelineCategory {
 };
 
 struct TimelineRow {
-  std::string name;            ///< Row label (left of the row).
-  std::vector<int> category;   ///< Per step: index into categories, -1 = nothing drawn.
-  std::vector<int> value;      ///< Optional, per step: written on segments; < 0 = none.
+  std::string name;           ///< Row label (left of the row).
+  std::vector<int> category;  ///< Per step: index into categories, -1 = nothing drawn.
+  std::vector<int> value;     ///< Optional, per step: written on segments; < 0 = none.
 };
 
 struct TimelineChart {
   std::string title;
-  Axis x;               ///< Label; min/max default to the steps' extent.
-  double x0 = 0.0;      ///< x of step 0.
-  double dx = 1.0;      ///< x per step (> 0).
+  Axis x;           ///< Label; min/max default to the steps' extent.
+  double x0 = 0.0;  ///< x of step 0.
+  double dx = 1.0;  ///< x per step (> 0).
   std::vector<TimelineCategory> categories;
   std::vector<TimelineRow> rows;  ///< Top to bottom.
   int width_px = 900, height_px = 500;

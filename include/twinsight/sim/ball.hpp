@@ -10,13 +10,13 @@
 namespace twinsight::sim {
 
 struct BallMotionConfig {
-  double x_m = 0.5, y_m = 0.3;          ///< Start position, field frame.
-  double vx_mps = 0.0, vy_mps = 0.0;    ///< Initial velocity.
-  double friction_mps2 = 0.35;          ///< Rolling deceleration on the carpet.
-  double restitution = 0.6;             ///< Speed kept when bouncing off the carpet edge.
-  double half_length_m = 5.0;           ///< Carpet half extents (field + border): bounce walls.
+  double x_m = 0.5, y_m = 0.3;        ///< Start position, field frame.
+  double vx_mps = 0.0, vy_mps = 0.0;  ///< Initial velocity.
+  double friction_mps2 = 0.35;        ///< Rolling deceleration on the carpet.
+  double restitution = 0.6;           ///< Speed kept when bouncing off the carpet edge.
+  double half_length_m = 5.0;         ///< Carpet half extents (field + border): bounce walls.
   double half_width_m = 4.0;
-  std::vector<double> kicks;            ///< t_s, vx_mps, vy_mps triples, ascending t.
+  std::vector<double> kicks;  ///< t_s, vx_mps, vy_mps triples, ascending t.
   double radius_m = 0.08;
 };
 
