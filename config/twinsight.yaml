@@ -101,6 +101,12 @@ identifier:                   # heading matching (docs/identification.md)
   robot_ids: [1, 2, 3]        # [restart] the team (ids as in heading_receiver.robots)
   label_memory_s: 10          # a robot unseen this long is lost, s, [0, 3600]
   position_time_constant_s: 0.2  # low-pass of ground positions, s, [0, 100]
+  # improved mode, tuned for the issue-6 bar's network (docs/identification.md)
+  stream_lag_ms: 300          # a live stream not covering the frame yet counts with its heading this much earlier, ms, [0, 10000]
+  evidence_time_constant_s: 3 # long-term heading evidence per tracklet and robot, s, [0, 3600]; 0 off
+  bind_confirm_frames: 3      # a new binding must win this many frames in a row, frames, [1, 1000]
+  stale_heading_gate_rad: 1.0 # stale stream: refuse hold/rebind when seen headings differ this much from the last broadcast, rad, [0, pi]
+  encounter_overlap: 0.3      # overlapping tracklets withhold labels until headings confirm them, share of the smaller box, [0, 1]; 0 off
 
 heading_store:                # received headings per robot (docs/nimbro.md)
   stale_after_ms: 500         # no heading for this long: stream stale, ms, [1, 3.6e6]

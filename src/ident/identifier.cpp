@@ -35,6 +35,9 @@ std::optional<cv::Point2d> newest_ground_m(const track::Tracklet& t) {
   return std::nullopt;
 }
 
+/// Step of the probe for a stream's newest covered heading (stream_lag_ms).
+constexpr TimeNs kLagStepNs = 20'000'000;
+
 double low_pass_gain(double dt_s, double time_constant_s) {
   if (time_constant_s <= 0.0) return 1.0;
   if (dt_s <= 0.0) return 0.0;
@@ -89,6 +92,56 @@ int Identifier::robot_for_tracklet(int tracklet_id) const {
   return it == robot_of_tracklet_.end() ? -1 : it->second;
 }
 
+void Identifier::accumulate(Evidence& e, const track::Tracklet& t, int robot_id,
+                            const HeadingLookup& headings, TimeNs stamp) const {
+  const TimeNs final_ns =
+      stamp - static_cast<TimeNs>(std::llround(config_.evidence_delay_ms * 1e6));
+  const bool weighted = config_.use_heading_confidence;
+  for (auto it = t.history.rbegin(); it != t.history.rend(); ++it) {  // oldest first
+    const track::TrackletSample& s = *it;
+    if (s.stamp_ns <= e.consumed_ns || s.stamp_ns > final_ns) continue;
+    e.consumed_ns = s.stamp_ns;
+    if (!has_seen_heading(s)) continue;
+    const std::optional<double> b = headings.heading_at(robot_id, s.stamp_ns);
+    if (!b) continue;
+    const double decay =
+        e.last_ns == 0
+            ? 0.0
+            : std::exp(-to_seconds(s.stamp_ns - e.last_ns) / config_.evidence_time_constant_s);
+    const double w = weighted ? std::max(s.obs.heading_confidence, 0.05) : 1.0;
+    const double d =
+        std::min(angle_distance(s.obs.abs_heading_rad, *b), config_.heading_error_cap_rad);
+    e.sum_w = e.sum_w * decay + w;
+    e.sum_wd = e.sum_wd * decay + w * d;
+    e.count = e.count * decay + 1.0;
+    e.last_ns = s.stamp_ns;
+  }
+}
+
+bool Identifier::label_withheld(const track::Tracklet& t, int robot_id, bool fresh,
+                                const Memory& mem, const HeadingLookup& headings) {
+  const auto enc = encounter_ns_.find(t.id);
+  if (enc == encounter_ns_.end()) return false;
+  std::vector<HeadingPair> pairs;
+  for (const track::TrackletSample& s : t.history) {  // newest first
+    if (s.stamp_ns <= enc->second) break;
+    if (!has_seen_heading(s)) continue;
+    if (fresh) {
+      const std::optional<double> b = headings.heading_at(robot_id, s.stamp_ns);
+      if (b) pairs.push_back({s.obs.abs_heading_rad, *b, s.obs.heading_confidence});
+    } else if (mem.has_broadcast) {
+      pairs.push_back({s.obs.abs_heading_rad, mem.broadcast_heading_rad,
+                       s.obs.heading_confidence});
+    }
+  }
+  const double gate =
+      fresh ? config_.max_mean_heading_error_rad : config_.stale_heading_gate_rad;
+  const bool confirmed = static_cast<int>(pairs.size()) >= config_.tau_frames &&
+                         mean_heading_error(pairs, config_.use_heading_confidence) <= gate;
+  if (confirmed) encounter_ns_.erase(enc);
+  return !confirmed;
+}
+
 cv::Point2d Identifier::predict(const Memory& m, TimeNs stamp) const {
   const double dt_s =
       std::clamp(to_seconds(stamp - m.filter_stamp_ns), 0.0, config_.max_prediction_s);
@@ -136,11 +189,17 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
 
   // Fresh streams: not stale and covering this frame. gamma over them (r).
   std::vector<std::optional<double>> newest(robots.size());
+  const auto max_lag = static_cast<TimeNs>(std::llround(config_.stream_lag_ms * 1e6));
   std::vector<double> fresh_headings;
   for (int j = 0; j < r_all; ++j) {
     const int id = robots[j];
     if (headings.is_stale(id, stamp)) continue;
     newest[j] = headings.heading_at(id, stamp);
+    // Improved: a fresh stream that does not cover the frame stamp yet (latency)
+    // stands in with its newest covered heading up to stream_lag_ms earlier.
+    for (TimeNs lag = kLagStepNs; improved && !newest[j] && lag <= max_lag; lag += kLagStepNs) {
+      newest[j] = headings.heading_at(id, stamp - lag);
+    }
     if (newest[j]) fresh_headings.push_back(*newest[j]);
   }
   const double gamma = heading_gamma(fresh_headings);
@@ -154,6 +213,39 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
     if (usable) rows.push_back(&t);
   }
   const int n = static_cast<int>(rows.size());
+
+  // Encounters: overlapping tracklets (the tracker may swap them) withhold their labels
+  // until heading pairs seen afterwards confirm them (improved).
+  const bool use_encounters = improved && config_.encounter_overlap > 0.0;
+  if (use_encounters) {
+    for (auto it = encounter_ns_.begin(); it != encounter_ns_.end();) {
+      const int tid = it->first;
+      const bool alive = std::any_of(tracklets.begin(), tracklets.end(),
+                                     [tid](const track::Tracklet& t) { return t.id == tid; });
+      it = alive ? std::next(it) : encounter_ns_.erase(it);
+    }
+    for (int a = 0; a < n; ++a) {
+      for (int b = a + 1; b < n; ++b) {
+        const cv::Rect2f& ba = rows[a]->box;
+        const cv::Rect2f& bb = rows[b]->box;
+        const double smaller = std::min(ba.area(), bb.area());
+        if (smaller > 0.0 && (ba & bb).area() > config_.encounter_overlap * smaller) {
+          encounter_ns_[rows[a]->id] = stamp;
+          encounter_ns_[rows[b]->id] = stamp;
+        }
+      }
+    }
+  }
+
+  const bool use_evidence = improved && config_.evidence_time_constant_s > 0.0;
+  if (use_evidence) {  // forget the evidence of tracklets that are gone
+    for (auto it = evidence_.begin(); it != evidence_.end();) {
+      const int tid = it->first.first;
+      const bool alive = std::any_of(tracklets.begin(), tracklets.end(),
+                                     [tid](const track::Tracklet& t) { return t.id == tid; });
+      it = alive ? std::next(it) : evidence_.erase(it);
+    }
+  }
 
   // ---- cost matrix G ----
   cost_.setConstant(n, r_all, kNoEvidenceCost);
@@ -172,6 +264,11 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
       const bool bound = mem.tracklet_id == t.id;
       double g = kNoEvidenceCost;
       bool evidence = false;
+      Evidence* ev = nullptr;
+      if (use_evidence) {
+        ev = &evidence_[{t.id, id}];
+        accumulate(*ev, t, id, headings, stamp);
+      }
       if (newest[j]) {
         pairs.clear();
         for (std::size_t k = 0; k < slots; ++k) {
@@ -187,12 +284,46 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
         g = identification_cost(pairs, gamma, pos_px, config_.image_diagonal_px, config_.tau_frames,
                                 weighted);
         evidence = g < kNoEvidenceCost;
-        if (evidence && improved &&
-            mean_heading_error(pairs, weighted) > config_.max_mean_heading_error_rad) {
-          g = kNoEvidenceCost;  // evidence disagrees: never this pair, bound or not
+        const bool short_term = evidence && improved;  // buffer holds tau pairs
+        const bool short_term_disagrees =
+            short_term && mean_heading_error(pairs, weighted) > config_.max_mean_heading_error_rad;
+        if (ev != nullptr && ev->count >= config_.tau_frames && ev->sum_w > 0.0) {
+          const double m = ev->sum_wd / ev->sum_w;
+          const bool long_term_disagrees = m > config_.max_mean_heading_error_rad;
+          if (short_term && short_term_disagrees != long_term_disagrees) {
+            // The buffer contradicts the long-term verdict (e.g. the tracker swapped
+            // robots): the old evidence is void, the buffer decides this frame.
+            const TimeNs consumed = ev->consumed_ns;
+            *ev = Evidence{};
+            ev->consumed_ns = consumed;
+          } else {
+            // Long-term evidence replaces the buffer mean in the heading term.
+            const double w = std::max(gamma, config_.min_heading_weight);
+            g = w / kPi * m +
+                (1.0 - w) * std::clamp(pos_px / config_.image_diagonal_px, 0.0, 1.0);
+            evidence = true;
+            if (long_term_disagrees) g = kNoEvidenceCost;
+          }
         }
+        if (short_term_disagrees) g = kNoEvidenceCost;  // evidence disagrees: never this pair
       }
-      if (improved && !evidence) {
+      bool stale_disagrees = false;
+      if (improved && !evidence && !newest[j] && mem.has_broadcast &&
+          config_.stale_heading_gate_rad < kPi) {
+        // No fresh stream: the seen headings against the last broadcast one.
+        pairs.clear();
+        for (std::size_t k = 0; k < slots; ++k) {
+          const auto& s = t.history[k];
+          if (has_seen_heading(s)) {
+            pairs.push_back({s.obs.abs_heading_rad, mem.broadcast_heading_rad,
+                             s.obs.heading_confidence});
+          }
+        }
+        stale_disagrees = static_cast<int>(pairs.size()) >= config_.tau_frames &&
+                          mean_heading_error(pairs, config_.use_heading_confidence) >
+                              config_.stale_heading_gate_rad;
+      }
+      if (improved && !evidence && !stale_disagrees) {
         // Position continuity: hold the current tracklet, or take an unlabelled
         // one near the remembered robot's predicted ground position.
         const bool remembered =
@@ -223,6 +354,38 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
     }
   }
 
+  // ---- confirmation of new bindings (improved) ----
+  if (improved && config_.bind_confirm_frames > 1) {
+    std::vector<std::uint8_t> row_taken(static_cast<std::size_t>(n), 0);
+    for (const int i : tracklet_of_robot) {
+      if (i >= 0) row_taken[static_cast<std::size_t>(i)] = 1;
+    }
+    for (int j = 0; j < r_all; ++j) {
+      const int id = robots[j];
+      const int i = tracklet_of_robot[j];
+      const Memory& mem = memory_[id];
+      if (i < 0 || rows[i]->id == mem.tracklet_id) {
+        pending_.erase(id);
+        continue;
+      }
+      auto& p = pending_[id];
+      if (p.first != rows[i]->id) p = {rows[i]->id, 0};
+      if (++p.second >= config_.bind_confirm_frames) {
+        pending_.erase(id);
+        continue;
+      }
+      // Not confirmed yet: no new label; the current tracklet if it is still free.
+      tracklet_of_robot[j] = -1;
+      for (int k = 0; k < n; ++k) {
+        if (rows[k]->id == mem.tracklet_id && row_taken[static_cast<std::size_t>(k)] == 0 &&
+            cost_(k, j) < kNoEvidenceCost) {
+          tracklet_of_robot[j] = k;
+          row_taken[static_cast<std::size_t>(k)] = 1;
+        }
+      }
+    }
+  }
+
   // ---- memory and estimates ----
   robot_of_tracklet_.clear();
   estimates_.clear();
@@ -232,6 +395,7 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
     Memory& mem = memory_[id];
     const int i = tracklet_of_robot[j];
     const IdState before = mem.state;
+    bool withheld = false;
     if (i >= 0) {
       const track::Tracklet& t = *rows[i];
       if (mem.tracklet_id != t.id) {
@@ -245,9 +409,11 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
       mem.tracklet_id = t.id;
       mem.has_pixel = true;
       mem.pixel_px = newest_position_px(t);
-      robot_of_tracklet_[t.id] = id;
+      withheld = use_encounters && label_withheld(t, id, newest[j].has_value(), mem, headings);
+      if (!withheld) robot_of_tracklet_[t.id] = id;
       const track::TrackletSample* now =
-          t.history.empty() || !t.history.front().detected ? nullptr : &t.history.front();
+          withheld || t.history.empty() || !t.history.front().detected ? nullptr
+                                                                        : &t.history.front();
       if (now != nullptr) {
         mem.seen = true;
         mem.last_seen_ns = stamp;
@@ -258,6 +424,8 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
       }
       if (newest[j]) {
         mem.heading_rad = *newest[j];
+        mem.has_broadcast = true;
+        mem.broadcast_heading_rad = *newest[j];
       } else if (now != nullptr && has_seen_heading(*now)) {
         mem.heading_rad = now->obs.abs_heading_rad;
       }
@@ -270,7 +438,11 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
       const bool remembered =
           mem.seen && to_seconds(stamp - mem.last_seen_ns) <= config_.label_memory_s;
       mem.state = remembered ? IdState::kPredicted : IdState::kLost;
-      if (newest[j]) mem.heading_rad = *newest[j];
+      if (newest[j]) {
+        mem.heading_rad = *newest[j];
+        mem.has_broadcast = true;
+        mem.broadcast_heading_rad = *newest[j];
+      }
       if (!remembered) mem.confidence = 0.0;
     }
     if (mem.state == IdState::kLost && before != IdState::kLost) ++stats_.lost_events;
@@ -278,7 +450,7 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
     RobotEstimate e;
     e.robot_id = id;
     e.state = mem.state;
-    e.tracklet_id = mem.tracklet_id;
+    e.tracklet_id = withheld ? -1 : mem.tracklet_id;
     e.ground_xy_m = mem.has_ground ? predict(mem, stamp) : cv::Point2d{};
     e.velocity_m_s = mem.velocity_m_s;
     e.heading_rad = mem.heading_rad;

@@ -41,6 +41,14 @@ IdentifierConfig parse_identifier_config(const config::Map& m) {
   m.read("max_mean_heading_error_rad", c.max_mean_heading_error_rad, 0.0, kPi);
   m.read("hold_cost", c.hold_cost, 0.0, 1.4);
   m.read("rebind_max_distance_m", c.rebind_max_distance_m, 0.0, 100.0);
+  m.read("evidence_time_constant_s", c.evidence_time_constant_s, 0.0, 3600.0);
+  m.read("evidence_delay_ms", c.evidence_delay_ms, 0.0, 10000.0);
+  m.read("heading_error_cap_rad", c.heading_error_cap_rad, 0.0, kPi);
+  m.read("bind_confirm_frames", c.bind_confirm_frames, 1, 1000);
+  m.read("min_heading_weight", c.min_heading_weight, 0.0, 1.0);
+  m.read("stale_heading_gate_rad", c.stale_heading_gate_rad, 0.0, kPi);
+  m.read("encounter_overlap", c.encounter_overlap, 0.0, 1.0);
+  m.read("stream_lag_ms", c.stream_lag_ms, 0.0, 10000.0);
   m.read("label_memory_s", c.label_memory_s, 0.0, 3600.0);
   m.read("max_prediction_s", c.max_prediction_s, 0.0, 60.0);
   m.read("position_time_constant_s", c.position_time_constant_s, 0.0, 100.0);

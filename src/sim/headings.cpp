@@ -1,5 +1,6 @@
 #include "twinsight/sim/headings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -18,7 +19,7 @@ TimeNs next_outage(std::mt19937_64& rng, const NetworkConfig& c, TimeNs after) {
 
 HeadingChannel::HeadingChannel(int robot_id, const NetworkConfig& config, std::uint64_t seed,
                                TimeNs start_ns)
-    : id_(robot_id), c_(config), rng_(seed) {
+    : id_(robot_id), c_(config), rng_(seed), start_ns_(start_ns) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   next_send_ns_ = start_ns + from_seconds(u(rng_) / c_.rate_hz);
   offset_ns_ = from_seconds((u(rng_) * 2.0 - 1.0) * c_.clock_offset_max_ms * 1e-3);
@@ -26,6 +27,16 @@ HeadingChannel::HeadingChannel(int robot_id, const NetworkConfig& config, std::u
   dist_phase_x_ = u(rng_) * kTwoPi;
   dist_phase_y_ = u(rng_) * kTwoPi;
   next_outage_ns_ = next_outage(rng_, c_, start_ns);
+}
+
+bool HeadingChannel::in_scripted_outage(TimeNs send_ns) const {
+  const double t_s = to_seconds(send_ns - start_ns_);
+  for (const ScriptedOutage& o : c_.outages) {
+    const bool mine = o.robot_ids.empty() ||
+                      std::find(o.robot_ids.begin(), o.robot_ids.end(), id_) != o.robot_ids.end();
+    if (mine && t_s >= o.start_s && t_s < o.start_s + o.duration_s) return true;
+  }
+  return false;
 }
 
 void HeadingChannel::generate(TimeNs t0, TimeNs t1, double yaw0, double yaw1, double x0, double y0,
@@ -50,8 +61,12 @@ void HeadingChannel::generate(TimeNs t0, TimeNs t1, double yaw0, double yaw1, do
     m.sender_stamp_ns = ts + offset_ns_;
     m.heading_rad =
         wrap_angle(yaw + bias_rad_ + disturbance + deg_to_rad(c_.heading_noise_deg) * n(rng_));
-    // Latency: base + half-normal jitter (a long tail towards late packets).
-    const double lat_ms = c_.latency_ms + std::abs(n(rng_)) * c_.jitter_ms;
+    // Latency: base + half-normal jitter (a long tail towards late packets), or uniform
+    // +-jitter around the base.
+    const double lat_ms =
+        c_.jitter_distribution == JitterDistribution::kUniform
+            ? std::max(0.0, c_.latency_ms + (u(rng_) * 2.0 - 1.0) * c_.jitter_ms)
+            : c_.latency_ms + std::abs(n(rng_)) * c_.jitter_ms;
     m.recv_stamp_ns = ts + from_seconds(lat_ms * 1e-3);
     // Link state.
     if (ts >= next_outage_ns_) {
@@ -69,6 +84,7 @@ void HeadingChannel::generate(TimeNs t0, TimeNs t1, double yaw0, double yaw1, do
                      : state_ == LinkState::kBurst ? c_.burst_loss_prob
                                                    : c_.loss_prob;
     m.lost = u(rng_) < p;
+    if (in_scripted_outage(ts)) m.lost = true;  // after the draw: the RNG stream is unchanged
     out.push_back(m);
   }
 }

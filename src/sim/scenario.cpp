@@ -162,6 +162,24 @@ Scenario parse_scenario(const config::Map& m) {
     n.read("rate_hz", N.rate_hz, 1.0, 200.0);
     n.read("latency_ms", N.latency_ms, 0.0, 2000.0);
     n.read("jitter_ms", N.jitter_ms, 0.0, 1000.0);
+    std::string jd =
+        N.jitter_distribution == JitterDistribution::kUniform ? "uniform" : "half_normal";
+    n.read_choice("jitter_distribution", jd, {"half_normal", "uniform"});
+    N.jitter_distribution =
+        jd == "uniform" ? JitterDistribution::kUniform : JitterDistribution::kHalfNormal;
+    for (const config::Map& o : n.list("outages")) {
+      ScriptedOutage so;
+      o.read("start_s", so.start_s, 0.0, 36000.0);
+      o.read("duration_s", so.duration_s, 0.0, 36000.0);
+      std::vector<double> ids;
+      o.read("robot_ids", ids, 0, 0.0, 65535.0);
+      for (const double id : ids) {
+        if (std::floor(id) != id) o.fail("robot_ids", "a sequence of integer robot ids");
+        so.robot_ids.push_back(static_cast<int>(id));
+      }
+      o.finish();
+      N.outages.push_back(std::move(so));
+    }
     n.read("loss_prob", N.loss_prob, 0.0, 1.0);
     n.read("burst_enter_prob", N.burst_enter_prob, 0.0, 1.0);
     n.read("burst_exit_prob", N.burst_exit_prob, 0.0, 1.0);

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "twinsight/core/angle.hpp"
 
@@ -169,6 +171,66 @@ TEST(HeadingStore, ConfigParse) {
                config::ConfigError);
   EXPECT_THROW(parse_heading_store_config(config::Map::load_string("stale_after_ms: -1\n", "t")),
                config::ConfigError);
+}
+
+// The issue-6 bar's network: 30 Hz, latency uniform in [100, 200] ms, 20 % loss, a 3 s
+// outage, the sender's clock 0.8 s ahead. The min-filter estimate D converges to
+// offset + L_min (L_min = 100 ms, not observable one-way) within a few seconds and stays there
+// through the outage; heading_at(local t) is then the heading sent at local t - L_min, a
+// frame 250 ms old is always covered, and
+// the stream is stale during the outage only.
+TEST(HeadingStore, OffsetEstimateConvergesUnderTheBarNetwork) {
+  HeadingStore s;  // shipped defaults: window 10 s, stale 500 ms, gap 250 ms, extrapolation 100 ms
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const TimeNs offset = 800 * kMs;
+  const TimeNs t0 = 100 * kSec;
+  auto heading = [](TimeNs t) { return wrap_angle(0.3 * to_seconds(t)); };  // turning
+  struct Msg {
+    TimeNs recv, send;
+  };
+  std::vector<Msg> msgs;
+  for (int i = 0; i < 30 * 20; ++i) {
+    const TimeNs send = t0 + i * 33'333'333LL;
+    const double t_s = to_seconds(send - t0);
+    if (u(rng) < 0.2 || (t_s >= 8.0 && t_s < 11.0)) continue;
+    msgs.push_back({send + 100 * kMs + static_cast<TimeNs>(u(rng) * 100e6), send});
+  }
+  std::sort(msgs.begin(), msgs.end(), [](const Msg& a, const Msg& b) { return a.recv < b.recv; });
+  std::size_t next = 0;
+  TimeNs max_err_after_3s = 0;
+  int covered = 0, frames = 0;
+  for (TimeNs now = t0; now < t0 + 20 * kSec; now += 33'333'333LL) {
+    while (next < msgs.size() && msgs[next].recv <= now) {
+      s.add(1, msgs[next].recv, msgs[next].send + offset, heading(msgs[next].send));
+      ++next;
+    }
+    const double t_s = to_seconds(now - t0);
+    if (t_s < 0.5) continue;
+    ASSERT_TRUE(s.offset_estimate_ns(1).has_value());
+    const TimeNs err = *s.offset_estimate_ns(1) - (100 * kMs - offset);
+    EXPECT_GE(err, 0) << t_s;  // never below the true offset + L_min
+    if (t_s >= 3.0) max_err_after_3s = std::max(max_err_after_3s, err);
+    const bool in_outage = t_s >= 8.7 && t_s < 11.0;  // stale 500 ms + 200 ms latency after 8 s
+    if (t_s >= 1.0 && (t_s < 8.0 || t_s >= 11.4)) {
+      EXPECT_FALSE(s.is_stale(1, now)) << t_s;
+    }
+    if (in_outage) {
+      EXPECT_TRUE(s.is_stale(1, now)) << t_s;
+    }
+    // A frame 250 ms old is covered (its broadcast arrived) and maps back through D.
+    if (t_s >= 3.0 && !(t_s >= 8.0 && t_s < 11.6)) {
+      ++frames;
+      const auto h = s.heading_at(1, now - 250 * kMs);
+      if (h) {
+        ++covered;
+        EXPECT_LT(angle_distance(*h, heading(now - 250 * kMs - 100 * kMs)), 0.3 * 0.006)
+            << t_s;
+      }
+    }
+  }
+  EXPECT_LT(max_err_after_3s, 6 * kMs);
+  EXPECT_EQ(covered, frames);
 }
 
 }  // namespace

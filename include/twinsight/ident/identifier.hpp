@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "twinsight/config/reader.hpp"
+#include "twinsight/core/angle.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/ident/heading_lookup.hpp"
 #include "twinsight/track/tracklet.hpp"
@@ -76,6 +77,41 @@ struct IdentifierConfig {
   /// ground point is this close to a remembered robot's predicted position takes
   /// its label (position continuity), at cost hold_cost + 0.5 * d / this.
   double rebind_max_distance_m = 1.0;
+  /// `evidence_time_constant_s`: long-term heading evidence per (tracklet, robot): every
+  /// buffer slot older than evidence_delay_ms is compared once with the robot's stream and
+  /// the (weighted, capped) error enters an exponentially decaying mean with this time
+  /// constant over the tracklet's whole life; G uses it instead of the buffer mean once it
+  /// holds tau pairs. 0 (default) disables: buffer mean only, as the paper.
+  double evidence_time_constant_s = 0.0;
+  /// `evidence_delay_ms`: slots this old are final (their broadcast has arrived).
+  double evidence_delay_ms = 250.0;
+  /// `heading_error_cap_rad`: per-pair error cap of the long-term mean (a front/back
+  /// confusion of the estimator costs at most this); pi disables.
+  double heading_error_cap_rad = 1.6;
+  /// `bind_confirm_frames`: a robot takes a different tracklet only after the assignment
+  /// chose that tracklet this many frames in a row (meanwhile it keeps its current tracklet
+  /// if free, else carries no label); 1 = at once.
+  int bind_confirm_frames = 1;
+  /// `min_heading_weight`: the heading term's weight in G is max(gamma, this) when the pair
+  /// has long-term evidence (tau pairs or more), so that much evidence can overturn the
+  /// position term, which otherwise keeps a wrong label on its tracklet; 0: gamma (paper).
+  double min_heading_weight = 0.0;
+  /// `stale_heading_gate_rad`: without a fresh stream (outage), holding or position re-binding
+  /// a tracklet is refused when its buffer's seen headings (tau or more) differ on average by
+  /// more than this from the robot's last broadcast heading (a tracker swap in the outage);
+  /// pi disables.
+  double stale_heading_gate_rad = kPi;
+  /// `encounter_overlap`: two usable tracklets whose boxes overlap by more than this share
+  /// of the smaller box meet (a crossing, where the tracker may swap them). Afterwards each
+  /// keeps its binding but its label is withheld (the robot is reported kPredicted) until
+  /// tau heading pairs seen after the encounter agree with the bound robot (mean error <=
+  /// max_mean_heading_error_rad, or stale_heading_gate_rad against the last broadcast
+  /// heading while the stream is stale). 0 disables.
+  double encounter_overlap = 0.0;
+  /// `stream_lag_ms`: a fresh (not stale) stream that does not cover the frame stamp yet
+  /// (network latency beyond the store's extrapolation) counts as fresh with its heading
+  /// up to this much earlier (gamma, R_rot[1]); 0: the paper's rule.
+  double stream_lag_ms = 0.0;
 
   // ---- memory and smoothing (both modes) ----
   /// `label_memory_s`: a robot unseen this long becomes kLost (no prediction, no rebind).
@@ -170,13 +206,34 @@ class Identifier {
     double heading_rad = 0.0;
     double confidence = 0.0;
     IdState state = IdState::kLost;
+    bool has_broadcast = false;
+    double broadcast_heading_rad = 0.0;  ///< Last fresh R_rot[1].
   };
 
+  /// Long-term heading evidence of one (tracklet, robot) pair.
+  struct Evidence {
+    TimeNs consumed_ns = 0;  ///< Slots up to this stamp are in the sums.
+    TimeNs last_ns = 0;      ///< Stamp of the newest pair in the sums.
+    double sum_w = 0.0;      ///< Decayed sum of weights.
+    double sum_wd = 0.0;     ///< Decayed sum of weight * capped error.
+    double count = 0.0;      ///< Decayed number of pairs.
+  };
+
+  void accumulate(Evidence& e, const track::Tracklet& t, int robot_id,
+                  const HeadingLookup& headings, TimeNs stamp) const;
+  /// After an encounter: true while tau heading pairs seen since do not confirm the binding
+  /// of `t` to `robot_id` (clears the encounter once they do).
+  bool label_withheld(const track::Tracklet& t, int robot_id, bool fresh, const Memory& mem,
+                      const HeadingLookup& headings);
   [[nodiscard]] cv::Point2d predict(const Memory& m, TimeNs stamp) const;
   void filter_ground(Memory& m, const cv::Point2d& meas, TimeNs stamp) const;
 
   IdentifierConfig config_;
   std::map<int, Memory> memory_;
+  std::map<std::pair<int, int>, Evidence> evidence_;  ///< (tracklet id, robot id).
+  std::map<int, std::pair<int, int>> pending_;        ///< robot -> (tracklet, frames chosen).
+  std::map<int, TimeNs> encounter_ns_;                ///< tracklet -> last encounter stamp.
+
   std::vector<RobotEstimate> estimates_;
   std::map<int, int> robot_of_tracklet_;
   Eigen::MatrixXd cost_;

@@ -1,8 +1,8 @@
 // Heading broadcasts of the simulated robots: magnetometer heading (true
 // heading + white noise + per-robot bias + position-dependent disturbance)
 // sent at a fixed rate through a network model (latency with jitter,
-// Gilbert-Elliott random/burst loss, multi-second outages, sender clock
-// offset). Deterministic by seed; thread-compatible, owned by the World.
+// Gilbert-Elliott random/burst loss, Poisson and scripted multi-second
+// outages, sender clock offset). Deterministic by seed; thread-compatible, owned by the World.
 #pragma once
 #include <cstdint>
 #include <random>
@@ -35,12 +35,15 @@ class HeadingChannel {
                 double x1_m, double y1_m, std::vector<HeadingMessage>& out);
 
   [[nodiscard]] TimeNs clock_offset_ns() const { return offset_ns_; }
+  /// True when a scripted outage (NetworkConfig::outages) covers this robot at `send_ns`.
+  [[nodiscard]] bool in_scripted_outage(TimeNs send_ns) const;
   [[nodiscard]] double bias_rad() const { return bias_rad_; }
 
  private:
   int id_;
   NetworkConfig c_;
   std::mt19937_64 rng_;
+  TimeNs start_ns_;  ///< Scenario start (sim clock): scripted outages are relative to it.
   TimeNs next_send_ns_;
   TimeNs offset_ns_;
   double bias_rad_;

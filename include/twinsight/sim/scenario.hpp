@@ -89,9 +89,26 @@ struct SceneConfig {
   RefereeConfig referee;
 };
 
+/// A scripted broadcast outage (network.outages[i]): every message of the listed robots
+/// (all robots when empty) sent in [start_s, start_s + duration_s) after the scenario start
+/// is lost.
+struct ScriptedOutage {
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  std::vector<int> robot_ids;  ///< Empty: all robots.
+};
+
+/// Latency jitter model (network.jitter_distribution).
+enum class JitterDistribution : std::uint8_t {
+  kHalfNormal,  ///< latency_ms + |N(0, 1)| * jitter_ms (default: a tail towards late packets).
+  kUniform,     ///< Uniform in [latency_ms - jitter_ms, latency_ms + jitter_ms], clamped >= 0.
+};
+
 struct NetworkConfig {
   double rate_hz = 30.0;
   double latency_ms = 12.0, jitter_ms = 6.0;
+  JitterDistribution jitter_distribution = JitterDistribution::kHalfNormal;
+  std::vector<ScriptedOutage> outages;  ///< Scripted outages on top of the Poisson ones.
   double loss_prob = 0.02;           ///< Gilbert-Elliott good-state loss.
   double burst_enter_prob = 0.01;    ///< Per message: good -> bad.
   double burst_exit_prob = 0.25;     ///< Per message: bad -> good.
