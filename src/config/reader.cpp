@@ -189,7 +189,13 @@ std::vector<Map> Map::list(const std::string& key) const {
 void Map::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    // A sequence, mapping or null as a key ("[a]: 1", "~: 1") is no key of ours; as<string>()
+    // would throw YAML::BadConversion, which is not the documented ConfigError.
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(file_ + ": " + (path_.empty() ? "<top level>" : path_) + ": got " +
+                        show(kv.first) + " as a key, expected a plain key");
+    }
+    const std::string k = kv.first.Scalar();
     if (!seen_->count(k)) {
       throw ConfigError(file_ + ": " + join_path(path_, k) + ": unknown key");
     }

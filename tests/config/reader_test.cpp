@@ -84,5 +84,22 @@ TEST(ConfigReader, ListItemsCarryIndexInPath) {
   }
 }
 
+// Found by tests/fuzz/config_fuzz: a non-scalar key escaped as YAML::BadConversion.
+TEST(ConfigReader, NonScalarKeyIsAConfigError) {
+  for (const char* text : {"[a]: 1", "? {x: y}\n: 2", "~: 3", "logging:\n  [level]: info"}) {
+    const Map root = Map::load_string(text, "k.yaml");
+    (void)root.map("logging");
+    try {
+      root.map("logging").finish();
+      root.finish();
+      FAIL() << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("as a key, expected a plain key"), std::string::npos)
+          << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("k.yaml: ", 0), 0U) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace twinsight::config
