@@ -422,7 +422,8 @@ class Daemon {
                  "{:.2f} ms", t.count, t.p50_ms, t.p99_ms, t.max_ms);
     const std::string& path = handover_.current()->logging.latency_histogram_path;
     if (path.empty()) return;
-    if (const std::string err = write_histogram_csv_file(latency_total_, "ms", path); !err.empty()) {
+    if (const std::string err = write_histogram_csv_file(latency_total_, "ms", path);
+        !err.empty()) {
       spdlog::error("logging.latency_histogram_path: {}", err);
     } else {
       spdlog::info("latency histogram written to {}", path);

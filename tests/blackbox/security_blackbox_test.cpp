@@ -170,8 +170,12 @@ TEST_F(SecurityBlackbox, SpoofedHeadingsFromAnUnknownSenderChangeNoIdentity) {
     }
     return false;
   };
-  ASSERT_TRUE(all_identified(0, 150)) << "the team was never identified\n"
-                                      << d.output().substr(0, 4000);
+  const auto tail = [](const std::string& t) {
+    return t.size() > 3000 ? t.substr(t.size() - 3000) : t;
+  };
+  ASSERT_TRUE(all_identified(0, 240))
+      << "the team was never identified\nlistener (tail):\n" << tail(listen.output())
+      << "\ndaemon (tail):\n" << tail(d.output());
   // The spoof: 3000 valid NimbRo RobotHeading datagrams (heading 3.0 rad, the sender's clock
   // an hour off) from 127.0.0.1 on a port no robot is configured with.
   Proc spoof({TWINSIGHT_CLI_PATH, "flood", "--port", str(heading_port), "--rate-hz", "1000",

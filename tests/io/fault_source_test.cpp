@@ -91,8 +91,9 @@ TEST(FaultySource, CaptureThreadRecoversAndFramesFlowAgain) {
   // Real clock and thread: 5 frames, gone for 30 ms, reopened with 4 ms .. 8 ms backoff.
   SpscQueue<Frame> q(256);
   auto inner = std::make_unique<EndlessSource>();
-  CaptureThread cap(std::make_unique<FaultySource>(std::move(inner), SourceFaultConfig{5, 30, false}),
-                    q, {EndAction::kReopen, 4, 8});
+  CaptureThread cap(
+      std::make_unique<FaultySource>(std::move(inner), SourceFaultConfig{5, 30, false}), q,
+      {EndAction::kReopen, 4, 8});
   ASSERT_TRUE(cap.open_now().is_ok());
   cap.start();
   Frame f;

@@ -39,8 +39,9 @@ struct PoseOutputConfig {
 };
 
 /// Reads enabled, group, port, ttl, interface_address, loopback, key_file, team_id,
-/// observer_id, fault_fail_every_n_sends from `m` (the `pose_output` mapping); checks the group is IPv4 multicast and the
-/// interface an IPv4 address; calls m.finish(). Throws config::ConfigError.
+/// observer_id, fault_fail_every_n_sends from `m` (the `pose_output` mapping); checks the
+/// group is IPv4 multicast and the interface an IPv4 address; calls m.finish(). Throws
+/// config::ConfigError.
 PoseOutputConfig parse_pose_output_config(const config::Map& m);
 
 enum class SendResult : std::uint8_t {
