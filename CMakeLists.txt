@@ -105,8 +105,13 @@ twinsight_component(pipeline DEPS core config geometry net pose track ident dete
 twinsight_component(sim      DEPS core config dataset geometry net)
 twinsight_component(eval     DEPS core config dataset geometry metrics track ident detect heading foot pipeline sim)
 twinsight_component(io       DEPS core config sim)
+twinsight_component(record   DEPS core config dataset net)
 twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io)
 twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon)
+twinsight_component(replay   DEPS core config dataset geometry net track metrics ident detect heading foot pipeline sim eval record)
+# Recording (issue 8): the daemon records, the tools replay, export labels, convert sequences.
+target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
+target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
 
 # The embedded default config is config/twinsight.yaml, compiled in.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/twinsight.yaml)

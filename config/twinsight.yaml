@@ -126,3 +126,12 @@ pose_output:                  # [restart] fused poses, UDP multicast (docs/pose_
   key_file: /etc/twinsight/team.key  # team HMAC key, hex or raw, >= 16 bytes
   team_id: 1                  # [0, 65535]
   observer_id: 1              # [0, 65535]
+
+recording:                    # [restart] record frames + heading datagrams (docs/recording.md)
+  enabled: false              # true: each start records into dir/rec-YYYYMMDD-HHMMSS (UTC)
+  dir: /var/lib/twinsight/recordings  # parent folder (created)
+  max_size_mb: 2048           # stop recording (state full) before the folder exceeds this, MiB, [1, 1e7]
+  every_nth_frame: 1          # record every n-th processed frame, [1, 10000]
+  queue_capacity_frames: 8    # frames waiting for the writer thread; newer ones dropped, [1, 1024]
+  queue_capacity_datagrams: 4096  # datagrams waiting for the writer; newer ones dropped, [1, 1e6]
+  png_compression: 1          # PNG level, 0 (fast) .. 9 (small); always lossless

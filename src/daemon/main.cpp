@@ -30,6 +30,7 @@
 #include "twinsight/daemon/app_config.hpp"
 #include "twinsight/daemon/config_handover.hpp"
 #include "twinsight/daemon/pipeline.hpp"
+#include "twinsight/daemon/recording.hpp"
 #include "twinsight/daemon/status.hpp"
 #include "twinsight/io/capture_thread.hpp"
 #include "twinsight/io/spsc_queue.hpp"
@@ -161,11 +162,15 @@ class Daemon {
       return 2;
     }
     spdlog::info("source {} open", capture.describe());
+    // Recording (docs/recording.md); declared before the receiver, which taps into it.
+    std::unique_ptr<record::Recorder> recorder = start_recorder(*cfg);
+    recorder_ = recorder.get();
     // Heading input: bound only when the team is configured (only configured
     // senders are accepted, so with none there is nothing to receive).
     std::unique_ptr<net::HeadingReceiver> receiver;
     if (!cfg->heading_receiver.robots.empty()) {
       receiver = std::make_unique<net::HeadingReceiver>(io_, cfg->heading_receiver);
+      if (recorder) tap_datagrams(*receiver, *recorder);
       receiver->start();
       spdlog::info("heading receiver on {}:{} for {} robots", cfg->heading_receiver.bind_address,
                    receiver->local_endpoint().port(), cfg->heading_receiver.robots.size());
@@ -225,6 +230,8 @@ class Daemon {
     capture.stop();  // closes the queue: the pipeline thread drains and ends
     pipeline_thread.join();
     if (receiver) receiver->stop();
+    if (recorder) recorder->stop();  // the network thread has stopped: no more datagrams
+    recorder_ = nullptr;
     receiver_ = nullptr;
     sender_ = nullptr;
     spdlog::info("stopped: {} frames captured, {} processed, {} dropped, {} source failures",
@@ -247,6 +254,7 @@ class Daemon {
         pipeline.apply_config(std::move(next), seen);
         spdlog::info("pipeline: config generation {} in effect from frame {}", seen, f.seq);
       }
+      if (recorder_ != nullptr) record_frame(*recorder_, f, pipeline.config());
       pipeline.process(f);
     }
     asio::post(io_, [this] {
@@ -379,7 +387,7 @@ class Daemon {
     s.packets_bad = now.packets_bad - last_.packets_bad;
     s.config_generation = handover_.generation();
     last_ = now;
-    spdlog::info("{}", format_status(s));
+    spdlog::info("{}{}", format_status(s), recording_status(recorder_));
     if (capture_->state() == io::CaptureState::kReopening) {
       spdlog::warn("source {} is being reopened: {}", capture_->describe(), capture_->last_error());
     }
@@ -424,6 +432,7 @@ class Daemon {
   io::CaptureThread* capture_ = nullptr;
   net::HeadingReceiver* receiver_ = nullptr;  // null when no robots are configured
   pose::PoseSender* sender_ = nullptr;        // null when pose_output is disabled
+  record::Recorder* recorder_ = nullptr;      // null when recording is disabled
   Pipeline* pipeline_ = nullptr;
   io::SpscQueue<Frame>* queue_ = nullptr;
   Totals last_;

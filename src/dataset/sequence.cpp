@@ -39,7 +39,9 @@ Sequence load_sequence(const std::string& dir) {
     seq.frames.push_back(f);
   }
   seq.truth.resize(seq.frames.size());
-  const CsvTable gt = CsvTable::load(dir + "/gt.csv");
+  // A recording (docs/recording.md) has no gt.csv until it is labelled.
+  const CsvTable gt = std::filesystem::exists(dir + "/gt.csv") ? CsvTable::load(dir + "/gt.csv")
+                                                               : CsvTable::parse("frame\n", dir + "/gt.csv");
   for (std::size_t r = 0; r < gt.rows(); ++r) {
     RobotTruth t;
     t.frame = static_cast<int>(gt.integer(r, "frame"));

@@ -65,6 +65,31 @@ std::vector<LabeledImage> load_csv_labels(const std::string& csv_path) {
   return out;
 }
 
+std::vector<HeadingLabel> load_csv_heading_labels(const std::string& csv_path) {
+  const dataset::CsvTable t = dataset::CsvTable::load(csv_path);
+  for (const char* col : {"image_path", "x", "y", "w", "h", "rel_heading_rad"}) {
+    if (!t.has_column(col)) {
+      throw std::runtime_error(csv_path + ": missing column '" + col +
+                               "' (expected image_path,x,y,w,h,label,rel_heading_rad)");
+    }
+  }
+  std::vector<HeadingLabel> out;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (t.text(r, "rel_heading_rad").empty()) continue;
+    if (t.has_column("label") && t.text(r, "label") == "fallen") continue;
+    const double w = t.number(r, "w");
+    const double h = t.number(r, "h");
+    if (w <= 0.0 || h <= 0.0) continue;
+    HeadingLabel l;
+    l.image_path = resolve(csv_path, t.text(r, "image_path"));
+    l.box = cv::Rect2f(static_cast<float>(t.number(r, "x")), static_cast<float>(t.number(r, "y")),
+                       static_cast<float>(w), static_cast<float>(h));
+    l.rel_heading_rad = t.number(r, "rel_heading_rad");
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
 std::vector<LabeledImage> load_torso21_labels(const std::string& yaml_path) {
   YAML::Node root;
   try {

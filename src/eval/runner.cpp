@@ -72,6 +72,7 @@ RunResult run_sequence(const dataset::Sequence& seq, pipeline::ProcessorConfig c
     const dataset::FrameInfo& f = seq.frames[static_cast<std::size_t>(i)];
     const cv::Mat img = i == 0 ? first : seq.load_frame(i);
     if (img.empty()) throw std::runtime_error(seq.frame_path(i) + ": cannot read frame");
+    if (run.before_frame) run.before_frame(f.stamp_ns);
     feed.feed_until(f.stamp_ns, store);
     if (run.use_sequence_camera) proc.set_camera_pose(camera_pose_of(f), f.observer_heading_rad);
     const TimeNs t0 = monotonic_now();
@@ -80,6 +81,7 @@ RunResult run_sequence(const dataset::Sequence& seq, pipeline::ProcessorConfig c
     std::map<int, int> labels;
     for (const auto& tr : out.tracklets) labels[tr.id] = proc.identifier().robot_for_tracklet(tr.id);
     scorer.add_frame(i, seq.truth[static_cast<std::size_t>(i)], out, labels);
+    if (run.on_frame) run.on_frame(i, out, proc);
   }
   result.table = scorer.table();
   result.mot = metrics::evaluate_sequence(seq.dir, scorer.mot_gt(), scorer.mot_result());

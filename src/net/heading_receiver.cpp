@@ -160,6 +160,7 @@ HeadingReceiver::Sender* HeadingReceiver::find_sender(const udp::endpoint& from)
 void HeadingReceiver::handle_datagram(std::size_t n, TimeNs now) {
   c_->datagrams.fetch_add(1, std::memory_order_relaxed);
   Sender* s = find_sender(from_);
+  if (tap_) tap_(std::span<const std::uint8_t>(buf_.data(), n), now, from_, s ? s->robot_id : -1);
   if (s == nullptr) {
     c_->unknown_sender.fetch_add(1, std::memory_order_relaxed);
     log_limited(kLogUnknownSender, now,

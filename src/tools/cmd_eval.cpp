@@ -10,6 +10,7 @@
 #include "twinsight/eval/runner.hpp"
 #include "twinsight/metrics/mot_io.hpp"
 #include "twinsight/metrics/mot_metrics.hpp"
+#include "twinsight/record/datagram_log.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -23,7 +24,9 @@ void usage() {
                "prints the paper's Table 1 (markdown) and MOT metrics; --out writes\n"
                "DIR/<seq>.md and DIR/<seq>.json. --config takes the processor sections\n"
                "(detector, heading, foot, camera, tracker, identifier, heading_store) of a\n"
-               "twinsight YAML file; the sequence's own camera.yaml and poses are used.\n");
+               "twinsight YAML file; the sequence's own camera.yaml and poses are used.\n"
+               "A recording (docs/recording.md) with gt.csv is scored too: without\n"
+               "headings.csv its datagrams.jsonl is decoded (NimbRo reassembler) instead.\n");
 }
 
 int eval_mot(const std::string& gt_path, const std::string& res_path) {
@@ -81,14 +84,28 @@ int cmd_eval(int argc, char** argv) {
   try {
     pipeline::ProcessorConfig cfg;
     net::HeadingStoreConfig hcfg;
+    net::ReassemblerConfig reassembly;
     if (!config_path.empty()) {
       const config::Map root = config::Map::load_file(config_path);
       cfg = pipeline::parse_processor_config(root);
       hcfg = net::parse_heading_store_config(root.map("heading_store"));
+      const config::Map rx = root.map("heading_receiver");
+      if (rx.has("reassembly")) reassembly = net::parse_reassembler_config(rx.map("reassembly"));
     }
     if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
     for (const std::string& dir : seqs) {
-      const dataset::Sequence seq = dataset::load_sequence(dir);
+      dataset::Sequence seq = dataset::load_sequence(dir);
+      // A recording (docs/recording.md): its heading datagrams instead of headings.csv.
+      if (record::load_datagram_headings(dir, seq, reassembly)) {
+        std::printf("%s: headings from %s (%zu messages)\n", dir.c_str(), record::kDatagramLogName,
+                    seq.headings.size());
+      }
+      bool labelled = false;
+      for (const auto& f : seq.truth) labelled = labelled || !f.empty();
+      if (!labelled) {
+        throw std::runtime_error(dir + ": no gt.csv (or no labelled robot): nothing to score "
+                                 "(twinsight replay runs it; twinsight label-export labels it)");
+      }
       eval::RunOptions run;
       run.max_frames = frames;
       const eval::RunResult r = eval::run_sequence(seq, cfg, hcfg, {}, run);

@@ -14,9 +14,11 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "twinsight/core/angle.hpp"
 #include "twinsight/dataset/sequence.hpp"
+#include "twinsight/detect/labels.hpp"
 #include "twinsight/foot/foot.hpp"
 #include "twinsight/geometry/camera.hpp"
 #include "twinsight/heading/estimator.hpp"
@@ -30,6 +32,8 @@ namespace {
 const char* kUsage =
     "usage: twinsight train-heading --data SEQ_DIR... --out MODEL_PREFIX [options]\n"
     "       twinsight train-heading --model MODEL_PREFIX --eval SEQ_DIR... [options]\n"
+    "       (--csv LABELS.csv... adds the boxes of label files that carry a\n"
+    "       rel_heading_rad column, e.g. from `twinsight label-export`)\n"
     "\n"
     "Trains the heading SVM (libsvm C-SVC, RBF, probability outputs, 10 classes of\n"
     "36 deg) on ground-truth boxes of robots at least --min-visible visible and not\n"
@@ -41,6 +45,7 @@ const char* kUsage =
     "\n"
     "options:\n"
     "  --data DIR...          training sequences\n"
+    "  --csv FILE...          training label files (image_path,x,y,w,h,label,rel_heading_rad)\n"
     "  --eval DIR...          evaluation sequences\n"
     "  --out PREFIX           model to write (with --data)\n"
     "  --model PREFIX         model to evaluate (default: the one just trained)\n"
@@ -64,7 +69,7 @@ const char* kUsage =
     "  --verbose              print every foot miss\n";
 
 struct Args {
-  std::vector<std::string> data, eval;
+  std::vector<std::string> data, eval, csv;
   std::string out, model;
   heading::TrainOptions train;
   int every = 1;
@@ -106,6 +111,8 @@ Args parse_args(int argc, char** argv) {
     list = nullptr;
     if (s == "--data") {
       list = &a.data;
+    } else if (s == "--csv") {
+      list = &a.csv;
     } else if (s == "--eval") {
       list = &a.eval;
     } else if (s == "--out") {
@@ -148,9 +155,10 @@ Args parse_args(int argc, char** argv) {
       throw std::invalid_argument("unknown option '" + s + "'");
     }
   }
-  if (a.data.empty() && a.eval.empty()) throw std::invalid_argument("need --data or --eval");
-  if (!a.data.empty() && a.out.empty()) throw std::invalid_argument("--data needs --out");
-  if (a.data.empty() && a.model.empty()) throw std::invalid_argument("--eval needs --model or --data");
+  const bool training = !a.data.empty() || !a.csv.empty();
+  if (!training && a.eval.empty()) throw std::invalid_argument("need --data, --csv or --eval");
+  if (training && a.out.empty()) throw std::invalid_argument("--data/--csv needs --out");
+  if (!training && a.model.empty()) throw std::invalid_argument("--eval needs --model or --data");
   if (a.train.folds < 2) throw std::invalid_argument("--folds must be >= 2");
   return a;
 }
@@ -213,6 +221,41 @@ int train(const Args& a, const heading::FeatureLayout& layout) {
       }
     }
     std::printf("%s: %d robot crops\n", dir.c_str(), used);
+    std::fflush(stdout);
+  }
+  for (const std::string& csv : a.csv) {
+    from += (from.empty() ? "" : " ") + csv;
+    int used = 0;
+    const std::vector<detect::HeadingLabel> rows = detect::load_csv_heading_labels(csv);
+    std::string loaded_path;
+    cv::Mat img, flipped;
+    for (const detect::HeadingLabel& l : rows) {
+      if (l.box.height < a.min_box_h || l.box.width < 4.0F) continue;
+      if (l.image_path != loaded_path) {  // rows of one image are adjacent in exported files
+        loaded_path = l.image_path;
+        img = cv::imread(l.image_path, cv::IMREAD_COLOR);
+        if (img.empty()) {
+          std::fprintf(stderr, "train-heading: %s: cannot read image %s\n", csv.c_str(),
+                       l.image_path.c_str());
+        }
+        if (!img.empty() && a.mirror) cv::flip(img, flipped, 1);
+      }
+      if (img.empty()) continue;
+      std::vector<float> x;
+      const cv::Rect2f box = jittered(l.box, a.jitter, rng);
+      if (fx.extract(img, box, x) == heading::CropStatus::kEmpty) continue;
+      features.push_back(x);
+      labels.push_back(heading::heading_class(l.rel_heading_rad));
+      ++used;
+      if (a.mirror) {
+        const cv::Rect2f m(static_cast<float>(img.cols) - box.x - box.width, box.y, box.width,
+                           box.height);
+        if (fx.extract(flipped, m, x) == heading::CropStatus::kEmpty) continue;
+        features.push_back(x);
+        labels.push_back(heading::heading_class(-l.rel_heading_rad));
+      }
+    }
+    std::printf("%s: %d robot crops\n", csv.c_str(), used);
     std::fflush(stdout);
   }
   if (a.max_samples > 0 && static_cast<int>(labels.size()) > a.max_samples) {
@@ -395,7 +438,7 @@ int cmd_train_heading(int argc, char** argv) {
     const Args a = parse_args(argc, argv);
     heading::FeatureLayout layout;
     layout.window_px = a.window;
-    if (!a.data.empty()) {
+    if (!a.data.empty() || !a.csv.empty()) {
       const int rc = train(a, layout);
       if (rc != 0) return rc;
     }

@@ -23,6 +23,7 @@
 #include "twinsight/net/heading_store.hpp"
 #include "twinsight/pipeline/frame_processor.hpp"
 #include "twinsight/pose/pose_sender.hpp"
+#include "twinsight/record/recording_config.hpp"
 #include "twinsight/track/tracker.hpp"
 
 namespace twinsight::daemon {
@@ -62,7 +63,8 @@ PipelineConfig parse_pipeline_config(const config::Map& m);
   X(identifier, ::twinsight::ident::IdentifierConfig, ::twinsight::ident::parse_identifier_config) \
   X(heading_store, ::twinsight::net::HeadingStoreConfig, ::twinsight::net::parse_heading_store_config) \
   X(heading_receiver, ::twinsight::net::HeadingReceiverConfig, ::twinsight::net::parse_heading_receiver_config) \
-  X(pose_output, ::twinsight::pose::PoseOutputConfig, ::twinsight::pose::parse_pose_output_config)
+  X(pose_output, ::twinsight::pose::PoseOutputConfig, ::twinsight::pose::parse_pose_output_config) \
+  X(recording, ::twinsight::record::RecordingConfig, ::twinsight::record::parse_recording_config)
 
 struct AppConfig {
 #define TWINSIGHT_APP_MEMBER(key, Type, parse) Type key;

@@ -53,7 +53,8 @@ struct Sequence {
   [[nodiscard]] cv::Mat load_frame(int frame) const;
 };
 
-/// Loads frames.csv, gt.csv and (when present) headings.csv from `dir`.
+/// Loads frames.csv and (when present) gt.csv and headings.csv from `dir` (a recording
+/// without gt.csv has empty truth).
 Sequence load_sequence(const std::string& dir);
 
 }  // namespace twinsight::dataset

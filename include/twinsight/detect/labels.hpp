@@ -30,6 +30,19 @@ struct LabeledImage {
 /// w or h = 0 lists a robot-free image.
 std::vector<LabeledImage> load_csv_labels(const std::string& csv_path);
 
+/// One heading label of a CSV label file (docs/recording.md): a robot box with
+/// rel_heading_rad, the heading relative to the camera ray (the heading trainer's label).
+struct HeadingLabel {
+  std::string image_path;  ///< Resolved like load_csv_labels' paths.
+  cv::Rect2f box;
+  double rel_heading_rad = 0.0;
+};
+
+/// The rows of a CSV label file (as load_csv_labels) that carry a non-empty
+/// rel_heading_rad and are not fallen; throws std::runtime_error naming the file
+/// when the column is missing.
+std::vector<HeadingLabel> load_csv_heading_labels(const std::string& csv_path);
+
 /// TORSO-21 `annotations.yaml`: images: {name: {annotations: [{type: robot,
 /// vector: [[x1,y1],[x2,y2]], in_image, concealed, ...}]}}; other types ignored;
 /// concealed robots get visible_fraction 0.5; images relative to the file's folder.

@@ -3,6 +3,7 @@
 // broadcast headings as they arrived (headings.csv), and scores it.
 // Single-threaded; throws std::runtime_error naming the file on bad input.
 #pragma once
+#include <functional>
 #include <vector>
 
 #include "twinsight/dataset/sequence.hpp"
@@ -38,6 +39,12 @@ class HeadingFeed {
 struct RunOptions {
   int max_frames = -1;  ///< -1: all.
   bool use_sequence_camera = true;  ///< Calibration and pose from the sequence.
+  /// Called before each frame with its stamp (replay paces real time here); may be empty.
+  std::function<void(TimeNs stamp_ns)> before_frame;
+  /// Called after each frame with its output (replay writes its results here); may be empty.
+  std::function<void(int frame, const pipeline::FrameOutput& out,
+                     const pipeline::FrameProcessor& proc)>
+      on_frame;
 };
 
 struct RunResult {

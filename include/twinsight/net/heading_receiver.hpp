@@ -18,6 +18,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,14 @@ class HeadingReceiver {
   HeadingReceiver(const HeadingReceiver&) = delete;
   HeadingReceiver& operator=(const HeadingReceiver&) = delete;
 
+  /// Sees every received datagram on the network thread, before reassembly: its bytes,
+  /// arrival time, sender and the robot id it matched (-1: unknown sender). Must return at
+  /// once (the recorder only queues a copy). Set before start(); empty = none.
+  using DatagramTap = std::function<void(std::span<const std::uint8_t> bytes, TimeNs recv_ns,
+                                         const boost::asio::ip::udp::endpoint& from,
+                                         int robot_id)>;
+  void set_datagram_tap(DatagramTap tap) { tap_ = std::move(tap); }
+
   /// Arms the first receive; call once. Thread-safe (posts to the io_context).
   void start();
   /// Closes the socket on the network thread; pending handlers finish as aborted.
@@ -131,6 +140,7 @@ class HeadingReceiver {
 
   HeadingReceiverConfig cfg_;
   Clock clock_;
+  DatagramTap tap_;
   boost::asio::ip::udp::socket socket_;
   boost::asio::ip::udp::endpoint local_;
   // Network thread only:

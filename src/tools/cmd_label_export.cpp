@@ -1,0 +1,92 @@
+// twinsight label-export: candidate boxes of a recording in the trainer's CSV
+// label format (docs/recording.md), to be corrected by hand.
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/replay/label_export.hpp"
+
+namespace twinsight::tools {
+namespace {
+
+void label_export_usage(std::FILE* out) {
+  std::fprintf(out,
+      "usage: twinsight label-export --rec DIR --out LABELS.csv [--config FILE] [--every N]\n"
+      "                              [--correct-with-truth]\n"
+      "Runs detector, tracker and identifier over a recording and writes one row per\n"
+      "detection: image_path,x,y,w,h,label,rel_heading_rad,heading_source,robot_id,score\n"
+      "(heading from the identified robot's broadcast heading, else the heading SVM's).\n"
+      "Correct the file by hand (fix or delete boxes, add missed robots, label fallen\n"
+      "ones), then train: twinsight train-detector --csv F / train-heading --csv F, or\n"
+      "scripts/retrain. --every N exports every N-th frame. --correct-with-truth\n"
+      "(synthetic recordings with gt.csv only) simulates the hand correction from the\n"
+      "ground truth.\n");
+}
+
+}  // namespace
+
+int cmd_label_export(int argc, char** argv) {
+  std::string rec, out, config_path;
+  replay::LabelExportOptions opt;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--rec") {
+        rec = next();
+      } else if (a == "--out") {
+        out = next();
+      } else if (a == "--config") {
+        config_path = next();
+      } else if (a == "--every") {
+        opt.every_nth_frame = std::stoi(next());
+        if (opt.every_nth_frame < 1) throw std::invalid_argument("--every must be >= 1");
+      } else if (a == "--correct-with-truth") {
+        opt.correct_with_truth = true;
+      } else if (a == "--help" || a == "-h") {
+        label_export_usage(stdout);
+        return 0;
+      } else {
+        throw std::invalid_argument("unknown argument '" + a + "'");
+      }
+    }
+    if (rec.empty() || out.empty()) throw std::invalid_argument("--rec and --out are required");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twinsight label-export: %s\n", e.what());
+    label_export_usage(stderr);
+    return 2;
+  }
+  try {
+    pipeline::ProcessorConfig cfg;
+    net::HeadingStoreConfig hcfg;
+    if (!config_path.empty()) {
+      const config::Map root = config::Map::load_file(config_path);
+      cfg = pipeline::parse_processor_config(root);
+      hcfg = net::parse_heading_store_config(root.map("heading_store"));
+      const config::Map rx = root.map("heading_receiver");
+      if (rx.has("reassembly")) opt.reassembly = net::parse_reassembler_config(rx.map("reassembly"));
+    }
+    const replay::LabelExportResult r = replay::export_labels(rec, out, cfg, hcfg, opt);
+    std::ofstream f(out);
+    f << r.csv;
+    if (!f) throw std::runtime_error(out + ": cannot write");
+    std::printf("%s: %d frames, %d boxes (heading from broadcast %d, svm %d, truth %d, none %d)",
+                out.c_str(), r.frames, r.boxes, r.from_broadcast, r.from_svm, r.from_truth,
+                r.without_heading);
+    if (opt.correct_with_truth) {
+      std::printf("; simulated correction: %d false detections removed, %d missed robots added",
+                  r.removed_by_truth, r.added_from_truth);
+    }
+    std::printf("\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twinsight label-export: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace twinsight::tools
