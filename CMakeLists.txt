@@ -108,11 +108,16 @@ twinsight_component(eval     DEPS core config dataset geometry metrics track ide
 twinsight_component(io       DEPS core config sim)
 twinsight_component(view     DEPS core config geometry track ident pipeline)
 twinsight_component(liveview DEPS core config view pipeline)
+twinsight_component(record   DEPS core config dataset net)
 twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io)
 target_link_libraries(twinsight_daemon PUBLIC twinsight_liveview)  # live view (docs/live_view.md)
 twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon)
 # eval writes its PNG plots with the plot component (kept as a separate line for easy merges).
 target_link_libraries(twinsight_eval PUBLIC twinsight_plot)
+twinsight_component(replay   DEPS core config dataset geometry net track metrics ident detect heading foot pipeline sim eval record)
+# Recording (issue 8): the daemon records, the tools replay, export labels, convert sequences.
+target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
+target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
 
 # The embedded default config is config/twinsight.yaml, compiled in.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/twinsight.yaml)

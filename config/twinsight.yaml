@@ -155,3 +155,12 @@ live_view:                    # [restart] annotated MJPEG view over HTTP (docs/l
   thread_nice: 10             # added to the view thread's nice value (annotate + encode + serve), [0, 19]
   map_range_m: 8              # forward extent of the inset top-down map, m, [1, 100]
   map_size_px: 240            # side of the inset map, px, [0, 2000]; 0 = no map
+
+recording:                    # [restart] record frames + heading datagrams (docs/recording.md)
+  enabled: false              # true: each start records into dir/rec-YYYYMMDD-HHMMSS (UTC)
+  dir: /var/lib/twinsight/recordings  # parent folder (created)
+  max_size_mb: 2048           # stop recording (state full) before the folder exceeds this, MiB, [1, 1e7]
+  every_nth_frame: 1          # record every n-th processed frame, [1, 10000]
+  queue_capacity_frames: 8    # frames waiting for the writer thread; newer ones dropped, [1, 1024]
+  queue_capacity_datagrams: 4096  # datagrams waiting for the writer; newer ones dropped, [1, 1e6]
+  png_compression: 1          # PNG level, 0 (fast) .. 9 (small); always lossless

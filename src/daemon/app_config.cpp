@@ -139,7 +139,7 @@ const std::vector<std::string>& restart_only_keys() {
       "source",           "pipeline.queue_capacity_frames", "detector.model_path",
       "heading",          "camera.calibration_file",        "heading_receiver",
       "pose_output",      "identifier.robot_ids",
-      "live_view"};
+      "live_view",        "recording"};
   return keys;
 }
 

@@ -32,6 +32,7 @@
 #include "twinsight/daemon/config_handover.hpp"
 #include "twinsight/daemon/live_view_stage.hpp"
 #include "twinsight/daemon/pipeline.hpp"
+#include "twinsight/daemon/recording.hpp"
 #include "twinsight/daemon/status.hpp"
 #include "twinsight/io/capture_thread.hpp"
 #include "twinsight/io/spsc_queue.hpp"
@@ -163,11 +164,15 @@ class Daemon {
       return 2;
     }
     spdlog::info("source {} open", capture.describe());
+    // Recording (docs/recording.md); declared before the receiver, which taps into it.
+    std::unique_ptr<record::Recorder> recorder = start_recorder(*cfg);
+    recorder_ = recorder.get();
     // Heading input: bound only when the team is configured (only configured
     // senders are accepted, so with none there is nothing to receive).
     std::unique_ptr<net::HeadingReceiver> receiver;
     if (!cfg->heading_receiver.robots.empty()) {
       receiver = std::make_unique<net::HeadingReceiver>(io_, cfg->heading_receiver);
+      if (recorder) tap_datagrams(*receiver, *recorder);
       receiver->start();
       spdlog::info("heading receiver on {}:{} for {} robots", cfg->heading_receiver.bind_address,
                    receiver->local_endpoint().port(), cfg->heading_receiver.robots.size());
@@ -245,6 +250,8 @@ class Daemon {
     capture.stop();  // closes the queue: the pipeline thread drains and ends
     pipeline_thread.join();
     if (receiver) receiver->stop();
+    if (recorder) recorder->stop();  // the network thread has stopped: no more datagrams
+    recorder_ = nullptr;
     receiver_ = nullptr;
     if (view) view->stop();
     live_view_ = nullptr;
@@ -270,6 +277,7 @@ class Daemon {
         pipeline.apply_config(std::move(next), seen);
         spdlog::info("pipeline: config generation {} in effect from frame {}", seen, f.seq);
       }
+      if (recorder_ != nullptr) record_frame(*recorder_, f, pipeline.config());
       pipeline.process(f);
     }
     asio::post(io_, [this] {
@@ -408,9 +416,10 @@ class Daemon {
     s.latency_total = summarize(latency_total_);
     latency_period_.reset();
     last_ = now;
-    spdlog::info("{}", format_status(s));
+    const std::string status_line = format_status(s) + recording_status(recorder_);
+    spdlog::info("{}", status_line);
     if (live_view_ != nullptr) {
-      live_view_->set_status_line(format_status(s));
+      live_view_->set_status_line(status_line);
       spdlog::info("{}", live_view_->summary());
     }
     if (capture_->state() == io::CaptureState::kReopening) {
@@ -490,6 +499,7 @@ class Daemon {
   net::HeadingReceiver* receiver_ = nullptr;  // null when no robots are configured
   pose::PoseSender* sender_ = nullptr;        // null when pose_output is disabled
   liveview::LiveViewServer* live_view_ = nullptr;  // null when live_view is disabled
+  record::Recorder* recorder_ = nullptr;      // null when recording is disabled
   Pipeline* pipeline_ = nullptr;
   io::SpscQueue<Frame>* queue_ = nullptr;
   Totals last_;
