@@ -145,7 +145,8 @@ TEST_F(SecurityBlackbox, SpoofedHeadingsFromAnUnknownSenderChangeNoIdentity) {
   replace_once(cfg, "port: 17101}", "port: " + str(first_robot) + "}");
   replace_once(cfg, "port: 17102}", "port: " + str(first_robot + 1) + "}");
   replace_once(cfg, "port: 17103}", "port: " + str(first_robot + 2) + "}");
-  replace_once(cfg, "  enabled: false ", "  enabled: true ");
+  replace_once(cfg, "  enabled: false              # true needs key_file",
+               "  enabled: true               # true needs key_file");
   replace_once(cfg, "  port: 17010 ", "  port: " + str(pose_port) + " ");
   replace_once(cfg, "key_file: /etc/twinsight/team.key", "key_file: " + key);
   replace_once(cfg, "status_period_s: 5 ", "status_period_s: 0.5 ");
