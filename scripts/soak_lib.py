@@ -58,7 +58,8 @@ def write_config(work, port_base=27000, status_period_s=5, latency_csv="", extra
     robots_line = f"    - {{id: 3, address: 127.0.0.1, port: {robot0 + 2}}}\n"
     cfg = replace_once(cfg, robots_line, robots_line + "".join(
         f"    - {{id: {rid}, address: 127.0.0.1, port: {rport}}}\n" for rid, rport in extra_robots))
-    cfg = replace_once(cfg, "  enabled: false ", "  enabled: true ")
+    cfg = replace_once(cfg, "  enabled: false              # true needs key_file",
+                       "  enabled: true               # true needs key_file")
     cfg = replace_once(cfg, "  port: 17010 ", f"  port: {pose} ")
     cfg = replace_once(cfg, "key_file: /etc/twinsight/team.key", f"key_file: {key}")
     cfg = replace_once(cfg, "status_period_s: 5 ", f"status_period_s: {status_period_s} ")

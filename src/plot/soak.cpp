@@ -38,7 +38,7 @@ struct NumericCsv {
 };
 
 NumericCsv parse_numeric(const std::string& text, const std::string& name,
-                         const std::string& header) {
+                         const std::string& header, std::size_t inf_col = static_cast<std::size_t>(-1)) {
   // Line numbers of the non-empty lines, as CsvTable counts them.
   std::vector<std::size_t> lines;
   std::string first;
@@ -77,7 +77,7 @@ NumericCsv parse_numeric(const std::string& text, const std::string& name,
       bool ok = false;
       try {
         v = std::stod(s, &used);
-        ok = used == s.size() && std::isfinite(v);
+        ok = used == s.size() && (std::isfinite(v) || (c == inf_col && v > 0.0));
       } catch (const std::exception&) {
       }
       if (!ok) {
@@ -125,13 +125,20 @@ std::vector<SoakSample> parse_soak_csv(const std::string& text, const std::strin
 }
 
 std::vector<Bin> parse_latency_hist_csv(const std::string& text, const std::string& name) {
-  const NumericCsv csv = parse_numeric(text, name, kLatencyHistHeader);
+  const NumericCsv csv = parse_numeric(text, name, kLatencyHistHeader, 1);
   std::vector<Bin> out;
   for (std::size_t i = 0; i < csv.rows.size(); ++i) {
     const auto& r = csv.rows[i];
-    if (r[1] <= r[0]) fail_at(name, csv.line_of[i], 2, "bin_hi_ms", "not above bin_lo_ms");
+    double hi = r[1];
+    if (std::isinf(hi)) {
+      // The daemon's overflow bin [lo, inf): only as the last row; drawn one bin width wide.
+      if (i + 1 != csv.rows.size() || i == 0)
+        fail_at(name, csv.line_of[i], 2, "bin_hi_ms", "inf is allowed only in the last row");
+      hi = r[0] + (csv.rows[i - 1][1] - csv.rows[i - 1][0]);
+    }
+    if (hi <= r[0]) fail_at(name, csv.line_of[i], 2, "bin_hi_ms", "not above bin_lo_ms");
     if (r[2] < 0.0) fail_at(name, csv.line_of[i], 3, "count", "negative");
-    out.push_back({r[0], r[1], r[2]});
+    out.push_back({r[0], hi, r[2]});
   }
   return out;
 }

@@ -115,5 +115,18 @@ TEST(Soak, MissingFileIsNamed) {
   EXPECT_TRUE(plots.written.empty());
 }
 
+// The daemon's histogram ends with its overflow bin [lo, inf) (core/histogram.hpp).
+TEST(Soak, OverflowBinOnlyLastAndDrawnOneBinWide) {
+  const std::vector<Bin> b =
+      parse_latency_hist_csv("bin_lo_ms,bin_hi_ms,count\n0,5,1\n5,10,2\n10,inf,3\n", "h.csv");
+  ASSERT_EQ(b.size(), 3U);
+  EXPECT_DOUBLE_EQ(b[2].lo, 10.0);
+  EXPECT_DOUBLE_EQ(b[2].hi, 15.0);
+  EXPECT_DOUBLE_EQ(b[2].count, 3.0);
+  EXPECT_NE(error_of("bin_lo_ms,bin_hi_ms,count\n0,inf,1\n5,10,2\n", false).find("last row"),
+            std::string::npos);
+  EXPECT_NE(error_of("bin_lo_ms,bin_hi_ms,count\n0,5,1\n5,-inf,2\n", false), "");
+}
+
 }  // namespace
 }  // namespace twinsight::plot
