@@ -26,92 +26,13 @@
 #include <string>
 #include <vector>
 
+#include "blackbox/proc.hpp"
+
 namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-/// A child process; stdout and stderr captured together through a pipe.
-class Child {
- public:
-  explicit Child(std::vector<std::string> args,
-                 std::vector<std::pair<std::string, std::string>> env = {}) {
-    int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe");
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::dup2(fds[1], 1);
-      ::dup2(fds[1], 2);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::unsetenv("NOTIFY_SOCKET");
-      ::unsetenv("WATCHDOG_USEC");
-      ::setenv("TSAN_OPTIONS", "suppressions=" TWINSIGHT_SOURCE_DIR "/tests/blackbox/tsan.supp", 1);
-      for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
-      ::execvp(argv[0], argv.data());
-      std::perror("execvp");
-      ::_exit(127);
-    }
-    ::close(fds[1]);
-    fd_ = fds[0];
-  }
-  ~Child() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(pid_, SIGKILL);
-      int st = 0;
-      ::waitpid(pid_, &st, 0);
-    }
-    if (fd_ >= 0) ::close(fd_);
-  }
-  /// Offset of the first `needle` in the output, reading up to `timeout_s`; npos if none.
-  std::size_t wait_for(const std::string& needle, double timeout_s) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
-    for (;;) {
-      const std::size_t at = out_.find(needle);
-      if (at != std::string::npos) return at;
-      const auto left =
-          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      if (left.count() <= 0 || !read_some(static_cast<int>(left.count()))) return std::string::npos;
-    }
-  }
-  /// Exit code, -1 on timeout, -2 when killed by a signal.
-  int wait_exit(double timeout_s) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
-    while (Clock::now() < deadline) {
-      int st = 0;
-      if (::waitpid(pid_, &st, WNOHANG) == pid_) {
-        exited_ = true;
-        while (read_some(0)) {
-        }
-        return WIFEXITED(st) ? WEXITSTATUS(st) : -2;
-      }
-      (void)read_some(20);
-    }
-    return -1;
-  }
-  void signal(int sig) { ::kill(pid_, sig); }
-  [[nodiscard]] const std::string& output() const { return out_; }
-
- private:
-  bool read_some(int timeout_ms) {
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, timeout_ms) <= 0) return timeout_ms > 0 ? !eof_ : false;
-    char buf[8192];
-    const ssize_t n = ::read(fd_, buf, sizeof buf);
-    if (n <= 0) {
-      eof_ = true;
-      if (timeout_ms > 0) ::usleep(static_cast<useconds_t>(timeout_ms) * 1000);
-      return false;
-    }
-    out_.append(buf, static_cast<std::size_t>(n));
-    return true;
-  }
-  pid_t pid_ = -1;
-  int fd_ = -1;
-  bool exited_ = false;
-  bool eof_ = false;
-  std::string out_;
-};
+using twinsight::blackbox::Proc;
 
 /// The chromium executable on PATH (or $TWINSIGHT_CHROMIUM), empty when none.
 std::string find_chromium() {
@@ -199,7 +120,7 @@ TEST_F(LiveViewBlackbox, HeadlessChromiumLoadsThePageAndGetsAFrame) {
   lv["enabled"] = true;
   lv["port"] = 0;
   lv["max_fps"] = 10;
-  Child d({TWINSIGHTD_PATH, "--config", demo_config("lv.yaml", lv), "--run-for-s", "240"});
+  Proc d({TWINSIGHTD_PATH, "--config", demo_config("lv.yaml", lv), "--run-for-s", "240"});
   ASSERT_NE(d.wait_for("ready:", 60), std::string::npos) << d.output();
   const int port = port_of(d.output());
   ASSERT_GT(port, 0) << d.output();
@@ -220,7 +141,7 @@ TEST_F(LiveViewBlackbox, HeadlessChromiumLoadsThePageAndGetsAFrame) {
                                 "--dump-dom",
                                 url};
   {
-    Child browser(args, {{"HOME", dir_.string()}});
+    Proc browser(args, {{"HOME", dir_.string()}});
     ASSERT_EQ(browser.wait_exit(180), 0) << browser.output();
     const std::string& page = browser.output();
     std::smatch m;
@@ -234,7 +155,7 @@ TEST_F(LiveViewBlackbox, HeadlessChromiumLoadsThePageAndGetsAFrame) {
     // Give identification time to label the robots before the picture.
     ::sleep(20);
     args[args.size() - 2] = std::string("--screenshot=") + shot;
-    Child browser(args, {{"HOME", dir_.string()}});
+    Proc browser(args, {{"HOME", dir_.string()}});
     ASSERT_EQ(browser.wait_exit(180), 0) << browser.output();
     EXPECT_TRUE(fs::exists(shot)) << browser.output();
   }
@@ -254,7 +175,7 @@ TEST_F(LiveViewBlackbox, HeadlessChromiumLoadsThePageAndGetsAFrame) {
 TEST_F(LiveViewBlackbox, OffByDefault) {
   YAML::Node lv;
   lv["port"] = 0;
-  Child d({TWINSIGHTD_PATH, "--config", demo_config("off.yaml", lv), "--run-for-s", "1"});
+  Proc d({TWINSIGHTD_PATH, "--config", demo_config("off.yaml", lv), "--run-for-s", "1"});
   EXPECT_EQ(d.wait_exit(60), 0) << d.output();
   EXPECT_EQ(d.output().find("live view on"), std::string::npos) << d.output();
   EXPECT_EQ(d.output().find(" view="), std::string::npos) << d.output();
@@ -273,7 +194,7 @@ TEST_F(LiveViewBlackbox, APortInUseFailsStartUpNamingIt) {
   YAML::Node lv;
   lv["enabled"] = true;
   lv["port"] = port;
-  Child d({TWINSIGHTD_PATH, "--config", demo_config("busy.yaml", lv), "--run-for-s", "30"});
+  Proc d({TWINSIGHTD_PATH, "--config", demo_config("busy.yaml", lv), "--run-for-s", "30"});
   EXPECT_EQ(d.wait_exit(60), 2) << d.output();
   ::close(fd);
   EXPECT_NE(d.output().find("live_view: cannot listen on 127.0.0.1:" + std::to_string(port)),

@@ -1,5 +1,4 @@
 // Helpers for black-box tests: a child process with captured output, and status-line parsing.
-// (Same Proc as in daemon_blackbox_test.cpp, shared here for the newer black-box files.)
 #pragma once
 #include <fcntl.h>
 #include <poll.h>
@@ -38,8 +37,8 @@ class Proc {
       ::unsetenv("WATCHDOG_USEC");
       ::setenv("TSAN_OPTIONS", "suppressions=" TWINSIGHT_SOURCE_DIR "/tests/blackbox/tsan.supp", 1);
       for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
-      ::execv(argv[0], argv.data());
-      std::perror("execv");
+      ::execvp(argv[0], argv.data());  // absolute paths, or a program on PATH
+      std::perror("execvp");
       ::_exit(127);
     }
     ::close(fds[1]);
