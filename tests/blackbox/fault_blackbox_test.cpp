@@ -7,32 +7,16 @@
 #include <fstream>
 #include <string>
 
+#include "blackbox/dir_fixture.hpp"
 #include "blackbox/proc.hpp"
 
 namespace twinsight::blackbox {
 namespace {
 namespace fs = std::filesystem;
 
-class FaultBlackbox : public ::testing::Test {
+class FaultBlackbox : public DirFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("twinsight_fault_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  std::string key_file() {
-    const std::string key = write("team.key", "00112233445566778899aabbccddeeff0011223344556677\n");
-    fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
-    return key;
-  }
+  FaultBlackbox() : DirFixture("twinsight_fault_") {}
   /// A live GStreamer test source (cheap to process), status every 0.2 s, plus `extra` YAML.
   static std::string config(const std::string& source_extra, const std::string& extra) {
     return "source:\n"
@@ -40,7 +24,6 @@ class FaultBlackbox : public ::testing::Test {
            "framerate=30/1 ! videoconvert ! appsink max-buffers=2 drop=true\"\n" +
            source_extra + "logging:\n  status_period_s: 0.2\n" + extra;
   }
-  fs::path dir_;
 };
 
 TEST_F(FaultBlackbox, CameraVanishesMidStreamAndComesBack) {

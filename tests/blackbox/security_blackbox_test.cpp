@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "blackbox/dir_fixture.hpp"
 #include "blackbox/proc.hpp"
 #include "twinsight/pose/key.hpp"
 #include "twinsight/pose/pose_wire.hpp"
@@ -23,27 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 namespace asio = boost::asio;
 
-class SecurityBlackbox : public ::testing::Test {
+class SecurityBlackbox : public DirFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("twinsight_sec_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  std::string key_file() {
-    const std::string key = write("team.key", "00112233445566778899aabbccddeeff0011223344556677\n");
-    fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
-    return key;
-  }
-  fs::path dir_;
+  SecurityBlackbox() : DirFixture("twinsight_sec_") {}
 };
 
 /// Replaces the one occurrence of `from` in `s` (the test fails when it is not exactly one).
