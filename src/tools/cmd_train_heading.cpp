@@ -215,6 +215,25 @@ int train(const Args& a, const heading::FeatureLayout& layout) {
   std::mt19937 rng(static_cast<std::uint32_t>(a.train.seed));
   std::string from;
   const auto t0 = std::chrono::steady_clock::now();
+  // One labelled crop (box jittered) and, with --mirror, its mirror image (rho -> -rho).
+  // Returns false when the crop is empty (nothing added).
+  const auto add_sample = [&](const cv::Mat& img, const cv::Mat& flipped, const cv::Rect2f& raw,
+                              double rel_heading_rad) {
+    std::vector<float> x;
+    const cv::Rect2f box = jittered(raw, a.jitter, rng);
+    if (fx.extract(img, box, x) == heading::CropStatus::kEmpty) return false;
+    features.push_back(x);
+    labels.push_back(heading::heading_class(rel_heading_rad));
+    if (a.mirror) {
+      const cv::Rect2f m(static_cast<float>(img.cols) - box.x - box.width, box.y, box.width,
+                         box.height);
+      if (fx.extract(flipped, m, x) != heading::CropStatus::kEmpty) {
+        features.push_back(x);
+        labels.push_back(heading::heading_class(-rel_heading_rad));
+      }
+    }
+    return true;
+  };
   for (const std::string& dir : a.data) {
     const dataset::Sequence seq = dataset::load_sequence(dir);
     from += (from.empty() ? "" : " ") + dir;
@@ -230,19 +249,7 @@ int train(const Args& a, const heading::FeatureLayout& layout) {
       if (a.mirror) cv::flip(img, flipped, 1);
       for (const auto& t : seq.truth[f]) {
         if (!usable(t, a)) continue;
-        std::vector<float> x;
-        const cv::Rect2f box = jittered(t.box, a.jitter, rng);
-        if (fx.extract(img, box, x) == heading::CropStatus::kEmpty) continue;
-        features.push_back(x);
-        labels.push_back(heading::heading_class(t.rel_heading_rad));
-        ++used;
-        if (a.mirror) {
-          const cv::Rect2f m(static_cast<float>(img.cols) - box.x - box.width, box.y, box.width,
-                             box.height);
-          if (fx.extract(flipped, m, x) == heading::CropStatus::kEmpty) continue;
-          features.push_back(x);
-          labels.push_back(heading::heading_class(-t.rel_heading_rad));
-        }
+        if (add_sample(img, flipped, t.box, t.rel_heading_rad)) ++used;
       }
     }
     std::printf("%s: %d robot crops\n", dir.c_str(), used);
@@ -266,19 +273,7 @@ int train(const Args& a, const heading::FeatureLayout& layout) {
         if (!img.empty() && a.mirror) cv::flip(img, flipped, 1);
       }
       if (img.empty()) continue;
-      std::vector<float> x;
-      const cv::Rect2f box = jittered(l.box, a.jitter, rng);
-      if (fx.extract(img, box, x) == heading::CropStatus::kEmpty) continue;
-      features.push_back(x);
-      labels.push_back(heading::heading_class(l.rel_heading_rad));
-      ++used;
-      if (a.mirror) {
-        const cv::Rect2f m(static_cast<float>(img.cols) - box.x - box.width, box.y, box.width,
-                           box.height);
-        if (fx.extract(flipped, m, x) == heading::CropStatus::kEmpty) continue;
-        features.push_back(x);
-        labels.push_back(heading::heading_class(-l.rel_heading_rad));
-      }
+      if (add_sample(img, flipped, l.box, l.rel_heading_rad)) ++used;
     }
     std::printf("%s: %d robot crops\n", csv.c_str(), used);
     std::fflush(stdout);
