@@ -90,7 +90,10 @@ cv::Mat render_error_vs_distance(const Table1& t, const std::string& title) {
   std::vector<double> dist, heading_deg, foot_px, ground_pct;
   double x_max = 1.0;
   for (const RobotFrame& r : t.robot_frames) {
-    if (r.state == RobotFrameState::kNotVisible || r.state == RobotFrameState::kMissed) continue;
+    if (r.state == RobotFrameState::kNotVisible || r.state == RobotFrameState::kMissed ||
+        r.state == RobotFrameState::kNotCounted) {
+      continue;
+    }
     dist.push_back(r.distance_m);
     x_max = std::max(x_max, r.distance_m);
     heading_deg.push_back(rad_to_deg(r.heading_error_rad));
@@ -122,7 +125,8 @@ cv::Mat render_identity_timeline(const Table1& t, const std::string& title) {
                   {"wrong", cv::Scalar(0, 94, 213)},
                   {"no label", cv::Scalar(0, 159, 230)},
                   {"missed", cv::Scalar(160, 160, 160)},
-                  {"not visible", cv::Scalar(232, 232, 232)}};
+                  {"not visible", cv::Scalar(232, 232, 232)},
+                  {"not counted (< 50 % visible or out of range)", cv::Scalar(205, 205, 205)}};
   std::map<int, std::size_t> row_of;
   for (const int id : ids) {
     row_of[id] = c.rows.size();
@@ -150,6 +154,9 @@ cv::Mat render_identity_timeline(const Table1& t, const std::string& title) {
         break;
       case RobotFrameState::kNotVisible:
         row.category[f] = 4;
+        break;
+      case RobotFrameState::kNotCounted:
+        row.category[f] = 5;
         break;
     }
   }

@@ -127,15 +127,26 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
     rf.robot_id = g.robot_id;
     rf.distance_m = std::hypot(g.ground_xy_m.x, g.ground_xy_m.y);
     rf.fallen = g.fallen;
+    rf.visible_fraction = g.visible_fraction;
+    rf.true_foot_px = g.foot_px;
+    rf.true_rel_heading_rad = g.rel_heading_rad;
     const TruthClass tc = fm.truth_class[i];
     const bool seen = tc != TruthClass::kInvisible && tc != TruthClass::kFallenHidden;
     const int j = seen ? fm.det_of_truth[i] : -1;
     if (j < 0) {
-      rf.state = seen ? RobotFrameState::kMissed : RobotFrameState::kNotVisible;
+      // "Missed" is the bar's miss: an eligible (or visible fallen) robot.
+      const bool counted = tc == TruthClass::kEligible || tc == TruthClass::kFallen;
+      rf.state = !seen     ? RobotFrameState::kNotVisible
+                 : counted ? RobotFrameState::kMissed
+                           : RobotFrameState::kNotCounted;
       t_.robot_frames.push_back(rf);
       continue;
     }
     const Observation& d = dets[static_cast<std::size_t>(j)];
+    rf.box = d.box;
+    rf.foot_status = d.foot_status;
+    if (d.foot_status != FootStatus::kNotComputed) rf.foot_px = d.foot_px;
+    if (d.has_heading) rf.rel_heading_rad = d.rel_heading_rad;
     if (d.foot_status != FootStatus::kNotComputed) {
       rf.foot_error_px = std::hypot(d.foot_px.x - g.foot_px.x, d.foot_px.y - g.foot_px.y);
     }

@@ -9,6 +9,7 @@
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/eval/plots.hpp"
+#include "twinsight/eval/robot_frames_csv.hpp"
 #include "twinsight/eval/runner.hpp"
 #include "twinsight/metrics/mot_io.hpp"
 #include "twinsight/metrics/mot_metrics.hpp"
@@ -125,6 +126,10 @@ int cmd_eval(int argc, char** argv) {
         std::vector<std::string> written;
         const Status st = eval::write_eval_plots(r, name, out_dir + "/" + name, written);
         if (!st.is_ok()) throw std::runtime_error(st.message);
+        const std::string csv = out_dir + "/" + name + "/robot_frames.csv";
+        const Status cs = eval::write_robot_frames_csv(r.table, csv);
+        if (!cs.is_ok()) throw std::runtime_error(cs.message);
+        written.push_back(csv);
         for (const auto& p : written) std::printf("wrote %s\n", p.c_str());
       }
     }

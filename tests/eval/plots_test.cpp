@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 
 #include "twinsight/core/angle.hpp"
+#include "twinsight/eval/robot_frames_csv.hpp"
 #include "twinsight/eval/scorer.hpp"
 
 namespace twinsight::eval {
@@ -100,6 +102,45 @@ TEST(EvalPlots, ScorerRecordsEveryRobotOfEveryFrame) {
   EXPECT_EQ(sc.table().detected, 6);
   EXPECT_EQ(sc.table().id_frames, 2);
   EXPECT_EQ(sc.table().id_frames_right, 0);
+}
+
+// A partly visible robot that no detection found is "not counted", not "missed"
+// (the bar counts only >= 50 % visible robots), so the timeline does not call
+// it a miss.
+TEST(EvalPlots, PartlyVisibleUndetectedRobotIsNotCountedNotMissed) {
+  Scorer sc;
+  const cv::Rect2f a(100, 100, 50, 100), b(400, 100, 50, 100), c(700, 100, 50, 100);
+  const std::vector<dataset::RobotTruth> truth = {robot(1, a, 2.0, 0.3), robot(2, b, 3.0),
+                                                  robot(3, c, 8.0)};
+  pipeline::FrameOutput out;
+  sc.add_frame(0, truth, out, {});
+  const auto& rf = sc.table().robot_frames;
+  ASSERT_EQ(rf.size(), 3U);
+  EXPECT_EQ(rf[0].state, RobotFrameState::kNotCounted);  // 30 % visible
+  EXPECT_EQ(rf[1].state, RobotFrameState::kMissed);      // eligible
+  EXPECT_EQ(rf[2].state, RobotFrameState::kNotCounted);  // 8 m away
+  EXPECT_DOUBLE_EQ(rf[0].visible_fraction, 0.3);
+}
+
+TEST(EvalPlots, RobotFramesCsvHasOneRowPerRobotFrameWithTheMatchedDetection) {
+  const Scorer sc = scored_frames(1);
+  std::ostringstream os;
+  write_robot_frames_csv(sc.table(), os);
+  std::vector<std::string> lines;
+  std::istringstream is(os.str());
+  for (std::string l; std::getline(is, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 6U);  // header + 5 robots
+  EXPECT_EQ(lines[0].rfind("frame,robot_id,state,label,", 0), 0U);
+  // Robot 2: wrong label 1, foot (425, 210) vs truth (425, 200): 10 px.
+  EXPECT_EQ(lines[2],
+            "0,2,wrong,1,3,1,0,425,200,400,100,50,100,425,210,segmented,10,57.2958,114.592,"
+            "57.2958,0.3");
+  // Robot 4: missed: no detection fields.
+  EXPECT_EQ(lines[4], "0,4,missed,-1,5,1,0,925,200,,,,,,,not_computed,,57.2958,,,");
+  const std::string bad = "/nonexistent_dir_twinsight/robot_frames.csv";
+  const Status st = write_robot_frames_csv(sc.table(), bad);
+  EXPECT_EQ(st.code, StatusCode::kIoError);
+  EXPECT_NE(st.message.find(bad), std::string::npos);
 }
 
 TEST(EvalPlots, BinnedMedianSkipsNanAndSparseBins) {

@@ -52,7 +52,8 @@ struct ScoreOptions {
 /// What one ground-truth robot was in one frame, for the plots (eval/plots.hpp).
 enum class RobotFrameState : std::uint8_t {
   kNotVisible,  ///< No visible pixel.
-  kMissed,      ///< Visible, matched by no detection (IoU >= min_iou).
+  kMissed,      ///< Eligible (bar's robot), matched by no detection (IoU >= min_iou).
+  kNotCounted,  ///< Visible but not eligible (< 50 % visible, out of range), not detected.
   kUnlabelled,  ///< Detected; its tracklet carried no label (or no tracklet).
   kRight,       ///< Its tracklet carried the robot's id.
   kWrong,       ///< Its tracklet carried another robot's id.
@@ -67,6 +68,15 @@ struct RobotFrame {
   bool fallen = false;
   RobotFrameState state = RobotFrameState::kNotVisible;
   int label = -1;  ///< Label its tracklet carried; -1 none.
+  double visible_fraction = 0.0;
+  cv::Point2f true_foot_px{0.0F, 0.0F};
+  // Of the matched detection (NaN / kNotComputed when unmatched):
+  cv::Rect2f box;                       ///< Detector box, pixels (empty when unmatched).
+  cv::Point2f foot_px{std::numeric_limits<float>::quiet_NaN(),
+                      std::numeric_limits<float>::quiet_NaN()};
+  FootStatus foot_status = FootStatus::kNotComputed;
+  double true_rel_heading_rad = 0.0;
+  double rel_heading_rad = std::numeric_limits<double>::quiet_NaN();  ///< Estimated.
   double heading_error_rad = std::numeric_limits<double>::quiet_NaN();  ///< |rho error|.
   double foot_error_px = std::numeric_limits<double>::quiet_NaN();      ///< Euclidean.
   double ground_error_m = std::numeric_limits<double>::quiet_NaN();     ///< Valid ground points.
