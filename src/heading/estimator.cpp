@@ -28,8 +28,10 @@ HeadingStatus HeadingEstimator::predict(const cv::Mat& bgr, const cv::Rect2f& bo
   return HeadingStatus::kOk;
 }
 
-HeadingStatus HeadingEstimator::estimate(const cv::Mat& bgr, Observation& obs) const {
-  HeadingPrediction p;
+HeadingStatus HeadingEstimator::estimate(const cv::Mat& bgr, Observation& obs,
+                                         HeadingPrediction* prediction) const {
+  HeadingPrediction local;
+  HeadingPrediction& p = prediction != nullptr ? *prediction : local;
   const HeadingStatus s = predict(bgr, obs.box, p);
   obs.has_heading = s != HeadingStatus::kOutsideImage;
   obs.rel_heading_rad = obs.has_heading ? p.rel_heading_rad : 0.0;

@@ -60,6 +60,7 @@ HeadingStageConfig parse_heading_stage_config(const config::Map& m) {
   HeadingStageConfig c;
   m.read("enabled", c.enabled);
   m.read("model_path", c.model_path);
+  c.filter = heading::parse_heading_filter_config(m.map("filter"));
   m.finish();
   return c;
 }
@@ -86,6 +87,7 @@ bool StoreLookup::is_stale(int robot_id, TimeNs now) const { return store_.is_st
 FrameProcessor::FrameProcessor(const ProcessorConfig& cfg, cv::Size image_size)
     : cfg_(cfg),
       detector_(load_detector(cfg.detector)),
+      heading_filters_(cfg.heading.filter),
       foot_(cfg.foot),
       camera_(load_camera(cfg.camera)),
       observer_heading_rad_(cfg.camera.observer_heading_rad),
@@ -115,8 +117,12 @@ void FrameProcessor::detect(const cv::Mat& bgr, FrameOutput& out) {
 
 void FrameProcessor::estimate_headings(const cv::Mat& bgr, FrameOutput& out) {
   Timer t(out, Step::kHeading);
+  raw_headings_.clear();
   if (!heading_) return;
-  for (Observation& obs : out.observations) heading_->estimate(bgr, obs);
+  raw_headings_.resize(out.observations.size());
+  for (std::size_t i = 0; i < out.observations.size(); ++i) {
+    heading_->estimate(bgr, out.observations[i], &raw_headings_[i]);
+  }
 }
 
 void FrameProcessor::refine_feet(const cv::Mat& bgr, FrameOutput& out) {
@@ -138,6 +144,45 @@ void FrameProcessor::locate(FrameOutput& out) {
 void FrameProcessor::track(TimeNs stamp, FrameOutput& out) {
   Timer t(out, Step::kTrack);
   out.tracklets = tracker_.update(out.observations, stamp);
+  filter_headings(stamp, out);
+}
+
+void FrameProcessor::filter_headings(TimeNs stamp, FrameOutput& out) {
+  if (!heading_ || !cfg_.heading.filter.enabled) return;
+  const auto apply = [](const heading::FilteredHeading& f, Observation& o) {
+    o.rel_heading_rad = f.rel_heading_rad;
+    o.heading_confidence = f.confidence;
+    if (o.ground_status == GroundStatus::kValid) o.abs_heading_rad = f.abs_heading_rad;
+  };
+  std::vector<int> live;
+  live.reserve(out.tracklets.size());
+  std::vector<char> used(out.observations.size(), 0);
+  for (track::Tracklet& t : out.tracklets) {
+    live.push_back(t.id);
+    if (t.history.empty()) continue;
+    track::TrackletSample& now = t.history.front();
+    if (now.detected && now.stamp_ns == stamp && now.obs.has_heading) {
+      for (std::size_t j = 0; j < out.observations.size() && j < raw_headings_.size(); ++j) {
+        Observation& o = out.observations[j];
+        if (used[j] != 0 || !o.has_heading || !(o.box == now.obs.box)) continue;
+        used[j] = 1;
+        const double bearing = o.ground_status == GroundStatus::kValid
+                                   ? o.bearing_rad
+                                   : camera_.bearing(o.foot_px);
+        const heading::FilteredHeading f = heading_filters_.update(
+            t.id, stamp, raw_headings_[j].probability, observer_heading_rad_ + bearing, 1.0);
+        apply(f, o);
+        break;
+      }
+    }
+    for (track::TrackletSample& s : t.history) {
+      if (!s.detected || !s.obs.has_heading) continue;
+      if (const heading::FilteredHeading* f = heading_filters_.find(t.id, s.stamp_ns)) {
+        apply(*f, s.obs);
+      }
+    }
+  }
+  heading_filters_.retain(live);
 }
 
 void FrameProcessor::identify(const ident::HeadingLookup& headings, TimeNs stamp,

@@ -30,7 +30,9 @@ class HeadingEstimator {
   /// Fills obs.has_heading, rel_heading_rad (rho, wrapped) and
   /// heading_confidence ([0, 1]) from `bgr` (8-bit BGR) and obs.box. On
   /// kOutsideImage has_heading = false and confidence = 0. Never throws.
-  HeadingStatus estimate(const cv::Mat& bgr, Observation& obs) const;
+  /// With `prediction`, also stores the full prediction there.
+  HeadingStatus estimate(const cv::Mat& bgr, Observation& obs,
+                         HeadingPrediction* prediction = nullptr) const;
   /// Same, returning the full prediction (probabilities per class).
   HeadingStatus predict(const cv::Mat& bgr, const cv::Rect2f& box, HeadingPrediction& out) const;
 

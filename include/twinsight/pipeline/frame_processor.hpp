@@ -22,6 +22,7 @@
 #include "twinsight/foot/foot.hpp"
 #include "twinsight/geometry/camera.hpp"
 #include "twinsight/heading/estimator.hpp"
+#include "twinsight/heading/filter.hpp"
 #include "twinsight/ident/heading_lookup.hpp"
 #include "twinsight/ident/identifier.hpp"
 #include "twinsight/net/heading_store.hpp"
@@ -33,6 +34,8 @@ namespace twinsight::pipeline {
 struct HeadingStageConfig {
   bool enabled = true;
   std::string model_path = "data/models/heading";  ///< Prefix of .svm + .yaml.
+  /// `heading.filter`: per-tracklet temporal filter (heading/filter.hpp); off by default.
+  heading::HeadingFilterConfig filter;
 };
 HeadingStageConfig parse_heading_stage_config(const config::Map& m);
 
@@ -88,6 +91,10 @@ class FrameProcessor {
   void estimate_headings(const cv::Mat& bgr, FrameOutput& out);
   void refine_feet(const cv::Mat& bgr, FrameOutput& out);
   void locate(FrameOutput& out);
+  /// Tracker update, then (heading.filter.enabled) the per-tracklet heading
+  /// filter: each associated observation's rel/abs heading and confidence are
+  /// replaced by the filtered ones, in out.observations and in the tracklets'
+  /// history (the raw per-frame estimates stay in raw_headings()).
   void track(TimeNs stamp, FrameOutput& out);
   void identify(const ident::HeadingLookup& headings, TimeNs stamp, FrameOutput& out);
 
@@ -100,16 +107,25 @@ class FrameProcessor {
   [[nodiscard]] const ident::Identifier& identifier() const { return identifier_; }
   [[nodiscard]] const geometry::CameraModel& camera() const { return camera_; }
   [[nodiscard]] bool has_heading_model() const { return heading_ != nullptr; }
+  /// The heading stage's per-frame predictions of the last frame, parallel to
+  /// FrameOutput::observations (unfiltered; empty without a heading model).
+  [[nodiscard]] const std::vector<heading::HeadingPrediction>& raw_headings() const {
+    return raw_headings_;
+  }
 
  private:
   ProcessorConfig cfg_;
   std::unique_ptr<detect::Detector> detector_;
   std::unique_ptr<heading::HeadingEstimator> heading_;
+  std::vector<heading::HeadingPrediction> raw_headings_;
+  heading::HeadingFilterBank heading_filters_;
   foot::FootDetector foot_;
   geometry::CameraModel camera_;
   double observer_heading_rad_;
   track::Tracker tracker_;
   ident::Identifier identifier_;
+
+  void filter_headings(TimeNs stamp, FrameOutput& out);
 };
 
 /// Reads the processor's sections (`detector`, `heading`, `foot`, `camera`,

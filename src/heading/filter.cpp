@@ -1,0 +1,173 @@
+#include "twinsight/heading/filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "twinsight/core/angle.hpp"
+
+namespace twinsight::heading {
+namespace {
+
+constexpr double kTwoPi = 2.0 * kPi;
+const double kClassWidthRad = deg_to_rad(36.0);
+const double kConfidenceHalfRad = deg_to_rad(18.0);
+
+double bin_centre(int i, int bins) { return wrap_angle(kTwoPi * i / bins); }
+
+/// p(rho), linearly interpolated between the class centres k * 36 deg.
+double class_probability_at(const std::array<double, kNumClasses>& p, double rho) {
+  double x = std::fmod(rho, kTwoPi);
+  if (x < 0.0) x += kTwoPi;
+  x /= kClassWidthRad;
+  const int k0 = std::min(static_cast<int>(std::floor(x)), kNumClasses - 1);
+  const double t = x - k0;
+  return (1.0 - t) * p[static_cast<std::size_t>(k0)] +
+         t * p[static_cast<std::size_t>((k0 + 1) % kNumClasses)];
+}
+
+void normalise(std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  if (!(s > 0.0) || !std::isfinite(s)) {
+    std::fill(v.begin(), v.end(), 1.0 / static_cast<double>(v.size()));
+    return;
+  }
+  for (double& x : v) x /= s;
+}
+
+}  // namespace
+
+HeadingFilterConfig parse_heading_filter_config(const config::Map& m) {
+  HeadingFilterConfig c;
+  m.read("enabled", c.enabled);
+  m.read("bins", c.bins, 12, 360);
+  m.read("turn_rate_std_rad_s", c.turn_rate_std_rad_s, 0.0, 50.0);
+  m.read("reset_rate_per_s", c.reset_rate_per_s, 0.0, 10.0);
+  m.read("likelihood_floor", c.likelihood_floor, 0.0, 1.0);
+  m.read("half_window_rad", c.half_window_rad, 0.01, kPi);
+  m.read("max_dt_s", c.max_dt_s, 0.01, 60.0);
+  m.read("history_frames", c.history_frames, 1, 10000);
+  m.finish();
+  return c;
+}
+
+HeadingBayesFilter::HeadingBayesFilter(const HeadingFilterConfig& cfg)
+    : cfg_(cfg),
+      post_(static_cast<std::size_t>(std::max(cfg.bins, 1)), 1.0 / std::max(cfg.bins, 1)),
+      scratch_(post_.size()) {}
+
+void HeadingBayesFilter::predict(double dt_s) {
+  if (dt_s <= 0.0) return;
+  const int n = static_cast<int>(post_.size());
+  const double bin_w = kTwoPi / n;
+  const double sigma = cfg_.turn_rate_std_rad_s * dt_s;
+  const int half = std::min(n / 2, static_cast<int>(std::ceil(4.0 * sigma / bin_w)));
+  if (half > 0 && sigma > 1e-9) {
+    std::vector<double> kernel(static_cast<std::size_t>(2 * half + 1));
+    for (int d = -half; d <= half; ++d) {
+      const double z = d * bin_w / sigma;
+      kernel[static_cast<std::size_t>(d + half)] = std::exp(-0.5 * z * z);
+    }
+    normalise(kernel);
+    for (int i = 0; i < n; ++i) {
+      double acc = 0.0;
+      for (int d = -half; d <= half; ++d) {
+        const int j = ((i - d) % n + n) % n;
+        acc += kernel[static_cast<std::size_t>(d + half)] * post_[static_cast<std::size_t>(j)];
+      }
+      scratch_[static_cast<std::size_t>(i)] = acc;
+    }
+    post_.swap(scratch_);
+  }
+  const double a = 1.0 - std::exp(-cfg_.reset_rate_per_s * dt_s);
+  for (double& x : post_) x = (1.0 - a) * x + a / n;
+  normalise(post_);
+}
+
+FilteredHeading HeadingBayesFilter::update(TimeNs stamp, const std::array<double, kNumClasses>& p,
+                                           double offset_rad, double weight) {
+  const int n = static_cast<int>(post_.size());
+  if (updates_ > 0) {
+    const double dt = stamp > stamp_ ? to_seconds(stamp - stamp_) : 0.0;
+    if (dt > cfg_.max_dt_s) {
+      std::fill(post_.begin(), post_.end(), 1.0 / n);
+    } else {
+      predict(dt);
+    }
+  }
+  if (updates_ == 0 || stamp > stamp_) stamp_ = stamp;
+  ++updates_;
+  const double w = std::clamp(weight, 0.0, 1.0);
+  if (w > 0.0) {
+    const double floor = cfg_.likelihood_floor;
+    for (int i = 0; i < n; ++i) {
+      const double rho = wrap_angle(bin_centre(i, n) - offset_rad);
+      const double l = floor + (1.0 - floor) * kNumClasses * class_probability_at(p, rho);
+      post_[static_cast<std::size_t>(i)] *= std::pow(std::max(l, 1e-12), w);
+    }
+    normalise(post_);
+  }
+  FilteredHeading out = estimate();
+  out.stamp_ns = stamp;
+  out.rel_heading_rad = wrap_angle(out.abs_heading_rad - offset_rad);
+  return out;
+}
+
+FilteredHeading HeadingBayesFilter::estimate() const {
+  const int n = static_cast<int>(post_.size());
+  const auto mode = static_cast<int>(std::max_element(post_.begin(), post_.end()) - post_.begin());
+  const double centre = bin_centre(mode, n);
+  double sx = 0.0;
+  double sy = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double a = bin_centre(i, n);
+    if (angle_distance(a, centre) > cfg_.half_window_rad) continue;
+    sx += post_[static_cast<std::size_t>(i)] * std::cos(a);
+    sy += post_[static_cast<std::size_t>(i)] * std::sin(a);
+  }
+  FilteredHeading out;
+  out.stamp_ns = stamp_;
+  out.abs_heading_rad = (sx * sx + sy * sy) > 1e-18 ? wrap_angle(std::atan2(sy, sx)) : centre;
+  double mass = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (angle_distance(bin_centre(i, n), out.abs_heading_rad) <= kConfidenceHalfRad) {
+      mass += post_[static_cast<std::size_t>(i)];
+    }
+  }
+  out.confidence = std::clamp(mass, 0.0, 1.0);
+  return out;
+}
+
+FilteredHeading HeadingFilterBank::update(int id, TimeNs stamp,
+                                          const std::array<double, kNumClasses>& p,
+                                          double offset_rad, double weight) {
+  auto it = filters_.find(id);
+  if (it == filters_.end()) it = filters_.emplace(id, Entry{HeadingBayesFilter(cfg_), {}}).first;
+  const FilteredHeading f = it->second.filter.update(stamp, p, offset_rad, weight);
+  auto& outs = it->second.outputs;
+  outs.push_front(f);
+  while (static_cast<int>(outs.size()) > cfg_.history_frames) outs.pop_back();
+  return f;
+}
+
+const FilteredHeading* HeadingFilterBank::find(int id, TimeNs stamp) const {
+  const auto it = filters_.find(id);
+  if (it == filters_.end()) return nullptr;
+  for (const FilteredHeading& f : it->second.outputs) {
+    if (f.stamp_ns == stamp) return &f;
+    if (f.stamp_ns < stamp) break;
+  }
+  return nullptr;
+}
+
+void HeadingFilterBank::retain(const std::vector<int>& live_ids) {
+  for (auto it = filters_.begin(); it != filters_.end();) {
+    if (std::find(live_ids.begin(), live_ids.end(), it->first) == live_ids.end()) {
+      it = filters_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+}  // namespace twinsight::heading

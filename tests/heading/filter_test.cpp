@@ -1,0 +1,147 @@
+#include "twinsight/heading/filter.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "twinsight/core/angle.hpp"
+
+namespace twinsight::heading {
+namespace {
+
+constexpr TimeNs kFrameNs = 33'333'333;  // 30 fps
+
+/// Class probabilities of an SVM that "sees" rho: 0.8 split linearly between
+/// the two class centres around rho, 0.2 spread over all classes.
+std::array<double, kNumClasses> seen(double rho) {
+  std::array<double, kNumClasses> p{};
+  p.fill(0.2 / kNumClasses);
+  double x = std::fmod(rho, 2.0 * kPi);
+  if (x < 0.0) x += 2.0 * kPi;
+  x /= deg_to_rad(36.0);
+  const int k = static_cast<int>(std::floor(x)) % kNumClasses;
+  const double t = x - std::floor(x);
+  p[static_cast<std::size_t>(k)] += 0.8 * (1.0 - t);
+  p[static_cast<std::size_t>((k + 1) % kNumClasses)] += 0.8 * t;
+  return p;
+}
+
+HeadingFilterConfig enabled_config() {
+  HeadingFilterConfig c;
+  c.enabled = true;
+  return c;
+}
+
+TEST(HeadingFilter, OutliersAndFrontBackFlipsAreSuppressed) {
+  // Constant absolute heading 50 deg seen from an observer whose offset sweeps
+  // (robot walks across the image); 30 % of the frames are wrong: half a
+  // front/back flip, half a random class.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  HeadingBayesFilter f(enabled_config());
+  const double truth = deg_to_rad(50.0);
+  double raw_err = 0.0;
+  double filt_err = 0.0;
+  int counted = 0;
+  for (int i = 0; i < 300; ++i) {
+    const double offset = deg_to_rad(-40.0 + 0.25 * i);
+    const double rho = wrap_angle(truth - offset);
+    double seen_rho = rho;
+    const double r = u(rng);
+    if (r < 0.15) seen_rho = wrap_angle(rho + kPi);
+    else if (r < 0.3) seen_rho = wrap_angle(deg_to_rad(360.0 * u(rng)));
+    const FilteredHeading out = f.update(i * kFrameNs, seen(seen_rho), offset, 1.0);
+    EXPECT_NEAR(wrap_angle(out.abs_heading_rad - offset), out.rel_heading_rad, 1e-9);
+    if (i < 10) continue;
+    raw_err += angle_distance(class_centre_rad(heading_class(seen_rho)), rho);
+    filt_err += angle_distance(out.rel_heading_rad, rho);
+    ++counted;
+  }
+  raw_err /= counted;
+  filt_err /= counted;
+  EXPECT_LT(rad_to_deg(filt_err), 8.0);
+  EXPECT_GT(raw_err, 3.0 * filt_err);
+  EXPECT_GT(f.estimate().confidence, 0.5);
+}
+
+TEST(HeadingFilter, FollowsATurningRobot) {
+  HeadingBayesFilter f(enabled_config());
+  const double rate = 0.9;  // rad/s: the sim's turn rate (src/sim/motion.cpp kTurnRate)
+  double worst = 0.0;
+  for (int i = 0; i < 240; ++i) {
+    const double truth = wrap_angle(rate * i * to_seconds(kFrameNs));
+    const FilteredHeading out = f.update(i * kFrameNs, seen(truth), 0.0, 1.0);
+    if (i >= 15) worst = std::max(worst, angle_distance(out.abs_heading_rad, truth));
+  }
+  EXPECT_LT(rad_to_deg(worst), 18.0);
+}
+
+TEST(HeadingFilter, UninformativeFramesAndGaps) {
+  HeadingFilterConfig cfg = enabled_config();
+  cfg.max_dt_s = 0.5;
+  HeadingBayesFilter f(cfg);
+  std::array<double, kNumClasses> flat{};
+  flat.fill(1.0 / kNumClasses);
+  FilteredHeading out = f.update(0, flat, 0.3, 1.0);
+  EXPECT_LT(out.confidence, 0.15);  // 36 of 360 deg of a uniform posterior: 0.1
+  for (int i = 1; i < 30; ++i) out = f.update(i * kFrameNs, seen(deg_to_rad(-100.0)), 0.0, 1.0);
+  EXPECT_LT(rad_to_deg(angle_distance(out.abs_heading_rad, deg_to_rad(-100.0))), 10.0);
+  // Weight 0: prediction only, the estimate stays.
+  out = f.update(30 * kFrameNs, seen(deg_to_rad(80.0)), 0.0, 0.0);
+  EXPECT_LT(rad_to_deg(angle_distance(out.abs_heading_rad, deg_to_rad(-100.0))), 10.0);
+  // A gap over max_dt_s restarts: one frame of a new heading wins at once.
+  out = f.update(30 * kFrameNs + from_seconds(2.0), seen(deg_to_rad(80.0)), 0.0, 1.0);
+  EXPECT_LT(rad_to_deg(angle_distance(out.abs_heading_rad, deg_to_rad(80.0))), 18.0);
+  // A stamp going backwards is dt = 0, not a crash or a restart.
+  out = f.update(kFrameNs, seen(deg_to_rad(80.0)), 0.0, 1.0);
+  EXPECT_LT(rad_to_deg(angle_distance(out.abs_heading_rad, deg_to_rad(80.0))), 18.0);
+  double sum = 0.0;
+  for (double p : f.posterior()) sum += p;
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+}
+
+TEST(HeadingFilter, BankKeepsOutputsPerTrackletAndDropsDeadOnes) {
+  HeadingFilterBank bank(enabled_config());
+  for (int i = 0; i < 5; ++i) {
+    bank.update(1, i * kFrameNs, seen(deg_to_rad(0.0)), 0.0, 1.0);
+    bank.update(2, i * kFrameNs, seen(deg_to_rad(180.0)), 0.0, 1.0);
+  }
+  ASSERT_NE(bank.find(1, 2 * kFrameNs), nullptr);
+  EXPECT_LT(angle_distance(bank.find(1, 4 * kFrameNs)->abs_heading_rad, 0.0), deg_to_rad(10.0));
+  EXPECT_LT(angle_distance(bank.find(2, 4 * kFrameNs)->abs_heading_rad, kPi), deg_to_rad(10.0));
+  EXPECT_EQ(bank.find(1, 7 * kFrameNs), nullptr);
+  EXPECT_EQ(bank.find(3, 0), nullptr);
+  bank.retain({2});
+  EXPECT_EQ(bank.size(), 1U);
+  EXPECT_EQ(bank.find(1, 0), nullptr);
+  ASSERT_NE(bank.find(2, 0), nullptr);
+}
+
+TEST(HeadingFilter, ConfigParsedAndRangeChecked) {
+  const auto parse = [](const std::string& yaml) {
+    return parse_heading_filter_config(config::Map::load_string(yaml, "f.yaml"));
+  };
+  const HeadingFilterConfig d = parse("{}");
+  EXPECT_FALSE(d.enabled);
+  EXPECT_EQ(d.bins, 72);
+  const HeadingFilterConfig c =
+      parse("enabled: true\nbins: 36\nturn_rate_std_rad_s: 1.5\nreset_rate_per_s: 0.2\n"
+            "likelihood_floor: 0.05\nhalf_window_rad: 0.5\nmax_dt_s: 2\nhistory_frames: 10\n");
+  EXPECT_TRUE(c.enabled);
+  EXPECT_EQ(c.bins, 36);
+  EXPECT_DOUBLE_EQ(c.turn_rate_std_rad_s, 1.5);
+  EXPECT_DOUBLE_EQ(c.likelihood_floor, 0.05);
+  EXPECT_EQ(c.history_frames, 10);
+  EXPECT_THROW(parse("bins: 4\n"), config::ConfigError);
+  EXPECT_THROW(parse("likelihood_floor: 2\n"), config::ConfigError);
+  try {
+    parse("turn_rate_deg_s: 3\n");
+    FAIL() << "unknown key accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("turn_rate_deg_s"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace twinsight::heading
