@@ -9,20 +9,19 @@ namespace twinsight::heading {
 namespace {
 
 constexpr double kTwoPi = 2.0 * kPi;
-const double kClassWidthRad = deg_to_rad(36.0);
 const double kConfidenceHalfRad = deg_to_rad(18.0);
 
 double bin_centre(int i, int bins) { return wrap_angle(kTwoPi * i / bins); }
 
-/// p(rho), linearly interpolated between the class centres k * 36 deg.
-double class_probability_at(const std::array<double, kNumClasses>& p, double rho) {
-  double x = std::fmod(rho, kTwoPi);
-  if (x < 0.0) x += kTwoPi;
-  x /= kClassWidthRad;
-  const int k0 = std::min(static_cast<int>(std::floor(x)), kNumClasses - 1);
-  const double t = x - k0;
-  return (1.0 - t) * p[static_cast<std::size_t>(k0)] +
-         t * p[static_cast<std::size_t>((k0 + 1) % kNumClasses)];
+/// Smooth class likelihood at rho: sum_k p_k exp(kappa (cos(rho - c_k) - 1)), a
+/// von Mises kernel per class centre c_k (kernels of neighbouring classes merge,
+/// so two neighbours sharing the probability peak in between, not on a centre).
+double class_likelihood_at(const std::array<double, kNumClasses>& p, double rho, double kappa) {
+  double l = 0.0;
+  for (int k = 0; k < kNumClasses; ++k) {
+    l += p[static_cast<std::size_t>(k)] * std::exp(kappa * (std::cos(rho - class_centre_rad(k)) - 1.0));
+  }
+  return l;
 }
 
 void normalise(std::vector<double>& v) {
@@ -44,9 +43,11 @@ HeadingFilterConfig parse_heading_filter_config(const config::Map& m) {
   m.read("turn_rate_std_rad_s", c.turn_rate_std_rad_s, 0.0, 50.0);
   m.read("reset_rate_per_s", c.reset_rate_per_s, 0.0, 10.0);
   m.read("likelihood_floor", c.likelihood_floor, 0.0, 1.0);
+  m.read("class_kernel_std_rad", c.class_kernel_std_rad, 0.05, 2.0);
   m.read("half_window_rad", c.half_window_rad, 0.01, kPi);
   m.read("max_dt_s", c.max_dt_s, 0.01, 60.0);
   m.read("history_frames", c.history_frames, 1, 10000);
+  m.read("raw_gate_rad", c.raw_gate_rad, 0.0, kPi);
   m.finish();
   return c;
 }
@@ -100,9 +101,10 @@ FilteredHeading HeadingBayesFilter::update(TimeNs stamp, const std::array<double
   const double w = std::clamp(weight, 0.0, 1.0);
   if (w > 0.0) {
     const double floor = cfg_.likelihood_floor;
+    const double kappa = 1.0 / (cfg_.class_kernel_std_rad * cfg_.class_kernel_std_rad);
     for (int i = 0; i < n; ++i) {
       const double rho = wrap_angle(bin_centre(i, n) - offset_rad);
-      const double l = floor + (1.0 - floor) * kNumClasses * class_probability_at(p, rho);
+      const double l = floor + (1.0 - floor) * class_likelihood_at(p, rho, kappa);
       post_[static_cast<std::size_t>(i)] *= std::pow(std::max(l, 1e-12), w);
     }
     normalise(post_);
@@ -138,12 +140,17 @@ FilteredHeading HeadingBayesFilter::estimate() const {
   return out;
 }
 
-FilteredHeading HeadingFilterBank::update(int id, TimeNs stamp,
-                                          const std::array<double, kNumClasses>& p,
+FilteredHeading HeadingFilterBank::update(int id, TimeNs stamp, const HeadingPrediction& raw,
                                           double offset_rad, double weight) {
   auto it = filters_.find(id);
   if (it == filters_.end()) it = filters_.emplace(id, Entry{HeadingBayesFilter(cfg_), {}}).first;
-  const FilteredHeading f = it->second.filter.update(stamp, p, offset_rad, weight);
+  FilteredHeading f = it->second.filter.update(stamp, raw.probability, offset_rad, weight);
+  if (cfg_.raw_gate_rad > 0.0 &&
+      angle_distance(raw.rel_heading_rad, f.rel_heading_rad) <= cfg_.raw_gate_rad) {
+    f.rel_heading_rad = wrap_angle(raw.rel_heading_rad);
+    f.abs_heading_rad = wrap_angle(raw.rel_heading_rad + offset_rad);
+    f.source = HeadingSource::kRaw;
+  }
   auto& outs = it->second.outputs;
   outs.push_front(f);
   while (static_cast<int>(outs.size()) > cfg_.history_frames) outs.pop_back();

@@ -170,7 +170,7 @@ void FrameProcessor::filter_headings(TimeNs stamp, FrameOutput& out) {
                                    ? o.bearing_rad
                                    : camera_.bearing(o.foot_px);
         const heading::FilteredHeading f = heading_filters_.update(
-            t.id, stamp, raw_headings_[j].probability, observer_heading_rad_ + bearing, 1.0);
+            t.id, stamp, raw_headings_[j], observer_heading_rad_ + bearing, 1.0);
         apply(f, o);
         break;
       }

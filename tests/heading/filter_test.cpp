@@ -27,6 +27,14 @@ std::array<double, kNumClasses> seen(double rho) {
   return p;
 }
 
+HeadingPrediction raw_of(double rho) {
+  HeadingPrediction p;
+  p.probability = seen(rho);
+  p.rel_heading_rad = rho;
+  p.confidence = 0.8;
+  return p;
+}
+
 HeadingFilterConfig enabled_config() {
   HeadingFilterConfig c;
   c.enabled = true;
@@ -101,11 +109,31 @@ TEST(HeadingFilter, UninformativeFramesAndGaps) {
   EXPECT_NEAR(sum, 1.0, 1e-9);
 }
 
+TEST(HeadingFilter, SplitProbabilitiesGiveAHeadingBetweenClassCentres) {
+  // Every frame says "class 0 or class 1, equally": the fused heading is the
+  // 18 deg between them, not snapped to either centre.
+  HeadingBayesFilter f(enabled_config());
+  std::array<double, kNumClasses> p{};
+  p[0] = 0.45;
+  p[1] = 0.45;
+  p[5] = 0.1;
+  FilteredHeading out;
+  for (int i = 0; i < 100; ++i) out = f.update(i * kFrameNs, p, 0.0, 1.0);
+  EXPECT_NEAR(rad_to_deg(out.abs_heading_rad), 18.0, 3.0);
+  // 60 / 40: closer to class 0 but still between.
+  HeadingBayesFilter g(enabled_config());
+  p[0] = 0.54;
+  p[1] = 0.36;
+  for (int i = 0; i < 100; ++i) out = g.update(i * kFrameNs, p, 0.0, 1.0);
+  EXPECT_GT(rad_to_deg(out.abs_heading_rad), 2.0);
+  EXPECT_LT(rad_to_deg(out.abs_heading_rad), 16.0);
+}
+
 TEST(HeadingFilter, BankKeepsOutputsPerTrackletAndDropsDeadOnes) {
   HeadingFilterBank bank(enabled_config());
   for (int i = 0; i < 5; ++i) {
-    bank.update(1, i * kFrameNs, seen(deg_to_rad(0.0)), 0.0, 1.0);
-    bank.update(2, i * kFrameNs, seen(deg_to_rad(180.0)), 0.0, 1.0);
+    bank.update(1, i * kFrameNs, raw_of(deg_to_rad(0.0)), 0.0, 1.0);
+    bank.update(2, i * kFrameNs, raw_of(deg_to_rad(180.0)), 0.0, 1.0);
   }
   ASSERT_NE(bank.find(1, 2 * kFrameNs), nullptr);
   EXPECT_LT(angle_distance(bank.find(1, 4 * kFrameNs)->abs_heading_rad, 0.0), deg_to_rad(10.0));
@@ -118,6 +146,24 @@ TEST(HeadingFilter, BankKeepsOutputsPerTrackletAndDropsDeadOnes) {
   ASSERT_NE(bank.find(2, 0), nullptr);
 }
 
+TEST(HeadingFilter, RawGateKeepsTheFramesOwnHeadingNearTheFilteredOne) {
+  HeadingFilterConfig cfg = enabled_config();
+  cfg.raw_gate_rad = deg_to_rad(30.0);
+  HeadingFilterBank bank(cfg);
+  for (int i = 0; i < 30; ++i) bank.update(7, i * kFrameNs, raw_of(deg_to_rad(40.0)), 0.5, 1.0);
+  // 10 deg off the filtered heading: the raw one is reported.
+  FilteredHeading near = bank.update(7, 30 * kFrameNs, raw_of(deg_to_rad(50.0)), 0.5, 1.0);
+  EXPECT_EQ(near.source, HeadingSource::kRaw);
+  EXPECT_NEAR(rad_to_deg(near.rel_heading_rad), 50.0, 1e-9);
+  EXPECT_NEAR(near.abs_heading_rad, wrap_angle(deg_to_rad(50.0) + 0.5), 1e-9);
+  // A front/back flip: the filtered one.
+  FilteredHeading flip = bank.update(7, 31 * kFrameNs, raw_of(deg_to_rad(-140.0)), 0.5, 1.0);
+  EXPECT_EQ(flip.source, HeadingSource::kFiltered);
+  EXPECT_LT(rad_to_deg(angle_distance(flip.rel_heading_rad, deg_to_rad(40.0))), 15.0);
+  ASSERT_NE(bank.find(7, 30 * kFrameNs), nullptr);
+  EXPECT_EQ(bank.find(7, 30 * kFrameNs)->source, HeadingSource::kRaw);
+}
+
 TEST(HeadingFilter, ConfigParsedAndRangeChecked) {
   const auto parse = [](const std::string& yaml) {
     return parse_heading_filter_config(config::Map::load_string(yaml, "f.yaml"));
@@ -127,12 +173,15 @@ TEST(HeadingFilter, ConfigParsedAndRangeChecked) {
   EXPECT_EQ(d.bins, 72);
   const HeadingFilterConfig c =
       parse("enabled: true\nbins: 36\nturn_rate_std_rad_s: 1.5\nreset_rate_per_s: 0.2\n"
-            "likelihood_floor: 0.05\nhalf_window_rad: 0.5\nmax_dt_s: 2\nhistory_frames: 10\n");
+            "likelihood_floor: 0.05\nhalf_window_rad: 0.5\nmax_dt_s: 2\nhistory_frames: 10\n"
+            "class_kernel_std_rad: 0.3\nraw_gate_rad: 0.4\n");
   EXPECT_TRUE(c.enabled);
   EXPECT_EQ(c.bins, 36);
   EXPECT_DOUBLE_EQ(c.turn_rate_std_rad_s, 1.5);
   EXPECT_DOUBLE_EQ(c.likelihood_floor, 0.05);
   EXPECT_EQ(c.history_frames, 10);
+  EXPECT_DOUBLE_EQ(c.class_kernel_std_rad, 0.3);
+  EXPECT_DOUBLE_EQ(c.raw_gate_rad, 0.4);
   EXPECT_THROW(parse("bins: 4\n"), config::ConfigError);
   EXPECT_THROW(parse("likelihood_floor: 2\n"), config::ConfigError);
   try {

@@ -5,9 +5,13 @@
 //   predict  posterior <- posterior (*) wrapped Gaussian, sigma = turn_rate_std_rad_s * dt,
 //            mixed with reset_rate_per_s * dt of the uniform (a quick turn or a
 //            wrong start can always be left);
-//   update   posterior <- posterior * L^weight, L(psi) = floor + (1 - floor) * 10 *
-//            p(rho = psi - offset) with p linearly interpolated between the 10 class
-//            centres and offset = psi_obs + bearing (geometry::relative_to_absolute).
+//   update   posterior <- posterior * L^weight, L(psi) = floor + (1 - floor) *
+//            sum_k p_k exp(kappa (cos(psi - offset - c_k) - 1)), kappa = 1 / std^2: a
+//            von Mises kernel on each class centre c_k, weighted by the SVM probability
+//            p_k, with offset = psi_obs + bearing (geometry::relative_to_absolute).
+//            Neighbouring kernels merge, so the product over frames peaks between
+//            class centres where the probabilities say so (a piecewise-linear
+//            likelihood would snap every estimate to a class centre).
 // The estimate is the circular mean of the posterior within +-half_window of its
 // most probable bin (a front/back two-mode posterior does not average to a side
 // view); its confidence is the posterior mass in +-18 deg of that estimate.
@@ -32,12 +36,21 @@ struct HeadingFilterConfig {
   double turn_rate_std_rad_s = 2.0;   ///< Std of the heading change per second of dt.
   double reset_rate_per_s = 0.5;      ///< Uniform mixed in per second, [0, 10].
   double likelihood_floor = 0.1;      ///< Outlier floor of the likelihood, [0, 1].
+  double class_kernel_std_rad = 0.45; ///< Width of each class's kernel, [0.05, 2].
   double half_window_rad = 0.8;       ///< Mode neighbourhood of the estimate, (0, pi].
   double max_dt_s = 1.0;              ///< Longer gaps restart the filter.
   int history_frames = 64;            ///< Filtered outputs kept per tracklet (lookup by stamp).
+  /// Bank output: the frame's raw (per-frame) heading when it lies within this
+  /// of the filtered one, else the filtered one; 0 = always the filtered one.
+  double raw_gate_rad = 0.0;
 };
 /// Reads the keys above (names as the fields) and calls m.finish().
 HeadingFilterConfig parse_heading_filter_config(const config::Map& m);
+
+enum class HeadingSource : std::uint8_t {
+  kFiltered,  ///< The filter's estimate.
+  kRaw,       ///< The frame's own estimate, kept by raw_gate_rad.
+};
 
 /// One filtered heading. Plain data.
 struct FilteredHeading {
@@ -45,6 +58,7 @@ struct FilteredHeading {
   double abs_heading_rad = 0.0;  ///< Field frame, wrapped to (-pi, pi].
   double rel_heading_rad = 0.0;  ///< wrap(abs - offset) with the update's offset (rho).
   double confidence = 0.0;       ///< Posterior mass within 18 deg of the estimate, [0, 1].
+  HeadingSource source = HeadingSource::kFiltered;
 };
 
 /// The filter of one robot. Thread-compatible.
@@ -76,9 +90,11 @@ class HeadingBayesFilter {
 class HeadingFilterBank {
  public:
   explicit HeadingFilterBank(const HeadingFilterConfig& cfg) : cfg_(cfg) {}
-  /// Updates (creating when new) the filter of tracklet `id`; see HeadingBayesFilter::update.
-  FilteredHeading update(int id, TimeNs stamp, const std::array<double, kNumClasses>& p,
-                         double offset_rad, double weight);
+  /// Updates (creating when new) the filter of tracklet `id` with `raw`'s class
+  /// probabilities (see HeadingBayesFilter::update) and returns (and keeps) the
+  /// output: filtered, or raw.rel_heading_rad under raw_gate_rad.
+  FilteredHeading update(int id, TimeNs stamp, const HeadingPrediction& raw, double offset_rad,
+                         double weight);
   /// The output of tracklet `id` at `stamp`, or nullptr.
   [[nodiscard]] const FilteredHeading* find(int id, TimeNs stamp) const;
   /// Drops the filters of ids not in `live_ids`.
