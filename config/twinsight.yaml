@@ -67,6 +67,17 @@ detector:                     # HOG-feature AdaBoost cascade (docs/detector.md)
 heading:                      # heading SVM (docs/heading_foot_geometry.md)
   enabled: true               # [restart] false: no heading estimation (identification by position only)
   model_path: data/models/heading  # [restart] prefix of PREFIX.svm + PREFIX.yaml
+  filter:                     # per-tracklet temporal heading filter (heading/filter.hpp; docs/heading_foot_geometry.md "Heading, session 3")
+    enabled: false            # [restart] true: report the filtered heading per detection (raw kept in raw_headings())
+    bins: 72                  # [restart] absolute-heading bins, [12, 360]
+    turn_rate_std_rad_s: 2.0  # [restart] heading change std per second of dt, [0, 50]
+    reset_rate_per_s: 0.5     # [restart] uniform mixed in per second, [0, 10]
+    likelihood_floor: 0.1     # [restart] outlier floor of the per-frame likelihood, [0, 1]
+    class_kernel_std_rad: 0.45  # [restart] von Mises kernel width per class, [0.05, 2]
+    half_window_rad: 0.8      # [restart] mode neighbourhood of the estimate, [0.01, pi]
+    max_dt_s: 1.0             # [restart] longer gaps restart the filter, [0.01, 60]
+    history_frames: 64        # [restart] filtered outputs kept per tracklet, [1, 10000]
+    raw_gate_rad: 0.0         # [restart] report the raw heading when within this of the filtered one; 0 = off, [0, pi]
 
 foot:                         # field-green segmentation and foot scan
   hue_min: 30                 # static field green, OpenCV hue, [0, 179]
