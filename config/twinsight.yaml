@@ -68,7 +68,7 @@ heading:                      # heading SVM (docs/heading_foot_geometry.md)
   enabled: true               # [restart] false: no heading estimation (identification by position only)
   model_path: data/models/heading  # [restart] prefix of PREFIX.svm + PREFIX.yaml
   filter:                     # per-tracklet temporal heading filter (heading/filter.hpp; docs/heading_foot_geometry.md "Heading, session 3")
-    enabled: false            # [restart] true: report the filtered heading per detection (raw kept in raw_headings())
+    enabled: true             # [restart] report the filtered heading per detection (raw kept in raw_headings()); false: raw per-frame heading
     bins: 72                  # [restart] absolute-heading bins, [12, 360]
     turn_rate_std_rad_s: 2.0  # [restart] heading change std per second of dt, [0, 50]
     reset_rate_per_s: 0.5     # [restart] uniform mixed in per second, [0, 10]
@@ -77,7 +77,7 @@ heading:                      # heading SVM (docs/heading_foot_geometry.md)
     half_window_rad: 0.8      # [restart] mode neighbourhood of the estimate, [0.01, pi]
     max_dt_s: 1.0             # [restart] longer gaps restart the filter, [0.01, 60]
     history_frames: 64        # [restart] filtered outputs kept per tracklet, [1, 10000]
-    raw_gate_rad: 0.0         # [restart] report the raw heading when within this of the filtered one; 0 = off, [0, pi]
+    raw_gate_rad: 0.3         # [restart] report the raw heading when within this of the filtered one; 0 = always filtered, [0, pi]
 
 foot:                         # field-green segmentation and foot scan
   hue_min: 30                 # static field green, OpenCV hue, [0, 179]

@@ -42,7 +42,7 @@ struct HeadingFilterConfig {
   int history_frames = 64;            ///< Filtered outputs kept per tracklet (lookup by stamp).
   /// Bank output: the frame's raw (per-frame) heading when it lies within this
   /// of the filtered one, else the filtered one; 0 = always the filtered one.
-  double raw_gate_rad = 0.0;
+  double raw_gate_rad = 0.3;
 };
 /// Reads the keys above (names as the fields) and calls m.finish().
 HeadingFilterConfig parse_heading_filter_config(const config::Map& m);
