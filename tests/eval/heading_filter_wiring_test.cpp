@@ -50,6 +50,7 @@ struct Counts {
 Counts run(const std::string& dir, bool filter) {
   pipeline::ProcessorConfig cfg;
   cfg.heading.filter.enabled = filter;
+  cfg.heading.filter.raw_gate_rad = 0.0;  // always the filtered heading (the gate keeps most raw)
   Counts c;
   RunOptions opt;
   opt.on_frame = [&](int, const pipeline::FrameOutput& out, const pipeline::FrameProcessor& proc) {
