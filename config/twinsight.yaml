@@ -81,6 +81,7 @@ foot:                         # field-green segmentation and foot scan
   min_row_fraction: 0.2       # robot pixels the foot row needs, fraction of box width, [0, 1]
   knee_gap_fraction: 0.06     # parts this far below the legs still count (knee gap), of box height, [0, 0.5]
   u_from_lowest_row: true     # foot u = mean column of the lowest robot row reached
+  mark_tail_fraction: 0.03    # non-green going on this far below the sole = a field mark, of box height, [0, 0.5]
 
 camera:                       # the observer's camera (here: the sim scenario's camera)
   calibration_file: data/camera/sim_1280x720.yaml  # [restart] OpenCV FileStorage calibration
@@ -90,6 +91,7 @@ camera:                       # the observer's camera (here: the sim scenario's 
   yaw_rad: 0.0                # > 0 looks left of the observer's x axis, rad, [-pi, pi]
   observer_heading_rad: 0.0   # fixed camera: its absolute heading psi_obs, rad, [-pi, pi]
   foot_to_centre_m: 0.12      # lowest visible pixel -> robot centre along the ray, m, [0, 1]
+  ground_column: box_centre   # bearing of the ground point from: foot (lowest row) | box_centre (body axis)
 
 tracker:                      # Kalman + Hungarian tracklets (docs/tracking.md)
   cost: centre                # centre (the paper) | centre_iou

@@ -36,6 +36,7 @@ FootConfig parse_foot_config(const config::Map& m) {
   m.read("min_row_fraction", c.min_row_fraction, 0.0, 1.0);
   m.read("knee_gap_fraction", c.knee_gap_fraction, 0.0, 0.5);
   m.read("u_from_lowest_row", c.u_from_lowest_row);
+  m.read("mark_tail_fraction", c.mark_tail_fraction, 0.0, 0.5);
   m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
   m.read("min_roi_green_fraction", c.min_roi_green_fraction, 0.0, 1.0);
   if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
@@ -279,6 +280,7 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
     }
     int best_r = r;
     double best_u = sum_u / count;
+    const double opened_span_u = 0.5 * (lo + hi);
     for (int rr = r + 1; rr < roi.height && rr <= r + cfg_.morph_kernel_px; ++rr) {
       const auto* q = raw.ptr<std::uint8_t>(rr);
       int k = 0, nlo = roi.width, nhi = -1;
@@ -299,6 +301,36 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
       if (cfg_.u_from_lowest_row) best_u = su / k;
       lo = nlo;
       hi = nhi;
+    }
+    // A sole ends within the followed rows or a little below (a slanted
+    // sole's tip); raw pixels that go on `mark_tail_fraction` of the box
+    // height below them are a field mark touching the sole (a white line under
+    // the foot): the foot stays at the opened row.
+    if (cfg_.mark_tail_fraction > 0.0 && best_r == r + cfg_.morph_kernel_px) {
+      // Follow the tail on down; a sole's slanted tip ends within a few more
+      // rows, a field mark goes on.
+      const int extra = std::max(1, static_cast<int>(std::lround(cfg_.mark_tail_fraction * box.height)));
+      int tlo = lo, thi = hi, rows = 0;
+      for (int rr = best_r + 1; rr < roi.height && rows < extra; ++rr, ++rows) {
+        const auto* q = raw.ptr<std::uint8_t>(rr);
+        int nlo = roi.width, nhi = -1;
+        for (int c = std::max(0, tlo - 1); c <= std::min(roi.width - 1, thi + 1); ++c) {
+          if (q[c] != 0) {
+            nlo = std::min(nlo, c);
+            nhi = std::max(nhi, c);
+          }
+        }
+        if (nhi < 0) break;
+        tlo = nlo;
+        thi = nhi;
+      }
+      if (rows >= extra) {
+        // The mark is solid where it meets the sole while the rest of the
+        // sole's lower edge is a sparse blend row: the span's centre, not the
+        // pixel mean.
+        best_r = r;
+        best_u = opened_span_u;
+      }
     }
     obs.foot_px = cv::Point2f(static_cast<float>(roi.x + best_u), static_cast<float>(roi.y + best_r));
     obs.foot_status = FootStatus::kSegmented;

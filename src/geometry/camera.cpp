@@ -179,9 +179,14 @@ std::optional<double> CameraModel::horizon_v_px(double u_px) const {
 }
 
 GroundStatus CameraModel::locate(Observation& obs, double observer_heading_rad,
-                                 double foot_to_centre_m) const {
-  obs.bearing_rad = bearing(obs.foot_px);
-  const auto g = pixel_to_ground(obs.foot_px);
+                                 double foot_to_centre_m, GroundColumn column) const {
+  cv::Point2f px = obs.foot_px;
+  if (column == GroundColumn::kBoxCentre && obs.box.width > 0.0F &&
+      std::isfinite(obs.box.x + 0.5F * obs.box.width)) {
+    px.x = obs.box.x + 0.5F * obs.box.width;
+  }
+  obs.bearing_rad = bearing(px);
+  const auto g = pixel_to_ground(px);
   if (!g) {
     obs.ground_status = GroundStatus::kAboveHorizon;
     obs.ground_xy_m = {};
@@ -217,6 +222,9 @@ CameraConfig parse_camera_config(const config::Map& m) {
   m.read("yaw_rad", c.yaw_rad, -kPi, kPi);
   m.read("observer_heading_rad", c.observer_heading_rad, -kPi, kPi);
   m.read("foot_to_centre_m", c.foot_to_centre_m, 0.0, 1.0);
+  std::string column = c.ground_column == GroundColumn::kFoot ? "foot" : "box_centre";
+  m.read_choice("ground_column", column, {"foot", "box_centre"});
+  c.ground_column = column == "foot" ? GroundColumn::kFoot : GroundColumn::kBoxCentre;
   m.finish();
   return c;
 }

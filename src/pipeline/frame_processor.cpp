@@ -131,7 +131,8 @@ void FrameProcessor::refine_feet(const cv::Mat& bgr, FrameOutput& out) {
 void FrameProcessor::locate(FrameOutput& out) {
   Timer t(out, Step::kGround);
   for (Observation& obs : out.observations) {
-    camera_.locate(obs, observer_heading_rad_, cfg_.camera.foot_to_centre_m);
+    camera_.locate(obs, observer_heading_rad_, cfg_.camera.foot_to_centre_m,
+                   cfg_.camera.ground_column);
   }
 }
 

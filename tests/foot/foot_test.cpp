@@ -102,6 +102,38 @@ TEST(Foot, ShinsBelowAGreenKneeGapStillCount) {
   EXPECT_NEAR(obs.foot_px.y, 287.0F, 1.5F);
 }
 
+// Two soles side by side (a dark bar) and a white field mark, narrower than a
+// robot row, touching the left sole from below and going on 20 rows down.
+TEST(Foot, FieldMarkUnderTheSoleIsNotTheFoot) {
+  cv::Mat img = field();
+  draw_robot(img, 320, 200, 324);
+  cv::rectangle(img, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
+  cv::rectangle(img, cv::Point(302, 331), cv::Point(307, 350), cv::Scalar(235, 235, 235),
+                cv::FILLED);
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 140);
+  FootDetector det;
+  det.observe_frame(img);
+  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
+  EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
+  FootConfig off;
+  off.mark_tail_fraction = 0.0;  // Followed into the mark: lower and to the left.
+  FootDetector old(off);
+  old.observe_frame(img);
+  ASSERT_EQ(old.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_GT(obs.foot_px.y, 332.0F);
+  EXPECT_LT(obs.foot_px.x, 310.0F);
+  // A short tip (3 rows) below the sole is still followed.
+  cv::Mat tip = field();
+  draw_robot(tip, 320, 200, 324);
+  cv::rectangle(tip, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
+  cv::rectangle(tip, cv::Point(330, 331), cv::Point(341, 333), cv::Scalar(35, 35, 35), cv::FILLED);
+  det.observe_frame(tip);
+  ASSERT_EQ(det.refine(tip, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 333.0F, 1.0F);
+}
+
 TEST(Foot, UnreliableFieldFallsBackToBoxBottom) {
   FootDetector det;
   cv::Mat img = field(cv::Scalar(120, 120, 130));  // Grey carpet: no field green.
@@ -186,6 +218,12 @@ TEST(FootConfig, ParsesAndRejects) {
   EXPECT_DOUBLE_EQ(k.knee_gap_fraction, 0.1);
   EXPECT_TRUE(k.u_from_lowest_row);
   EXPECT_THROW(parse_foot_config(config::Map::load_string("knee_gap_fraction: 0.9\n", "t.yaml")),
+               config::ConfigError);
+  EXPECT_DOUBLE_EQ(
+      parse_foot_config(config::Map::load_string("mark_tail_fraction: 0.05\n", "t.yaml"))
+          .mark_tail_fraction,
+      0.05);
+  EXPECT_THROW(parse_foot_config(config::Map::load_string("mark_tail_fraction: 0.6\n", "t.yaml")),
                config::ConfigError);
 }
 

@@ -156,6 +156,26 @@ TEST(CameraModel, LocateFillsObservation) {
   EXPECT_EQ(level.locate(obs, 0.0), GroundStatus::kAboveHorizon);
 }
 
+TEST(CameraModel, LocateTakesTheBearingFromTheBoxCentreColumn) {
+  const CameraModel cam(pinhole(), {0.6, 0.5, 0.0, 0.0});
+  Observation obs;
+  obs.box = cv::Rect2f(600.0F, 200.0F, 80.0F, 160.0F);  // centre column 640
+  obs.foot_px = {615.0F, 360.0F};                       // one foot, left of the axis
+  EXPECT_EQ(cam.locate(obs, 0.0, 0.0, GroundColumn::kFoot), GroundStatus::kValid);
+  EXPECT_GT(obs.bearing_rad, 0.01);
+  EXPECT_EQ(cam.locate(obs, 0.0, 0.1, GroundColumn::kBoxCentre), GroundStatus::kValid);
+  EXPECT_NEAR(obs.bearing_rad, 0.0, 1e-9);
+  EXPECT_NEAR(obs.ground_xy_m.x, 0.6 / std::tan(0.5) + 0.1, 1e-6);
+  EXPECT_NEAR(obs.ground_xy_m.y, 0.0, 1e-9);
+  EXPECT_FLOAT_EQ(obs.foot_px.x, 615.0F);  // the foot pixel itself is left alone
+  const CameraConfig foot = parse_camera_config(
+      config::Map::load_string("ground_column: foot\n", "t.yaml"));
+  EXPECT_EQ(foot.ground_column, GroundColumn::kFoot);
+  EXPECT_EQ(CameraConfig{}.ground_column, GroundColumn::kBoxCentre);
+  EXPECT_THROW(parse_camera_config(config::Map::load_string("ground_column: head\n", "t.yaml")),
+               config::ConfigError);
+}
+
 TEST(Heading, RelativeAbsoluteConversion) {
   // A robot straight ahead facing the camera of an observer heading 0: psi = pi.
   EXPECT_NEAR(std::abs(relative_to_absolute(kPi, 0.0, 0.0)), kPi, 1e-12);

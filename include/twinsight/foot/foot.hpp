@@ -54,6 +54,11 @@ struct FootConfig {
   /// u of the lowest row followed (as the true foot pixel: the mean column of
   /// the lowest robot row) instead of the opened row's.
   bool u_from_lowest_row = true;
+  /// Raw pixels that go on this fraction of the box height below the last
+  /// followed row (morph_kernel_px rows below the opened row) are a field
+  /// mark touching the sole, not the sole: the foot stays at the opened row,
+  /// u at the centre of its span. 0: off.
+  double mark_tail_fraction = 0.03;
   double line_margin_fraction = 0.6;      ///< A row whose side margins are this non-green is a field line.
   double min_roi_green_fraction = 0.15;   ///< Less green in the ROI: unreliable, box bottom.
 };

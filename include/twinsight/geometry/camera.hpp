@@ -15,6 +15,7 @@
 // Pure; CameraModel is immutable after construction apart from set_pose(),
 // so concurrent const use is safe (thread-compatible).
 #pragma once
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -46,6 +47,13 @@ struct CameraCalibration {
   static CameraCalibration load(const std::string& path);
   /// Writes the keys camera_matrix, distortion_coefficients, image_width, image_height.
   void save(const std::string& path) const;
+};
+
+/// Which image column locate() takes the robot's bearing from.
+enum class GroundColumn : std::uint8_t {
+  kFoot,       ///< obs.foot_px.x: the mean column of the lowest robot row (one foot).
+  kBoxCentre,  ///< The detector box's centre column: the body's axis, where the robot's
+               ///< centre is (a walking robot's lowest row is one foot, off to one side).
 };
 
 /// Pose of the camera above the ground in the observer frame. Plain data.
@@ -86,9 +94,13 @@ class CameraModel {
   /// Fills obs.ground_xy_m, ground_status, bearing_rad from obs.foot_px, and
   /// obs.abs_heading_rad when obs.has_heading. The foot pixel sees the near
   /// edge of the feet; `foot_to_centre_m` moves the ground point that far on
-  /// along the horizontal ray, to the robot's centre. Returns obs.ground_status.
+  /// along the horizontal ray, to the robot's centre. With
+  /// GroundColumn::kBoxCentre the ground point is that of the pixel (box
+  /// centre u, foot v) instead of obs.foot_px (obs.foot_px is left as it is).
+  /// Returns obs.ground_status.
   GroundStatus locate(Observation& obs, double observer_heading_rad,
-                      double foot_to_centre_m = 0.0) const;
+                      double foot_to_centre_m = 0.0,
+                      GroundColumn column = GroundColumn::kFoot) const;
 
  private:
   CameraCalibration calib_;
@@ -114,12 +126,15 @@ struct CameraConfig {
   /// Ground distance from the lowest visible robot pixel to the robot's centre
   /// (measured on the sim's robot: docs/heading_foot_geometry.md).
   double foot_to_centre_m = 0.12;
+  /// Column of the ground pixel (key `ground_column`: foot | box_centre).
+  GroundColumn ground_column = GroundColumn::kBoxCentre;
 
   [[nodiscard]] CameraPose pose() const { return {height_m, pitch_rad, roll_rad, yaw_rad}; }
 };
 
 /// Keys: calibration_file, height_m [0, 100], pitch_rad / roll_rad / yaw_rad /
-/// observer_heading_rad [-pi, pi], foot_to_centre_m [0, 1]. Calls m.finish().
+/// observer_heading_rad [-pi, pi], foot_to_centre_m [0, 1], ground_column
+/// (foot | box_centre). Calls m.finish().
 CameraConfig parse_camera_config(const config::Map& m);
 
 }  // namespace twinsight::geometry
