@@ -90,7 +90,8 @@ camera:                       # the observer's camera (here: the sim scenario's 
   roll_rad: 0.0               # rad, [-pi, pi]
   yaw_rad: 0.0                # > 0 looks left of the observer's x axis, rad, [-pi, pi]
   observer_heading_rad: 0.0   # fixed camera: its absolute heading psi_obs, rad, [-pi, pi]
-  foot_to_centre_m: 0.12      # lowest visible pixel -> robot centre along the ray, m, [0, 1]
+  foot_to_centre_m: 0.115     # lowest visible pixel -> robot centre along the ray, m, [0, 1]
+  foot_to_centre_cos_m: 0.04  # ... minus this x cos(relative heading) when the heading is known, m, [-0.5, 0.5]
   ground_column: box_centre   # bearing of the ground point from: foot (lowest row) | box_centre (body axis)
 
 tracker:                      # Kalman + Hungarian tracklets (docs/tracking.md)

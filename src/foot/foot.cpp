@@ -35,6 +35,7 @@ FootConfig parse_foot_config(const config::Map& m) {
   m.read("roi_down_fraction", c.roi_down_fraction, 0.0, 2.0);
   m.read("min_row_fraction", c.min_row_fraction, 0.0, 1.0);
   m.read("knee_gap_fraction", c.knee_gap_fraction, 0.0, 0.5);
+  m.read("knee_part_min_height_fraction", c.knee_part_min_height_fraction, 0.0, 1.0);
   m.read("u_from_lowest_row", c.u_from_lowest_row);
   m.read("mark_tail_fraction", c.mark_tail_fraction, 0.0, 0.5);
   m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
@@ -219,6 +220,8 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
   // the ball below the feet lies farther below (or is caught by the margin
   // test below).
   const int gap = std::max(2, static_cast<int>(std::lround(cfg_.knee_gap_fraction * box.height)));
+  const int min_part_rows =
+      static_cast<int>(std::lround(cfg_.knee_part_min_height_fraction * box.height));
   for (bool grew = any; grew;) {
     grew = false;
     for (int l = 1; l < n; ++l) {
@@ -226,6 +229,9 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
       const int x = stats.at<int>(l, cv::CC_STAT_LEFT), w = stats.at<int>(l, cv::CC_STAT_WIDTH);
       const int top = stats.at<int>(l, cv::CC_STAT_TOP);
       if (!(x < bx1 && x + w > bx0)) continue;
+      // A shin (with its foot) is tall; a field line a little below the
+      // soles is a thin band.
+      if (stats.at<int>(l, cv::CC_STAT_HEIGHT) < min_part_rows) continue;
       for (int k = 1; k < n; ++k) {
         if (keep[static_cast<std::size_t>(k)] == 0) continue;
         const int kx = stats.at<int>(k, cv::CC_STAT_LEFT), kw = stats.at<int>(k, cv::CC_STAT_WIDTH);

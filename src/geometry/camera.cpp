@@ -1,5 +1,6 @@
 #include "twinsight/geometry/camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -179,7 +180,8 @@ std::optional<double> CameraModel::horizon_v_px(double u_px) const {
 }
 
 GroundStatus CameraModel::locate(Observation& obs, double observer_heading_rad,
-                                 double foot_to_centre_m, GroundColumn column) const {
+                                 double foot_to_centre_m, GroundColumn column,
+                                 double foot_to_centre_cos_m) const {
   cv::Point2f px = obs.foot_px;
   if (column == GroundColumn::kBoxCentre && obs.box.width > 0.0F &&
       std::isfinite(obs.box.x + 0.5F * obs.box.width)) {
@@ -193,7 +195,10 @@ GroundStatus CameraModel::locate(Observation& obs, double observer_heading_rad,
   } else {
     obs.ground_status = GroundStatus::kValid;
     const double d = std::hypot(g->x, g->y);
-    obs.ground_xy_m = d > 1e-9 ? *g * ((d + foot_to_centre_m) / d) : *g;
+    const double off =
+        foot_to_centre_m -
+        (obs.has_heading ? foot_to_centre_cos_m * std::cos(obs.rel_heading_rad) : 0.0);
+    obs.ground_xy_m = d > 1e-9 ? *g * (std::max(0.0, d + off) / d) : *g;
     obs.bearing_rad = std::atan2(g->y, g->x);
   }
   if (obs.has_heading) {
@@ -222,6 +227,7 @@ CameraConfig parse_camera_config(const config::Map& m) {
   m.read("yaw_rad", c.yaw_rad, -kPi, kPi);
   m.read("observer_heading_rad", c.observer_heading_rad, -kPi, kPi);
   m.read("foot_to_centre_m", c.foot_to_centre_m, 0.0, 1.0);
+  m.read("foot_to_centre_cos_m", c.foot_to_centre_cos_m, -0.5, 0.5);
   std::string column = c.ground_column == GroundColumn::kFoot ? "foot" : "box_centre";
   m.read_choice("ground_column", column, {"foot", "box_centre"});
   c.ground_column = column == "foot" ? GroundColumn::kFoot : GroundColumn::kBoxCentre;

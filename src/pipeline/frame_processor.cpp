@@ -132,7 +132,7 @@ void FrameProcessor::locate(FrameOutput& out) {
   Timer t(out, Step::kGround);
   for (Observation& obs : out.observations) {
     camera_.locate(obs, observer_heading_rad_, cfg_.camera.foot_to_centre_m,
-                   cfg_.camera.ground_column);
+                   cfg_.camera.ground_column, cfg_.camera.foot_to_centre_cos_m);
   }
 }
 

@@ -168,9 +168,27 @@ TEST(CameraModel, LocateTakesTheBearingFromTheBoxCentreColumn) {
   EXPECT_NEAR(obs.ground_xy_m.x, 0.6 / std::tan(0.5) + 0.1, 1e-6);
   EXPECT_NEAR(obs.ground_xy_m.y, 0.0, 1e-9);
   EXPECT_FLOAT_EQ(obs.foot_px.x, 615.0F);  // the foot pixel itself is left alone
+  // Heading-dependent offset: 0.1 - 0.04 cos(rho) when the heading is known.
+  const double x0 = 0.6 / std::tan(0.5);
+  obs.has_heading = true;
+  obs.rel_heading_rad = 0.0;  // toes nearest
+  cam.locate(obs, 0.0, 0.1, GroundColumn::kBoxCentre, 0.04);
+  EXPECT_NEAR(obs.ground_xy_m.x, x0 + 0.06, 1e-6);
+  obs.rel_heading_rad = kPi;  // heels nearest
+  cam.locate(obs, 0.0, 0.1, GroundColumn::kBoxCentre, 0.04);
+  EXPECT_NEAR(obs.ground_xy_m.x, x0 + 0.14, 1e-6);
+  obs.has_heading = false;
+  cam.locate(obs, 0.0, 0.1, GroundColumn::kBoxCentre, 0.04);
+  EXPECT_NEAR(obs.ground_xy_m.x, x0 + 0.1, 1e-6);
   const CameraConfig foot = parse_camera_config(
       config::Map::load_string("ground_column: foot\n", "t.yaml"));
   EXPECT_EQ(foot.ground_column, GroundColumn::kFoot);
+  EXPECT_DOUBLE_EQ(parse_camera_config(config::Map::load_string("foot_to_centre_cos_m: -0.1\n",
+                                                                "t.yaml"))
+                       .foot_to_centre_cos_m,
+                   -0.1);
+  EXPECT_THROW(parse_camera_config(config::Map::load_string("foot_to_centre_cos_m: 0.7\n", "t.yaml")),
+               config::ConfigError);
   EXPECT_EQ(CameraConfig{}.ground_column, GroundColumn::kBoxCentre);
   EXPECT_THROW(parse_camera_config(config::Map::load_string("ground_column: head\n", "t.yaml")),
                config::ConfigError);

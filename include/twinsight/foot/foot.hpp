@@ -51,6 +51,9 @@ struct FootConfig {
   /// Parts starting this far (of box height) below the kept legs still count
   /// (the green gap at a standing robot's knee).
   double knee_gap_fraction = 0.06;
+  /// ... if at least this fraction of the box height tall (a shin; a field
+  /// line just below the soles is a thin band). 0: any height.
+  double knee_part_min_height_fraction = 0.12;
   /// u of the lowest row followed (as the true foot pixel: the mean column of
   /// the lowest robot row) instead of the opened row's.
   bool u_from_lowest_row = true;

@@ -97,10 +97,13 @@ class CameraModel {
   /// along the horizontal ray, to the robot's centre. With
   /// GroundColumn::kBoxCentre the ground point is that of the pixel (box
   /// centre u, foot v) instead of obs.foot_px (obs.foot_px is left as it is).
-  /// Returns obs.ground_status.
+  /// With obs.has_heading the offset is foot_to_centre_m - foot_to_centre_cos_m
+  /// * cos(obs.rel_heading_rad): which part of the feet is nearest (toes or
+  /// heels) depends on where the robot faces. Returns obs.ground_status.
   GroundStatus locate(Observation& obs, double observer_heading_rad,
                       double foot_to_centre_m = 0.0,
-                      GroundColumn column = GroundColumn::kFoot) const;
+                      GroundColumn column = GroundColumn::kFoot,
+                      double foot_to_centre_cos_m = 0.0) const;
 
  private:
   CameraCalibration calib_;
@@ -125,7 +128,10 @@ struct CameraConfig {
   double observer_heading_rad = 0.0;  ///< Fixed camera: its absolute heading.
   /// Ground distance from the lowest visible robot pixel to the robot's centre
   /// (measured on the sim's robot: docs/heading_foot_geometry.md).
-  double foot_to_centre_m = 0.12;
+  double foot_to_centre_m = 0.115;
+  /// Heading-dependent part of that offset (m): offset = foot_to_centre_m -
+  /// foot_to_centre_cos_m * cos(relative heading) when the heading is known.
+  double foot_to_centre_cos_m = 0.04;
   /// Column of the ground pixel (key `ground_column`: foot | box_centre).
   GroundColumn ground_column = GroundColumn::kBoxCentre;
 
@@ -133,7 +139,8 @@ struct CameraConfig {
 };
 
 /// Keys: calibration_file, height_m [0, 100], pitch_rad / roll_rad / yaw_rad /
-/// observer_heading_rad [-pi, pi], foot_to_centre_m [0, 1], ground_column
+/// observer_heading_rad [-pi, pi], foot_to_centre_m [0, 1], foot_to_centre_cos_m
+/// [-0.5, 0.5], ground_column
 /// (foot | box_centre). Calls m.finish().
 CameraConfig parse_camera_config(const config::Map& m);
 
