@@ -35,7 +35,9 @@ FootConfig parse_foot_config(const config::Map& m) {
   m.read("roi_down_fraction", c.roi_down_fraction, 0.0, 2.0);
   m.read("min_row_fraction", c.min_row_fraction, 0.0, 1.0);
   m.read("knee_gap_fraction", c.knee_gap_fraction, 0.0, 0.5);
+  m.read("knee_part_min_height_fraction", c.knee_part_min_height_fraction, 0.0, 1.0);
   m.read("u_from_lowest_row", c.u_from_lowest_row);
+  m.read("mark_tail_fraction", c.mark_tail_fraction, 0.0, 0.5);
   m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
   m.read("min_roi_green_fraction", c.min_roi_green_fraction, 0.0, 1.0);
   if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
@@ -218,6 +220,8 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
   // the ball below the feet lies farther below (or is caught by the margin
   // test below).
   const int gap = std::max(2, static_cast<int>(std::lround(cfg_.knee_gap_fraction * box.height)));
+  const int min_part_rows =
+      static_cast<int>(std::lround(cfg_.knee_part_min_height_fraction * box.height));
   for (bool grew = any; grew;) {
     grew = false;
     for (int l = 1; l < n; ++l) {
@@ -225,6 +229,9 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
       const int x = stats.at<int>(l, cv::CC_STAT_LEFT), w = stats.at<int>(l, cv::CC_STAT_WIDTH);
       const int top = stats.at<int>(l, cv::CC_STAT_TOP);
       if (!(x < bx1 && x + w > bx0)) continue;
+      // A shin (with its foot) is tall; a field line a little below the
+      // soles is a thin band.
+      if (stats.at<int>(l, cv::CC_STAT_HEIGHT) < min_part_rows) continue;
       for (int k = 1; k < n; ++k) {
         if (keep[static_cast<std::size_t>(k)] == 0) continue;
         const int kx = stats.at<int>(k, cv::CC_STAT_LEFT), kw = stats.at<int>(k, cv::CC_STAT_WIDTH);
@@ -279,6 +286,7 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
     }
     int best_r = r;
     double best_u = sum_u / count;
+    const double opened_span_u = 0.5 * (lo + hi);
     for (int rr = r + 1; rr < roi.height && rr <= r + cfg_.morph_kernel_px; ++rr) {
       const auto* q = raw.ptr<std::uint8_t>(rr);
       int k = 0, nlo = roi.width, nhi = -1;
@@ -299,6 +307,36 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
       if (cfg_.u_from_lowest_row) best_u = su / k;
       lo = nlo;
       hi = nhi;
+    }
+    // A sole ends within the followed rows or a little below (a slanted
+    // sole's tip); raw pixels that go on `mark_tail_fraction` of the box
+    // height below them are a field mark touching the sole (a white line under
+    // the foot): the foot stays at the opened row.
+    if (cfg_.mark_tail_fraction > 0.0 && best_r == r + cfg_.morph_kernel_px) {
+      // Follow the tail on down; a sole's slanted tip ends within a few more
+      // rows, a field mark goes on.
+      const int extra = std::max(1, static_cast<int>(std::lround(cfg_.mark_tail_fraction * box.height)));
+      int tlo = lo, thi = hi, rows = 0;
+      for (int rr = best_r + 1; rr < roi.height && rows < extra; ++rr, ++rows) {
+        const auto* q = raw.ptr<std::uint8_t>(rr);
+        int nlo = roi.width, nhi = -1;
+        for (int c = std::max(0, tlo - 1); c <= std::min(roi.width - 1, thi + 1); ++c) {
+          if (q[c] != 0) {
+            nlo = std::min(nlo, c);
+            nhi = std::max(nhi, c);
+          }
+        }
+        if (nhi < 0) break;
+        tlo = nlo;
+        thi = nhi;
+      }
+      if (rows >= extra) {
+        // The mark is solid where it meets the sole while the rest of the
+        // sole's lower edge is a sparse blend row: the span's centre, not the
+        // pixel mean.
+        best_r = r;
+        best_u = opened_span_u;
+      }
     }
     obs.foot_px = cv::Point2f(static_cast<float>(roi.x + best_u), static_cast<float>(roi.y + best_r));
     obs.foot_status = FootStatus::kSegmented;

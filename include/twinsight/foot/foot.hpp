@@ -51,9 +51,17 @@ struct FootConfig {
   /// Parts starting this far (of box height) below the kept legs still count
   /// (the green gap at a standing robot's knee).
   double knee_gap_fraction = 0.06;
+  /// ... if at least this fraction of the box height tall (a shin; a field
+  /// line just below the soles is a thin band). 0: any height.
+  double knee_part_min_height_fraction = 0.12;
   /// u of the lowest row followed (as the true foot pixel: the mean column of
   /// the lowest robot row) instead of the opened row's.
   bool u_from_lowest_row = true;
+  /// Raw pixels that go on this fraction of the box height below the last
+  /// followed row (morph_kernel_px rows below the opened row) are a field
+  /// mark touching the sole, not the sole: the foot stays at the opened row,
+  /// u at the centre of its span. 0: off.
+  double mark_tail_fraction = 0.03;
   double line_margin_fraction = 0.6;      ///< A row whose side margins are this non-green is a field line.
   double min_roi_green_fraction = 0.15;   ///< Less green in the ROI: unreliable, box bottom.
 };
