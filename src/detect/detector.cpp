@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "twinsight/detect/scan.hpp"
+
 namespace twinsight::detect {
 
 DetectorConfig parse_detector_config(const config::Map& m) {
@@ -151,14 +153,10 @@ void Detector::detect_raw(const cv::Mat& bgr, std::vector<RawHit>& hits) const {
       hog_level = octave;
     }
     const ScaledModel sm = scale_model(model_, s, hog_.row_stride());
-    int ext_x = 0;
-    int ext_y = 0;
-    for (const Block& b : model_.blocks) {
-      const cv::Rect r = scaled_block_rect(b, s);
-      ext_x = std::max(ext_x, r.x + r.width);
-      ext_y = std::max(ext_y, r.y + r.height);
-    }
-    const int step = std::max(1, static_cast<int>(std::lround(cfg_.stride_px * s)));
+    int span_x = 0;  // window origins x in [0, span_x]
+    int span_y = 0;
+    window_span(model_, s, level.cols, level.rows, span_x, span_y);
+    if (span_x < 0 || span_y < 0) continue;
     const float to_img = static_cast<float>(std::ldexp(1.0, octave));
     const float ww = static_cast<float>(W * s) * to_img;
     const float whh = static_cast<float>(H * s) * to_img;
@@ -170,46 +168,14 @@ void Detector::detect_raw(const cv::Mat& bgr, std::vector<RawHit>& hits) const {
       const cv::Rect2f win(x * to_img + roi.x, y * to_img + roi.y, ww, whh);
       hits.push_back({window_to_box(model_, win), margin});
     };
-    const int span_x = level.cols - ext_x;  // window origins x in [0, span_x]
-    const int span_y = level.rows - ext_y;
-    if (span_x < 0 || span_y < 0) continue;
-    const int cstep = cfg_.coarse_stride_px > 0
-                          ? std::max(1, static_cast<int>(std::lround(cfg_.coarse_stride_px * s)))
-                          : 0;
-    if (cstep <= step) {
-      for (int y = 0; y <= span_y; y += step) {
-        for (int x = 0; x <= span_x; x += step) full(x, y);
-      }
-      continue;
-    }
-    // Coarse-to-fine: screen a cstep grid with the first refine_stages
-    // stages; the fine (step) windows of every grid cell with a passing
-    // corner get the whole cascade.
-    const int ncx = span_x / cstep + 1;
-    const int ncy = span_y / cstep + 1;
-    pass_.assign(static_cast<std::size_t>(ncx + 1) * (ncy + 1), 0);
-    const int k = std::min(cfg_.refine_stages, nstages);
-    for (int j = 0; j < ncy; ++j) {
-      for (int i = 0; i < ncx; ++i) {
-        ++last_windows_;
-        float margin = 0.0F;
-        const bool ok = eval_cascade(model_, sm, hog_.at(i * cstep, j * cstep), k, margin) >= k;
-        pass_[static_cast<std::size_t>(j) * (ncx + 1) + i] = ok ? 1 : 0;
-      }
-    }
-    for (int j = 0; j < ncy; ++j) {
-      for (int i = 0; i < ncx; ++i) {
-        const std::size_t c = static_cast<std::size_t>(j) * (ncx + 1) + i;
-        if (!(pass_[c] | pass_[c + 1] | pass_[c + ncx + 1] | pass_[c + ncx + 2])) continue;
-        // Cells touching a passing corner from the left/top are covered by
-        // its own cell and the ones before it.
-        const int y_end = std::min((j + 1) * cstep, span_y + 1);
-        const int x_end = std::min((i + 1) * cstep, span_x + 1);
-        for (int y = j * cstep; y < y_end; y += step) {
-          for (int x = i * cstep; x < x_end; x += step) full(x, y);
-        }
-      }
-    }
+    ScanGrid grid;
+    grid.step = std::max(1, static_cast<int>(std::lround(cfg_.stride_px * s)));
+    grid.coarse_step = cfg_.coarse_stride_px > 0
+                           ? std::max(1, static_cast<int>(std::lround(cfg_.coarse_stride_px * s)))
+                           : 0;
+    grid.refine_stages = cfg_.refine_stages;
+    const long long coarse = scan_level(model_, sm, hog_, span_x, span_y, grid, pass_, full);
+    last_windows_ += coarse;
   }
 }
 

@@ -10,6 +10,8 @@
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
+#include "twinsight/detect/scan.hpp"
+
 namespace twinsight::detect {
 
 namespace {
@@ -19,6 +21,7 @@ constexpr int kStumpBins = 64;
 
 struct GreyImage {
   cv::Mat grey;
+  std::vector<cv::Mat> levels;      // pyramid octaves (levels[0] = grey), as the runtime's
   std::vector<cv::Rect2f> upright;  // every upright robot (any visibility)
   std::vector<cv::Rect2f> fallen;
 };
@@ -75,16 +78,43 @@ class Trainer {
     pool_ = make_block_pool(cfg_.window_w_px, cfg_.window_h_px);
     dims_ = static_cast<int>(pool_.size()) * kBlockDims;
     std::vector<float> aspects;
-    for (const LabeledImage& li : data) {
-      cv::Mat bgr = li.image();
-      if (bgr.empty()) continue;
-      GreyImage gi;
-      if (bgr.channels() == 3) {
-        cv::cvtColor(bgr, gi.grey, cv::COLOR_BGR2GRAY);
-      } else {
-        gi.grey = bgr;
-      }
-      for (const LabeledBox& b : li.robots) {
+    // Images decoded once, in parallel (each thread its own slice, kept in
+    // data order), each with its pyramid octaves for mining.
+    std::vector<GreyImage> loaded(data.size());
+    {
+      const int threads = std::max(1, std::min<int>(cfg_.threads, static_cast<int>(data.size())));
+      auto load_part = [&](int t) {
+        for (std::size_t i = static_cast<std::size_t>(t); i < data.size();
+             i += static_cast<std::size_t>(threads)) {
+          cv::Mat bgr = data[i].image();
+          if (bgr.empty()) continue;
+          GreyImage& gi = loaded[i];
+          if (bgr.channels() == 3) {
+            cv::cvtColor(bgr, gi.grey, cv::COLOR_BGR2GRAY);
+          } else if (bgr.channels() == 4) {
+            cv::cvtColor(bgr, gi.grey, cv::COLOR_BGRA2GRAY);
+          } else {
+            gi.grey = bgr;
+          }
+          gi.levels.push_back(gi.grey);
+          while (gi.levels.back().rows >= 2 * cfg_.window_h_px * kMinWindowScale &&
+                 gi.levels.back().cols >= 2 * cfg_.window_w_px * kMinWindowScale) {
+            const cv::Mat& prev = gi.levels.back();
+            cv::Mat half;
+            cv::resize(prev, half, cv::Size(prev.cols / 2, prev.rows / 2), 0, 0, cv::INTER_AREA);
+            gi.levels.push_back(half);
+          }
+        }
+      };
+      std::vector<std::thread> pool;
+      for (int t = 1; t < threads; ++t) pool.emplace_back(load_part, t);
+      load_part(0);
+      for (auto& th : pool) th.join();
+    }
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      GreyImage& gi = loaded[i];
+      if (gi.grey.empty()) continue;
+      for (const LabeledBox& b : data[i].robots) {
         if (b.fallen) {
           gi.fallen.push_back(b.box);
           continue;
@@ -231,94 +261,129 @@ class Trainer {
     std::int64_t scanned = 0;
   };
 
-  // Mines `quota` windows that pass the cascade so far.
+  // Mines `quota` windows that pass the cascade so far. Each visit scans one
+  // training image the way the runtime does (docs/detector.md, "Runtime"):
+  // every window height from min to max negative height in steps of
+  // mining_scale_factor (random phase), per octave one integral HOG, the
+  // fine grid of mining_stride_px with the coarse screen of
+  // mining_coarse_stride_px / mining_refine_stages (random grid offset), each
+  // window through the cascade with early rejection. Of the windows that pass
+  // and are no upright robot (box IoU < 0.3), at most per_visit are kept
+  // (reservoir sample), so one image cannot fill a stage. 30 % of the visits
+  // to images holding a fallen robot keep only windows centred on one.
   void mine(int stage, int thread, int quota, std::int64_t max_windows, double deadline_s,
             MineOut& out) const {
     cv::RNG rng(cfg_.seed * 1000003ULL + static_cast<std::uint64_t>(stage) * 7919ULL + thread * 104729ULL + 5);
-    IntegralHog ih;
     const int per_visit = std::max(1, quota / 25);
     const int W = cfg_.window_w_px;
     const int H = cfg_.window_h_px;
-    std::vector<cv::Point> cand;
+    const int nstages = static_cast<int>(model_.stages.size());
+    std::vector<IntegralHog> hogs;
+    std::vector<int> hog_visit;  // visit that computed hogs[k]
+    std::vector<std::uint8_t> pass;
+    std::vector<ScaledModel> sms;
+    std::vector<int> sm_octave;
+    struct Pick {
+      int sm = 0;
+      int x = 0;
+      int y = 0;
+    };
+    std::vector<Pick> picks;
     std::vector<float> f(dims_);
+    const double sf = std::max(1.01, cfg_.mining_scale_factor);
     int idle_visits = 0;
-    while (out.count < quota && out.scanned < max_windows && idle_visits < 20000) {
+    int visit = 0;
+    while (out.count < quota && out.scanned < max_windows && idle_visits < 1000) {
       if (deadline_s > 0.0 && now_s() > deadline_s) break;
+      ++visit;
       const GreyImage& gi = images_[rng.uniform(0, static_cast<int>(images_.size()))];
       const bool fallen_visit = !gi.fallen.empty() && rng.uniform(0.0, 1.0) < 0.3;
-      double hw = 0.0;
-      cv::Rect2f target;
-      if (fallen_visit) {
-        target = gi.fallen[rng.uniform(0, static_cast<int>(gi.fallen.size()))];
-        hw = std::max(target.width, target.height) * H / cfg_.box_h_px * rng.uniform(0.6, 1.4);
-      } else {
-        const double lo = std::log(static_cast<double>(cfg_.min_negative_window_h_px));
-        const double hi = std::log(static_cast<double>(std::min(cfg_.max_negative_window_h_px, gi.grey.rows)));
-        if (hi < lo) {
-          ++idle_visits;
-          continue;
+      const cv::Rect2f target =
+          fallen_visit ? gi.fallen[rng.uniform(0, static_cast<int>(gi.fallen.size()))] : cv::Rect2f();
+      const double phase = std::pow(sf, rng.uniform(0.0, 1.0));
+      const double max_h = std::min<double>(cfg_.max_negative_window_h_px, gi.grey.rows);
+      sms.clear();
+      sm_octave.clear();
+      picks.clear();
+      std::int64_t passed = 0;
+      std::int64_t scanned = 0;
+      for (double wh = std::max<double>(cfg_.min_negative_window_h_px, kMinWindowScale * H) * phase;
+           wh <= max_h + 1e-9; wh *= sf) {
+        int octave = 0;
+        double s = 1.0;
+        octave_of(wh / H, octave, s);
+        if (octave >= static_cast<int>(gi.levels.size())) break;
+        const cv::Mat& level = gi.levels[static_cast<std::size_t>(octave)];
+        if (static_cast<int>(hogs.size()) <= octave) {
+          hogs.resize(static_cast<std::size_t>(octave) + 1);
+          hog_visit.resize(static_cast<std::size_t>(octave) + 1, 0);
         }
-        hw = std::exp(rng.uniform(lo, hi));
+        IntegralHog& hog = hogs[static_cast<std::size_t>(octave)];
+        int span_x = 0;
+        int span_y = 0;
+        window_span(model_, s, level.cols, level.rows, span_x, span_y);
+        if (span_x < 0 || span_y < 0) continue;
+        if (hog_visit[static_cast<std::size_t>(octave)] != visit) {
+          hog.compute(level);
+          hog_visit[static_cast<std::size_t>(octave)] = visit;
+        }
+        sms.push_back(scale_model(model_, s, hog.row_stride()));
+        sm_octave.push_back(octave);
+        const ScaledModel& sm = sms.back();
+        const int smi = static_cast<int>(sms.size()) - 1;
+        ScanGrid grid;
+        grid.step = std::max(1, static_cast<int>(std::lround(cfg_.mining_stride_px * s)));
+        grid.coarse_step =
+            cfg_.mining_coarse_stride_px > 0
+                ? std::max(1, static_cast<int>(std::lround(cfg_.mining_coarse_stride_px * s)))
+                : 0;
+        grid.refine_stages = cfg_.mining_refine_stages;
+        const int cell = std::max(grid.step, grid.coarse_step);
+        grid.offset_x = rng.uniform(0, cell);
+        grid.offset_y = rng.uniform(0, cell);
+        const float to_img = static_cast<float>(std::ldexp(1.0, octave));
+        const float wsw = static_cast<float>(W * s) * to_img;
+        const float wsh = static_cast<float>(H * s) * to_img;
+        auto full = [&](int x, int y) {
+          ++scanned;
+          float score = 0.0F;
+          if (eval_cascade(model_, sm, hog.at(x, y), -1, score) < nstages) return;
+          const cv::Rect2f win(x * to_img, y * to_img, wsw, wsh);
+          if (fallen_visit &&
+              !target.contains(cv::Point2f(win.x + win.width * 0.5F, win.y + win.height * 0.5F))) {
+            return;
+          }
+          const cv::Rect2f box = window_to_box(model_, win);
+          for (const auto& u : gi.upright) {
+            if (box_iou(box, u) >= 0.3F) return;
+          }
+          ++passed;
+          if (static_cast<int>(picks.size()) < per_visit) {
+            picks.push_back({smi, x, y});
+          } else {
+            const std::int64_t j = static_cast<std::int64_t>(rng.uniform(0.0, 1.0) * passed);
+            if (j < per_visit) picks[static_cast<std::size_t>(j)] = {smi, x, y};
+          }
+        };
+        scanned += scan_level(model_, sm, hog, span_x, span_y, grid, pass, full);
       }
-      // Same geometry as the runtime: octave level 2^-k, window scale in [1, 2).
-      const double rel = std::max(kMinWindowScale, hw / H);
-      int octave = 0;
-      double wscale = 1.0;
-      octave_of(rel, octave, wscale);
-      const double r = std::ldexp(1.0, -octave);  // level resize factor
-      const cv::Size rs(gi.grey.cols >> octave, gi.grey.rows >> octave);
-      const int ww = static_cast<int>(std::ceil(W * wscale)) + 1;
-      const int wh = static_cast<int>(std::ceil(H * wscale)) + 1;
-      if (rs.width < ww + 1 || rs.height < wh + 1) {
+      out.scanned += scanned;
+      if (scanned == 0) {
         ++idle_visits;
         continue;
       }
-      cv::Mat level;
-      level = gi.grey;
-      for (int k = 0; k < octave; ++k) {  // halvings, as the runtime pyramid
-        cv::Mat half;
-        cv::resize(level, half, cv::Size(level.cols / 2, level.rows / 2), 0, 0, cv::INTER_AREA);
-        level = half;
-      }
-      ih.compute(level);
-      const ScaledModel sm = scale_model(model_, wscale, ih.row_stride());
-      const int step = std::max(1, static_cast<int>(std::lround((fallen_visit ? 2 : 4) * wscale)));
-      const int ox = rng.uniform(0, step);
-      const int oy = rng.uniform(0, step);
-      cand.clear();
-      const float inv_r = static_cast<float>(1.0 / r);
-      const float wsw = static_cast<float>(W * wscale);
-      const float wsh = static_cast<float>(H * wscale);
-      for (int y = oy; y + wh <= rs.height; y += step) {
-        for (int x = ox; x + ww <= rs.width; x += step) {
-          if (fallen_visit) {
-            const cv::Point2f c((x + wsw * 0.5F) * inv_r, (y + wsh * 0.5F) * inv_r);
-            if (!target.contains(c)) continue;
-          }
-          cand.emplace_back(x, y);
-        }
-      }
-      shuffle(cand, rng);
-      int taken = 0;
-      for (const cv::Point& p : cand) {
-        if (taken >= per_visit || out.count >= quota) break;
-        const cv::Rect2f win(p.x * inv_r, p.y * inv_r, wsw * inv_r, wsh * inv_r);
-        const cv::Rect2f box = window_to_box(model_, win);
-        bool clear = true;
-        for (const auto& u : gi.upright) clear = clear && box_iou(box, u) < 0.3F;
-        if (!clear) continue;
-        ++out.scanned;
-        const std::uint32_t* origin = ih.at(p.x, p.y);
-        float score = 0.0F;
-        if (eval_cascade(model_, sm, origin, -1, score) < static_cast<int>(model_.stages.size())) continue;
+      idle_visits = 0;
+      for (const Pick& p : picks) {
+        if (out.count >= quota) break;
+        const ScaledModel& sm = sms[static_cast<std::size_t>(p.sm)];
+        const std::uint32_t* origin =
+            hogs[static_cast<std::size_t>(sm_octave[static_cast<std::size_t>(p.sm)])].at(p.x, p.y);
         for (std::size_t b = 0; b < pool_.size(); ++b) {
           block_feature(origin, sm.blocks[b], f.data() + b * kBlockDims);
         }
         out.feats.insert(out.feats.end(), f.begin(), f.end());
         ++out.count;
-        ++taken;
       }
-      idle_visits = taken == 0 ? idle_visits + 1 : 0;
     }
   }
 

@@ -35,7 +35,7 @@ void train_detector_usage(std::FILE* out) {
       "  --max-weak N       weak learners per stage at most (default 80)\n"
       "  --min-neg-h PX     smallest mined negative window height (default 104)\n"
       "  --max-neg-h PX     largest mined negative window height (default 600)\n"
-      "  --max-mining-windows N  windows scanned per stage at most (default 60000000)\n"
+      "  --max-mining-windows N  windows mining evaluates per stage at most (default 2000000000)\n"
       "  --stage-threshold hit|fp  hit: keep min hit rate (default); fp: lowest threshold\n"
       "                     with FP <= 0.5 (hit rate >= the minimum, often higher)\n"
       "  --negative-reuse none|carry  carry: a stage's negatives that pass it start the\n"
@@ -156,6 +156,7 @@ int cmd_train_detector(int argc, char** argv) {
     train_detector_usage(stderr);
     return 2;
   }
+  const auto t_start = std::chrono::steady_clock::now();
   try {
     std::vector<LabeledImage> data;
     std::string description;
@@ -206,6 +207,8 @@ int cmd_train_detector(int argc, char** argv) {
     char stamp[32];
     std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
     model.metadata["trained_at"] = stamp;
+    model.metadata["wall_seconds_with_loading"] = std::to_string(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
     const Status st = save_cascade(model, out);
     if (!st.is_ok()) {
       std::fprintf(stderr, "twinsight train-detector: %s\n", st.message.c_str());
@@ -215,8 +218,11 @@ int cmd_train_detector(int argc, char** argv) {
                  "train-detector: %zu stages (%s), %zu blocks, %.1f s -> %s; load average %s\n",
                  model.stages.size(), r.stop_reason.c_str(), model.blocks.size(), r.seconds,
                  out.c_str(), load_average().c_str());
-    std::printf("stages %zu\ntrain_seconds %.1f\nstop_reason %s\n", model.stages.size(), r.seconds,
-                r.stop_reason.c_str());
+    const double total_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    std::fprintf(stderr, "train-detector: %.1f s wall in all (image loading included)\n", total_s);
+    std::printf("stages %zu\ntrain_seconds %.1f\ntotal_seconds %.1f\nstop_reason %s\n",
+                model.stages.size(), r.seconds, total_s, r.stop_reason.c_str());
     if (!baseline_out.empty()) {
       const auto t0 = std::chrono::steady_clock::now();
       const CropSet crops = make_crops(data, cfg);

@@ -80,6 +80,9 @@ TEST_F(TrainedCascade, DetectsRobotsInHeldOutScenes) {
   DetectorConfig dc;
   dc.min_window_h_px = 64;
   dc.max_window_h_px = 200;
+  // The coarse screen runs 1 of the 3 stages (the shipped models: 3 of 20); screening
+  // with all 3 would make it the whole cascade on a coarse grid.
+  dc.refine_stages = 1;
   const Detector det(result_->model, dc);
   int found = 0;
   int total = 0;
@@ -319,6 +322,29 @@ TEST(FpRateThreshold, CarriedNegativesAndRelaxedThresholdsKeepTheTargets) {
   }
   EXPECT_EQ(fp.model.metadata.at("stage_threshold"), "fp");
   EXPECT_EQ(fp.model.metadata.at("negative_reuse"), "carry");
+}
+
+TEST(Determinism, SameSeedAndThreadsGiveTheSameCascade) {
+  TrainerConfig cfg = small_config(WeakKind::kLinear);
+  cfg.stages = 2;
+  cfg.threads = 2;
+  const std::vector<LabeledImage> data = synth_set(1000, 30);
+  const TrainResult a = train_cascade(data, cfg);
+  const TrainResult b = train_cascade(data, cfg);
+  ASSERT_EQ(a.model.stages.size(), 2U) << a.stop_reason;
+  ASSERT_EQ(b.model.stages.size(), a.model.stages.size());
+  for (std::size_t s = 0; s < a.model.stages.size(); ++s) {
+    const Stage& x = a.model.stages[s];
+    const Stage& y = b.model.stages[s];
+    EXPECT_EQ(x.threshold, y.threshold) << "stage " << s;
+    ASSERT_EQ(x.weak.size(), y.weak.size()) << "stage " << s;
+    for (std::size_t i = 0; i < x.weak.size(); ++i) {
+      EXPECT_EQ(x.weak[i].threshold, y.weak[i].threshold);
+      EXPECT_EQ(x.weak[i].weights, y.weak[i].weights);
+    }
+    EXPECT_EQ(a.reports[s].scanned_windows, b.reports[s].scanned_windows);
+  }
+  EXPECT_EQ(a.model.blocks, b.model.blocks);
 }
 
 TEST(TimeBudget, SpentBudgetStopsBeforeTheNextStage) {

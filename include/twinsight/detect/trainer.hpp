@@ -58,7 +58,15 @@ struct TrainerConfig {
   // Negative windows (mining), window heights in image px.
   int min_negative_window_h_px = 104;
   int max_negative_window_h_px = 600;
-  std::int64_t max_mining_windows = 60'000'000;  ///< Per stage; training stops when exhausted.
+  /// Windows mining evaluates per stage at most (coarse screens + full
+  /// cascades); training stops when they hold too few negatives.
+  std::int64_t max_mining_windows = 2'000'000'000;
+  // Mining scans training images with the runtime's grid (DetectorConfig's
+  // scale_factor, stride_px, coarse_stride_px, refine_stages).
+  double mining_scale_factor = 1.2;
+  int mining_stride_px = 2;
+  int mining_coarse_stride_px = 8;
+  int mining_refine_stages = 3;
   /// Wall-time budget of the boosting loop, seconds (0 = none): no stage
   /// starts, and mining stops, once it is spent; the stages done are kept.
   double max_train_seconds = 0.0;
