@@ -58,7 +58,7 @@ detector:                     # HOG-feature AdaBoost cascade (docs/detector.md)
   scale_factor: 1.2           # ratio between scanned window heights, [1.01, 4]
   stride_px: 2                # window step of the fine scan, base-window pixels, [1, 64]
   coarse_stride_px: 8         # coarse scan step for the first refine_stages stages, pixels, [0, 64]; 0 = off
-  refine_stages: 3            # stages run on the coarse grid before refining around hits, [1, 1000]
+  refine_stages: 5            # stages run on the coarse grid before refining around hits, [1, 1000]
   roi_v_min_px: 0             # rows above are not scanned, pixels, [0, 100000]
   nms_iou: 0.4                # windows grouped / boxes suppressed above this IoU, [0, 1]
   min_neighbors: 3            # raw windows needed for a detection, [1, 1000]

@@ -30,7 +30,7 @@ struct DetectorConfig {
   /// around a passing one run the whole cascade. 0 (or <= stride_px): every
   /// stride_px window runs the whole cascade.
   int coarse_stride_px = 8;
-  int refine_stages = 3;           ///< Stages a coarse window must pass to be refined.
+  int refine_stages = 5;           ///< Stages a coarse window must pass to be refined.
   int roi_v_min_px = 0;            ///< Rows above are not scanned (e.g. the horizon).
   std::vector<double> roi_px;      ///< [x, y, w, h] rectangle to scan; empty = whole image.
   double nms_iou = 0.4;            ///< Windows grouped / boxes suppressed above this IoU.
