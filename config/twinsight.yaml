@@ -61,7 +61,7 @@ detector:                     # HOG-feature AdaBoost cascade (docs/detector.md)
   refine_stages: 5            # stages run on the coarse grid before refining around hits, [1, 1000]
   roi_v_min_px: 0             # rows above are not scanned, pixels, [0, 100000]
   nms_iou: 0.4                # windows grouped / boxes suppressed above this IoU, [0, 1]
-  min_neighbors: 3            # raw windows needed for a detection, [1, 1000]
+  min_neighbors: 2            # raw windows needed for a detection, [1, 1000]
   min_score: 0                # detections with a lower score are dropped, [-1e9, 1e9]
 
 heading:                      # heading SVM (docs/heading_foot_geometry.md)

@@ -222,6 +222,7 @@ TEST_F(TrainedCascade, CoarseToFineKeepsTheDetectionsWithFewerWindows) {
   full.max_window_h_px = 200;
   full.stride_px = 2;
   full.coarse_stride_px = 0;
+  full.min_neighbors = 3;  // the grouping this comparison was written with (default now 2)
   DetectorConfig coarse = full;
   coarse.coarse_stride_px = 8;
   coarse.refine_stages = 1;

@@ -34,7 +34,7 @@ struct DetectorConfig {
   int roi_v_min_px = 0;            ///< Rows above are not scanned (e.g. the horizon).
   std::vector<double> roi_px;      ///< [x, y, w, h] rectangle to scan; empty = whole image.
   double nms_iou = 0.4;            ///< Windows grouped / boxes suppressed above this IoU.
-  int min_neighbors = 3;           ///< Raw windows needed for a detection.
+  int min_neighbors = 2;           ///< Raw windows needed for a detection.
   double min_score = 0.0;          ///< Detections with a lower score are dropped.
 };
 
