@@ -12,6 +12,8 @@
 #include <set>
 #include <string>
 
+#include <opencv2/core.hpp>
+
 #include "twinsight/dataset/sequence.hpp"
 #include "twinsight/record/datagram_log.hpp"
 #include "twinsight/replay/replay.hpp"
@@ -67,7 +69,9 @@ TEST(RecordingBlackbox, DaemonRecordsFramesAndDatagramsThatReplay) {
   ss << meta.rdbuf();
   EXPECT_NE(ss.str().find("state: stopped"), std::string::npos) << ss.str();
 
-  // Replay it twice: same output.
+  // Replay it twice: same output. OpenCV's parallel loops off, as in twinsightd
+  // (also keeps TBB's uninstrumented workers out of the TSan run).
+  cv::setNumThreads(0);
   twinsight::replay::ReplayOptions opt;
   opt.max_frames = 20;
   const auto a = twinsight::replay::replay_recording(rec, {}, {}, opt);
