@@ -14,6 +14,29 @@ cv::Point2f box_bottom(const cv::Rect2f& box) {
   return {box.x + 0.5F * box.width, box.y + box.height};
 }
 
+// The non-zero pixels of row `r` of `mask` within columns [lo - 1, hi + 1]:
+// their count, column sum and span. Used to follow a sole (and a mark under
+// it) downwards one row at a time.
+struct RowSpan {
+  int count = 0;
+  double sum_u = 0.0;
+  int lo = 0, hi = -1;  ///< hi < lo: none.
+};
+RowSpan row_span(const cv::Mat& mask, int r, int lo, int hi) {
+  RowSpan s;
+  s.lo = mask.cols;
+  const auto* q = mask.ptr<std::uint8_t>(r);
+  for (int c = std::max(0, lo - 1); c <= std::min(mask.cols - 1, hi + 1); ++c) {
+    if (q[c] != 0) {
+      ++s.count;
+      s.sum_u += c;
+      s.lo = std::min(s.lo, c);
+      s.hi = std::max(s.hi, c);
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 FootConfig parse_foot_config(const config::Map& m) {
@@ -288,25 +311,15 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
     double best_u = sum_u / count;
     const double opened_span_u = 0.5 * (lo + hi);
     for (int rr = r + 1; rr < roi.height && rr <= r + cfg_.morph_kernel_px; ++rr) {
-      const auto* q = raw.ptr<std::uint8_t>(rr);
-      int k = 0, nlo = roi.width, nhi = -1;
-      double su = 0.0;
-      for (int c = std::max(0, lo - 1); c <= std::min(roi.width - 1, hi + 1); ++c) {
-        if (q[c] != 0) {
-          ++k;
-          su += c;
-          nlo = std::min(nlo, c);
-          nhi = std::max(nhi, c);
-        }
-      }
-      if (k == 0) break;
+      const RowSpan span = row_span(raw, rr, lo, hi);
+      if (span.count == 0) break;
       best_r = rr;
       // With u_from_lowest_row, u is that of the lowest row reached (as the
       // true foot pixel: the mean column of the lowest robot row); else it
       // stays that of the opened row.
-      if (cfg_.u_from_lowest_row) best_u = su / k;
-      lo = nlo;
-      hi = nhi;
+      if (cfg_.u_from_lowest_row) best_u = span.sum_u / span.count;
+      lo = span.lo;
+      hi = span.hi;
     }
     // A sole ends within the followed rows or a little below (a slanted
     // sole's tip); raw pixels that go on `mark_tail_fraction` of the box
@@ -318,17 +331,10 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
       const int extra = std::max(1, static_cast<int>(std::lround(cfg_.mark_tail_fraction * box.height)));
       int tlo = lo, thi = hi, rows = 0;
       for (int rr = best_r + 1; rr < roi.height && rows < extra; ++rr, ++rows) {
-        const auto* q = raw.ptr<std::uint8_t>(rr);
-        int nlo = roi.width, nhi = -1;
-        for (int c = std::max(0, tlo - 1); c <= std::min(roi.width - 1, thi + 1); ++c) {
-          if (q[c] != 0) {
-            nlo = std::min(nlo, c);
-            nhi = std::max(nhi, c);
-          }
-        }
-        if (nhi < 0) break;
-        tlo = nlo;
-        thi = nhi;
+        const RowSpan span = row_span(raw, rr, tlo, thi);
+        if (span.count == 0) break;
+        tlo = span.lo;
+        thi = span.hi;
       }
       if (rows >= extra) {
         // The mark is solid where it meets the sole while the rest of the
