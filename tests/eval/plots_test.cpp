@@ -12,42 +12,14 @@
 #include "twinsight/eval/robot_frames_csv.hpp"
 #include "twinsight/eval/scorer.hpp"
 
+#include "eval/scorer_fixtures.hpp"
+
 namespace twinsight::eval {
 namespace {
 
-dataset::RobotTruth robot(int id, cv::Rect2f box, double dist_m, double vis = 1.0) {
-  dataset::RobotTruth r;
-  r.robot_id = id;
-  r.box = box;
-  r.visible_fraction = vis;
-  r.ground_xy_m = {dist_m, 0.0};
-  r.foot_px = {box.x + box.width / 2, box.y + box.height};
-  r.rel_heading_rad = 1.0;
-  return r;
-}
-
-Observation detection(cv::Rect2f box, cv::Point2f foot, double rel_heading, double ground_x_m) {
-  Observation o;
-  o.box = box;
-  o.foot_status = FootStatus::kSegmented;
-  o.foot_px = foot;
-  o.has_heading = true;
-  o.rel_heading_rad = rel_heading;
-  o.ground_status = GroundStatus::kValid;
-  o.ground_xy_m = {ground_x_m, 0.0};
-  return o;
-}
-
-track::Tracklet tracklet(int id, const Observation& o) {
-  track::Tracklet t;
-  t.id = id;
-  t.state = track::TrackletState::kConfirmed;
-  track::TrackletSample s;
-  s.detected = true;
-  s.obs = o;
-  t.history.push_front(s);
-  return t;
-}
+using fixtures::detection;
+using fixtures::robot;
+using fixtures::tracklet;
 
 // Frame with robots 1 (right), 2 (wrong label 1), 3 (detected, no label),
 // 4 (visible, missed), 5 (not visible).

@@ -2,40 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "eval/scorer_fixtures.hpp"
+
 namespace twinsight::eval {
 namespace {
 
-dataset::RobotTruth robot(int id, cv::Rect2f box, double dist_m, double vis = 1.0) {
-  dataset::RobotTruth r;
-  r.robot_id = id;
-  r.box = box;
-  r.visible_fraction = vis;
-  r.ground_xy_m = {dist_m, 0.0};
-  r.foot_px = {box.x + box.width / 2, box.y + box.height};
-  r.rel_heading_rad = 1.0;
-  return r;
-}
-
-Observation detection(cv::Rect2f box, cv::Point2f foot, double rel_heading) {
-  Observation o;
-  o.box = box;
-  o.foot_status = FootStatus::kSegmented;
-  o.foot_px = foot;
-  o.has_heading = true;
-  o.rel_heading_rad = rel_heading;
-  return o;
-}
-
-track::Tracklet tracklet(int id, const Observation& o) {
-  track::Tracklet t;
-  t.id = id;
-  t.state = track::TrackletState::kConfirmed;
-  track::TrackletSample s;
-  s.detected = true;
-  s.obs = o;
-  t.history.push_front(s);
-  return t;
-}
+using fixtures::detection;
+using fixtures::robot;
+using fixtures::tracklet;
 
 TEST(Scorer, CountsDetectionsFalsePositivesFootHeadingAndLabels) {
   Scorer sc;
