@@ -119,6 +119,19 @@ twinsight_component(replay   DEPS core config dataset geometry net track metrics
 target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
 target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
 
+# TSan build: the per-pixel kernels are compiled without TSan instrumentation, as OpenCV and
+# libsvm (Debian's builds) already are. Each runs on one thread over buffers that thread owns
+# (no atomics, locks or shared state inside; docs/reliability.md, "TSan and the pixel
+# kernels"); instrumented, they made the detector 270x slower and the daemon's black-box
+# tests a test of the machine's speed. Everything that hands data between threads (queue,
+# receiver, stores, daemon wiring, sim broadcasts) stays instrumented.
+if(TWINSIGHT_SANITIZE STREQUAL "thread")
+  set_source_files_properties(
+    src/detect/hog.cpp src/detect/cascade.cpp src/detect/detector.cpp
+    src/heading/features.cpp src/foot/foot.cpp src/sim/raster.cpp src/sim/world.cpp
+    PROPERTIES COMPILE_OPTIONS "-fno-sanitize=thread")
+endif()
+
 # The embedded default config is config/twinsight.yaml, compiled in.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/twinsight.yaml)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/config/twinsight.yaml TWINSIGHT_DEFAULT_CONFIG)

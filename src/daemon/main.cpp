@@ -7,6 +7,7 @@
 // message and return 2; at run time failures are logged, counted and survived.
 #include "twinsight/daemon/main.hpp"
 
+#include <spdlog/spdlog.h>
 #include <systemd/sd-daemon.h>
 
 #include <atomic>
@@ -21,11 +22,9 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <opencv2/core/utility.hpp>
 #include <string>
 #include <thread>
-
-#include <opencv2/core/utility.hpp>
-#include <spdlog/spdlog.h>
 
 #include "twinsight/core/histogram.hpp"
 #include "twinsight/daemon/app_config.hpp"
@@ -47,6 +46,7 @@ namespace asio = boost::asio;
 
 constexpr const char* kUsage =
     "usage: twinsightd [--config FILE] [--log-level LEVEL] [--run-for-s SECONDS]\n"
+    "                  [--run-for-frames N]\n"
     "       twinsightd --check-config FILE\n"
     "\n"
     "  --config FILE       config file (default: /etc/twinsight/twinsight.yaml when it exists,\n"
@@ -54,6 +54,8 @@ constexpr const char* kUsage =
     "  --check-config FILE validate FILE and exit: 0 valid (prints OK), 2 invalid\n"
     "  --log-level LEVEL   trace|debug|info|warn|error|critical|off (overrides logging.level)\n"
     "  --run-for-s SECONDS stop cleanly after SECONDS (demos, tests)\n"
+    "  --run-for-frames N  stop cleanly once the pipeline has processed N frames (tests that\n"
+    "                      must not depend on the machine's speed, e.g. under TSan)\n"
     "\n"
     "Signals: SIGTERM/SIGINT stop (exit 0); SIGHUP re-reads the config file.\n"
     "Exit codes: 0 clean stop, 2 bad command line, bad config or start-up failure.\n";
@@ -64,6 +66,7 @@ struct Options {
   std::string check_path;
   std::string log_level;  // empty: from config
   double run_for_s = 0.0;
+  std::uint64_t run_for_frames = 0;  // 0: no frame limit
   bool help = false;
 };
 
@@ -113,6 +116,15 @@ std::string parse_args(int argc, char** argv, Options& o) {
       if (end == s.c_str() || *end != '\0' || !(o.run_for_s > 0.0) || o.run_for_s > 1e7) {
         return "--run-for-s: got '" + s + "', expected seconds in (0, 1e7]";
       }
+    } else if (a == "--run-for-frames") {
+      std::string s;
+      char* end = nullptr;
+      if (!value(s)) return "--run-for-frames needs a number of frames";
+      const long long n = std::strtoll(s.c_str(), &end, 10);
+      if (end == s.c_str() || *end != '\0' || n < 1 || n > 1'000'000'000) {
+        return "--run-for-frames: got '" + s + "', expected frames in [1, 1e9]";
+      }
+      o.run_for_frames = static_cast<std::uint64_t>(n);
     } else {
       return "unknown argument '" + std::string(argv[i]) + "'";
     }
@@ -218,7 +230,8 @@ class Daemon {
       pipeline::ObserverPose observer;
       observer.heading_known = true;  // fixed camera: camera.observer_heading_rad
       observer.heading_rad = observer_heading;
-      if (out->send(pipeline::build_pose_packet(result.out, observer)) == pose::SendResult::kQueued) {
+      if (out->send(pipeline::build_pose_packet(result.out, observer)) ==
+          pose::SendResult::kQueued) {
         packets_.out.fetch_add(1, std::memory_order_relaxed);
         record_latency(result.captured_ns, 0);  // stamped once the datagram is on the socket
       }
@@ -270,6 +283,7 @@ class Daemon {
   void pipeline_loop(Pipeline& pipeline, io::SpscQueue<Frame>& queue) {
     Frame f;
     std::uint64_t seen = pipeline.config_generation();
+    std::uint64_t processed = 0;
     for (;;) {
       const bool latest = pipeline.config().pipeline.consume == ConsumePolicy::kNewest;
       if (queue.wait_pop(f, latest) != io::PopResult::kItem) break;
@@ -279,6 +293,13 @@ class Daemon {
       }
       if (recorder_ != nullptr) record_frame(*recorder_, f, pipeline.config());
       pipeline.process(f);
+      if (opt_.run_for_frames > 0 && ++processed == opt_.run_for_frames) {
+        asio::post(io_, [this] {
+          spdlog::info("--run-for-frames {} processed, stopping", opt_.run_for_frames);
+          stop(0);
+        });
+        return;  // exactly N frames; the queue is closed by capture.stop() on the way out
+      }
     }
     asio::post(io_, [this] {
       if (stopping_) return;
@@ -397,13 +418,17 @@ class Daemon {
     s.drops_total = now.drops;
     s.source_failures_total = capture_->read_failures() + capture_->open_failures();
     const double frames = static_cast<double>(s.frames_out);
-    s.total_ms = frames > 0 ? static_cast<double>(now.total_ns - last_.total_ns) * 1e-6 / frames : 0.0;
+    s.total_ms =
+        frames > 0 ? static_cast<double>(now.total_ns - last_.total_ns) * 1e-6 / frames : 0.0;
     const PipelineStats& ps = pipeline_->stats();
     for (std::size_t i = 0; i < now.stage_runs.size(); ++i) {
-      const std::uint64_t runs = now.stage_runs[i] - (i < last_.stage_runs.size() ? last_.stage_runs[i] : 0);
-      const std::uint64_t ns = now.stage_ns[i] - (i < last_.stage_ns.size() ? last_.stage_ns[i] : 0);
-      s.stage_ms.emplace_back(ps.stages[i].name,
-                              runs ? static_cast<double>(ns) * 1e-6 / static_cast<double>(runs) : 0.0);
+      const std::uint64_t runs =
+          now.stage_runs[i] - (i < last_.stage_runs.size() ? last_.stage_runs[i] : 0);
+      const std::uint64_t ns =
+          now.stage_ns[i] - (i < last_.stage_ns.size() ? last_.stage_ns[i] : 0);
+      s.stage_ms.emplace_back(
+          ps.stages[i].name,
+          runs ? static_cast<double>(ns) * 1e-6 / static_cast<double>(runs) : 0.0);
     }
     s.packets_in = now.packets_in - last_.packets_in;
     s.packets_out = now.packets_out - last_.packets_out;
@@ -448,8 +473,10 @@ class Daemon {
   /// Asio thread, at exit: logs the totals and writes logging.latency_histogram_path.
   void finish_latency() {
     const StatusSample::Latency t = summarize(latency_total_);
-    spdlog::info("latency capture -> output over {} frames: p50 {:.2f} ms, p99 {:.2f} ms, max "
-                 "{:.2f} ms", t.count, t.p50_ms, t.p99_ms, t.max_ms);
+    spdlog::info(
+        "latency capture -> output over {} frames: p50 {:.2f} ms, p99 {:.2f} ms, max "
+        "{:.2f} ms",
+        t.count, t.p50_ms, t.p99_ms, t.max_ms);
     const std::string& path = handover_.current()->logging.latency_histogram_path;
     if (path.empty()) return;
     if (const std::string err = write_histogram_csv_file(latency_total_, "ms", path);
@@ -496,10 +523,10 @@ class Daemon {
   std::chrono::microseconds watchdog_period_{0};
   PacketCounters packets_;
   io::CaptureThread* capture_ = nullptr;
-  net::HeadingReceiver* receiver_ = nullptr;  // null when no robots are configured
-  pose::PoseSender* sender_ = nullptr;        // null when pose_output is disabled
+  net::HeadingReceiver* receiver_ = nullptr;       // null when no robots are configured
+  pose::PoseSender* sender_ = nullptr;             // null when pose_output is disabled
   liveview::LiveViewServer* live_view_ = nullptr;  // null when live_view is disabled
-  record::Recorder* recorder_ = nullptr;      // null when recording is disabled
+  record::Recorder* recorder_ = nullptr;           // null when recording is disabled
   Pipeline* pipeline_ = nullptr;
   io::SpscQueue<Frame>* queue_ = nullptr;
   Totals last_;
@@ -555,8 +582,8 @@ int daemon_main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  spdlog::set_level(spdlog::level::from_str(opt.log_level.empty() ? cfg->logging.level
-                                                                  : opt.log_level));
+  spdlog::set_level(
+      spdlog::level::from_str(opt.log_level.empty() ? cfg->logging.level : opt.log_level));
   try {
     Daemon d(opt, cfg);
     return d.run();

@@ -55,23 +55,32 @@ void LiveHeadingSender::enqueue(const std::vector<HeadingMessage>& messages) {
   }
 }
 
+std::vector<HeadingMessage> LiveHeadingSender::take_due(TimeNs now_ns) {
+  std::vector<HeadingMessage> due;
+  while (!queue_.empty() && queue_.front().recv_stamp_ns <= now_ns) {
+    due.push_back(queue_.front());
+    queue_.pop_front();
+  }
+  return due;
+}
+
+bool LiveHeadingSender::send(const HeadingMessage& m) {
+  const auto r = std::find_if(robots_.begin(), robots_.end(),
+                              [&](const Robot& x) { return x.id == m.robot_id; });
+  if (r == robots_.end()) return false;
+  ++r->msg_id;
+  ++r->counter;  // the reference starts its per-topic counter at 1
+  if (r->sender->send(heading_datagrams(m, r->msg_id, r->counter), dest_).is_ok()) {
+    ++counters_.sent;
+    return true;
+  }
+  ++counters_.errors;
+  return false;
+}
+
 int LiveHeadingSender::send_due(TimeNs now_ns) {
   int n = 0;
-  while (!queue_.empty() && queue_.front().recv_stamp_ns <= now_ns) {
-    const HeadingMessage m = queue_.front();
-    queue_.pop_front();
-    const auto r = std::find_if(robots_.begin(), robots_.end(),
-                                [&](const Robot& x) { return x.id == m.robot_id; });
-    if (r == robots_.end()) continue;
-    ++r->msg_id;
-    ++r->counter;  // the reference starts its per-topic counter at 1
-    if (r->sender->send(heading_datagrams(m, r->msg_id, r->counter), dest_).is_ok()) {
-      ++counters_.sent;
-      ++n;
-    } else {
-      ++counters_.errors;
-    }
-  }
+  for (const HeadingMessage& m : take_due(now_ns)) n += send(m) ? 1 : 0;
   return n;
 }
 

@@ -806,6 +806,9 @@ World& World::operator=(World&&) noexcept = default;
 
 bool World::done() const { return impl_->frame >= impl_->frames; }
 int World::frame_index() const { return impl_->frame; }
+TimeNs World::next_stamp_ns() const {
+  return impl_->opt.start_ns + from_seconds(impl_->frame * impl_->dt);
+}
 int World::frame_count() const { return impl_->frames; }
 const SimCamera& World::camera() const { return impl_->cam; }
 const Scenario& World::scenario() const { return impl_->sc; }

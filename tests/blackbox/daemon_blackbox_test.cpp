@@ -2,6 +2,7 @@
 // child processes, observed through their output, signals and exit codes.
 // Times are only generous hang guards; measured figures are printed.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -9,18 +10,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <gtest/gtest.h>
-
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <string>
 #include <vector>
 
 #include "blackbox/proc.hpp"
-
-#include <opencv2/videoio.hpp>
 
 namespace {
 namespace fs = std::filesystem;
@@ -51,9 +51,11 @@ class Blackbox : public ::testing::Test {
   }
   static std::string live_config(const std::string& extra_logging = "status_period_s: 0.2") {
     return "source:\n"
-           "  uri: \"gst:videotestsrc is-live=true ! video/x-raw,width=320,height=240,framerate=30/1"
+           "  uri: \"gst:videotestsrc is-live=true ! "
+           "video/x-raw,width=320,height=240,framerate=30/1"
            " ! videoconvert ! appsink max-buffers=2 drop=true\"\n"
-           "logging:\n  " + extra_logging + "\n";
+           "logging:\n  " +
+           extra_logging + "\n";
   }
   fs::path dir_;
 };
@@ -89,8 +91,10 @@ TEST_F(Blackbox, EveryShippedConfigChecksOk) {
   std::vector<std::string> args = {TWINSIGHT_CLI_PATH, "check-config"};
   for (const auto& e : fs::recursive_directory_iterator(root)) {
     const std::string p = e.path().string();
-    if (p.find("/config/scenarios/") != std::string::npos || e.path().extension() != ".yaml") continue;
-    if (p.find("/config/track_mot.yaml") != std::string::npos) continue;  // a `twinsight track` config
+    if (p.find("/config/scenarios/") != std::string::npos || e.path().extension() != ".yaml")
+      continue;
+    if (p.find("/config/track_mot.yaml") != std::string::npos)
+      continue;  // a `twinsight track` config
     args.push_back(p);
   }
   ASSERT_GE(args.size(), 7U);  // twinsight.yaml + 4 examples
@@ -104,6 +108,15 @@ TEST_F(Blackbox, BadCommandLineExits2) {
   Proc p({TWINSIGHTD_PATH, "--frobnicate"});
   EXPECT_EQ(p.wait_exit(30), 2);
   EXPECT_NE(p.output().find("usage"), std::string::npos);
+}
+
+TEST_F(Blackbox, BadRunForFramesExits2NamingTheValue) {
+  for (const char* v : {"0", "-3", "12x", "2000000000"}) {
+    Proc p({TWINSIGHTD_PATH, "--run-for-frames", v});
+    EXPECT_EQ(p.wait_exit(30), 2) << v;
+    EXPECT_NE(p.output().find(std::string("--run-for-frames: got '") + v + "'"), std::string::npos)
+        << p.output();
+  }
 }
 
 TEST_F(Blackbox, MissingCameraAtStartUpExits2WithClearError) {
@@ -215,6 +228,28 @@ TEST_F(Blackbox, VideoFileRunsToTheEndAndExits0) {
   EXPECT_NE(p.output().find("45 frames captured"), std::string::npos) << p.output();
 }
 
+TEST_F(Blackbox, RunForFramesStopsAfterExactlyThatManyFrames) {
+  // A folder of 45 frames that would loop forever (on_end: reopen); the pipeline takes every
+  // frame (consume: oldest), so the stop is at frame 20 whatever the machine's speed.
+  const fs::path frames = dir_ / "frames";
+  fs::create_directories(frames);
+  for (int i = 0; i < 45; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%04d.png", i);
+    ASSERT_TRUE(
+        cv::imwrite((frames / name).string(), cv::Mat(60, 80, CV_8UC3, cv::Scalar(i, 9, 90))));
+  }
+  const std::string cfg =
+      write("frames.yaml", "source:\n  uri: 'folder:" + frames.string() +
+                               "'\n  on_end: reopen\npipeline:\n"
+                               "  consume: oldest\n  queue_capacity_frames: 64\n");
+  Proc p({TWINSIGHTD_PATH, "--config", cfg, "--run-for-frames", "20"});
+  EXPECT_EQ(p.wait_exit(120), 0) << p.output();
+  EXPECT_NE(p.output().find("--run-for-frames 20 processed, stopping"), std::string::npos)
+      << p.output();
+  EXPECT_NE(p.output().find(" 20 processed,"), std::string::npos) << p.output();
+}
+
 TEST_F(Blackbox, RunForSecondsOnTheEmbeddedDefault) {
   // No --config and (normally) no /etc/twinsight/twinsight.yaml: the embedded default.
   if (fs::exists("/etc/twinsight/twinsight.yaml")) GTEST_SKIP() << "/etc config present";
@@ -239,7 +274,8 @@ TEST_F(Blackbox, SystemdNotifyReadyStatusAndWatchdog) {
   std::string got;
   int watchdogs = 0;
   const auto deadline = Clock::now() + std::chrono::seconds(30);
-  while (Clock::now() < deadline && (watchdogs < 3 || got.find("STATUS=streaming:") == std::string::npos)) {
+  while (Clock::now() < deadline &&
+         (watchdogs < 3 || got.find("STATUS=streaming:") == std::string::npos)) {
     pollfd pfd{fd, POLLIN, 0};
     if (::poll(&pfd, 1, 100) <= 0) continue;
     char buf[512];
@@ -266,9 +302,9 @@ TEST_F(Blackbox, ListenReceivesTheDaemonsAuthenticatedPosePackets) {
   const std::string key = write("team.key", "00112233445566778899aabbccddeeff0011223344556677\n");
   fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
   const int port = 17600 + static_cast<int>(::getpid() % 300);
-  const std::string cfg = write(
-      "pose.yaml", live_config() + "pose_output:\n  enabled: true\n  port: " +
-                       std::to_string(port) + "\n  key_file: " + key + "\n");
+  const std::string cfg =
+      write("pose.yaml", live_config() + "pose_output:\n  enabled: true\n  port: " +
+                             std::to_string(port) + "\n  key_file: " + key + "\n");
   Proc listen({TWINSIGHT_CLI_PATH, "listen", "--key", key, "--port", std::to_string(port),
                "--count", "3", "--timeout-s", "60"});
   Proc d({TWINSIGHTD_PATH, "--config", cfg, "--run-for-s", "30"});

@@ -27,18 +27,16 @@ class FaultBlackbox : public DirFixture {
 };
 
 TEST_F(FaultBlackbox, CameraVanishesMidStreamAndComesBack) {
-  const std::string cfg = write(
-      "vanish.yaml",
-      config("  reopen_initial_ms: 50\n  reopen_max_ms: 200\n"
-             "  fault: {vanish_after_frames: 20, vanish_for_ms: 400}\n",
-             ""));
+  const std::string cfg =
+      write("vanish.yaml", config("  reopen_initial_ms: 50\n  reopen_max_ms: 200\n"
+                                  "  fault: {vanish_after_frames: 20, vanish_for_ms: 400}\n",
+                                  ""));
   Proc d({TWINSIGHTD_PATH, "--config", cfg});
   ASSERT_NE(d.wait_for("ready:", 30), std::string::npos) << d.output();
   const std::size_t gone = d.wait_for("vanished after 20 frames (injected fault", 60);
   ASSERT_NE(gone, std::string::npos) << d.output();
   // Refused while away (400 ms > the 50 ms first backoff), then reopened by itself.
-  EXPECT_NE(d.wait_for("not present (injected fault", 30, gone), std::string::npos)
-      << d.output();
+  EXPECT_NE(d.wait_for("not present (injected fault", 30, gone), std::string::npos) << d.output();
   const std::size_t back = d.wait_for("reopened", 30, gone);
   ASSERT_NE(back, std::string::npos) << d.output();
   // Frames flow again: a later full status period streaming with frames processed.
@@ -94,41 +92,43 @@ TEST_F(FaultBlackbox, MulticastSendFailuresAreCountedAndFramesKeepFlowing) {
 TEST_F(FaultBlackbox, HeadingFloodIsCountedAndSurvived) {
   const int heading_port = test_port(20000, 1);
   const int robot_port = test_port(20000, 2);
-  const std::string cfg = write(
-      "flood.yaml",
-      config("", "heading_receiver:\n  bind_address: 127.0.0.1\n  port: " +
-                     std::to_string(heading_port) +
-                     "\n  robots:\n    - {id: 1, address: 127.0.0.1, port: " +
-                     std::to_string(robot_port) + "}\n"));
+  const std::string cfg =
+      write("flood.yaml", config("", "heading_receiver:\n  bind_address: 127.0.0.1\n  port: " +
+                                         std::to_string(heading_port) +
+                                         "\n  robots:\n    - {id: 1, address: 127.0.0.1, port: " +
+                                         std::to_string(robot_port) + "}\n"));
   Proc d({TWINSIGHTD_PATH, "--config", cfg});
   ASSERT_NE(d.wait_for("heading receiver on", 30), std::string::npos) << d.output();
   ASSERT_NE(d.wait_for("state=streaming", 30), std::string::npos) << d.output();
   // 2 s at 10,000 datagrams/s from an unknown sender, then 1 s from the configured robot.
-  Proc stranger({TWINSIGHT_CLI_PATH, "flood", "--port", std::to_string(heading_port),
-                 "--rate-hz", "10000", "--count", "20000", "--duration-s", "30"});
+  Proc stranger({TWINSIGHT_CLI_PATH, "flood", "--port", std::to_string(heading_port), "--rate-hz",
+                 "10000", "--count", "20000", "--duration-s", "30"});
   EXPECT_EQ(stranger.wait_exit(60), 0) << stranger.output();
   EXPECT_NE(stranger.output().find("flood: sent=20000 errors=0"), std::string::npos)
       << stranger.output();
   Proc robot({TWINSIGHT_CLI_PATH, "flood", "--port", std::to_string(heading_port), "--from-port",
-              std::to_string(robot_port), "--rate-hz", "10000", "--count", "10000",
-              "--duration-s", "30"});
+              std::to_string(robot_port), "--rate-hz", "10000", "--count", "10000", "--duration-s",
+              "30"});
   EXPECT_EQ(robot.wait_exit(60), 0) << robot.output();
   EXPECT_NE(robot.output().find("flood: sent=10000"), std::string::npos) << robot.output();
+  d.pump(0.5);  // what the daemon printed during the flood is still in the pipe
   const std::size_t after = d.output().size();
-  // Still streaming after the flood; the strangers were counted (loopback may drop some when
-  // the socket buffer overflows: counted as far as they arrived, never more than sent).
+  // Still streaming after the flood: frames come out in a period after the strangers were
+  // counted (the first such period; a slow build may have periods without a frame, so no
+  // particular period is asked for). Loopback may drop some when the socket buffer
+  // overflows: counted as far as they arrived, never more than sent.
   std::string line;
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < 300 && line.empty(); ++i) {  // 60 s hang guard
     d.pump(0.2);
-    const auto lines = status_lines(d.output(), after);
-    if (lines.size() >= 2) {
-      line = lines.back();
-      break;
+    for (const std::string& l : status_lines(d.output(), after)) {
+      if (field(l, "unknown_sender=") > 0.0 && field(l, "fps_out=") > 0.0) {
+        line = l;
+        break;
+      }
     }
   }
-  ASSERT_FALSE(line.empty()) << d.output();
+  ASSERT_FALSE(line.empty()) << "no frame out after the strangers were counted\n" << d.output();
   EXPECT_NE(line.find("state=streaming"), std::string::npos) << line;
-  EXPECT_GT(field(line, "fps_out="), 0.0) << line;
   const double unknown = field(line, "unknown_sender=");
   EXPECT_GT(unknown, 0.0) << line;
   EXPECT_LE(unknown, 20000.0) << line;

@@ -1,19 +1,17 @@
 // Black-box test of twinsightd's recording: the daemon renders the synthetic
 // world live (sim: source, robots broadcasting NimbRo datagrams over loopback),
 // records for a few seconds, and the recording replays through the tools.
-// The run time is only a bound of the daemon's run (--run-for-s), not a check.
+// The daemon stops after a number of processed frames (--run-for-frames), not a time.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <gtest/gtest.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core.hpp>
 #include <set>
 #include <string>
 
-#include <opencv2/core.hpp>
-
+#include "blackbox/proc.hpp"
 #include "twinsight/dataset/sequence.hpp"
 #include "twinsight/record/datagram_log.hpp"
 #include "twinsight/replay/replay.hpp"
@@ -22,8 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(RecordingBlackbox, DaemonRecordsFramesAndDatagramsThatReplay) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("twinsight_bb_rec_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("twinsight_bb_rec_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const int port = 20000 + static_cast<int>(::getpid() % 20000);  // apart from other runs
@@ -41,10 +39,10 @@ TEST(RecordingBlackbox, DaemonRecordsFramesAndDatagramsThatReplay) {
     }
     f << "recording: {enabled: true, dir: " << (dir / "recs").string() << ", max_size_mb: 500}\n";
   }
-  const std::string log = (dir / "daemon.log").string();
-  const std::string cmd = std::string(TWINSIGHTD_PATH) + " --config " + cfg +
-                          " --run-for-s 4 > " + log + " 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << std::ifstream(log).rdbuf();
+  // 30 processed frames (about 1 s at the scenario's pace, longer on a slow or TSan build):
+  // the run's end does not depend on the machine's speed.
+  twinsight::blackbox::Proc d({TWINSIGHTD_PATH, "--config", cfg, "--run-for-frames", "30"});
+  ASSERT_EQ(d.wait_exit(300), 0) << d.output();  // a hang guard only
 
   std::vector<fs::path> recs;
   for (const auto& e : fs::directory_iterator(dir / "recs")) recs.push_back(e.path());
@@ -52,7 +50,8 @@ TEST(RecordingBlackbox, DaemonRecordsFramesAndDatagramsThatReplay) {
   const std::string rec = recs[0].string();
   EXPECT_EQ(recs[0].filename().string().rfind("rec-", 0), 0U);
   const twinsight::dataset::Sequence seq = twinsight::dataset::load_sequence(rec);
-  ASSERT_GT(seq.frames.size(), 5U);  // some frames, whatever the machine's speed
+  // Every processed frame is recorded unless the writer fell behind (counted as a drop).
+  ASSERT_GT(seq.frames.size(), 5U) << d.output();
   EXPECT_FALSE(seq.load_frame(0).empty());
   EXPECT_TRUE(fs::exists(rec + "/camera.yaml"));
   const auto dgs = twinsight::record::read_datagram_log(rec + "/datagrams.jsonl");

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <boost/asio/ip/udp.hpp>
+#include <chrono>
+#include <thread>
 
 #include "twinsight/net/reassembler.hpp"
 
@@ -90,11 +92,36 @@ TEST(LiveSim, RendersFramesAndSendsBroadcasts) {
     EXPECT_GT(f.stamp_ns, prev);
     prev = f.stamp_ns;
   }
-  ASSERT_NE(live.sender_counters(), nullptr);
-  EXPECT_GT(live.sender_counters()->sent, 5U);
+  EXPECT_GT(live.sender_counters().sent, 5U);
   EXPECT_LT(rx.available(), 100000U);
   EXPECT_GT(rx.available(), 0U);
   EXPECT_THROW(LiveSim(LiveSimConfig{"no_such_scenario"}), std::runtime_error);
+}
+
+TEST(LiveSim, ALateReaderMissesFramesAndTheStampsKeepRealTime) {
+  // Paced: a reader 300 ms late (ten frame periods at 30 fps) gets the frame due now, not
+  // the next one in line; the missed ones leave a gap in the sequence numbers.
+  LiveSimConfig c;
+  c.scenario = "crossing";
+  c.heading_address = "";  // no broadcasts needed
+  c.width_px = 160;
+  c.height_px = 90;
+  LiveSim live(c);
+  Frame f;
+  ASSERT_TRUE(live.read(f).is_ok());
+  ASSERT_TRUE(live.read(f).is_ok());
+  const std::uint64_t seq_before = f.seq;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const TimeNs late_ns = monotonic_now();
+  ASSERT_TRUE(live.read(f).is_ok());
+  const TimeNs period_ns = from_seconds(1.0 / live.scenario().fps);
+  // The returned frame's instant is at most one period before the read began...
+  EXPECT_GT(f.stamp_ns, late_ns - period_ns);
+  // ...so at least (300 ms - one period) / period frames were skipped.
+  const auto min_skipped = static_cast<std::uint64_t>((from_seconds(0.3) - period_ns) / period_ns);
+  EXPECT_GE(live.frames_skipped(), min_skipped);
+  EXPECT_EQ(f.seq, seq_before + 1 + live.frames_skipped());
+  EXPECT_EQ(live.last().index, static_cast<int>(f.seq));  // the world's own frame index
 }
 
 }  // namespace

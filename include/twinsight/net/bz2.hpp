@@ -1,5 +1,6 @@
-// bz2 (libbz2) compression for NimbRo payloads. Pure functions; thread-safe
-// (no shared state). Hot path: results are enums, nothing throws.
+// bz2 (libbz2) compression for NimbRo payloads. Pure functions; thread-safe (no shared
+// state: libbz2's work buffers are cached per thread). Hot path: results are enums,
+// nothing throws.
 #pragma once
 #include <cstddef>
 #include <cstdint>

@@ -49,8 +49,15 @@ class LiveHeadingSender {
   /// Queues the broadcasts of one World step (lost ones are counted and dropped).
   void enqueue(const std::vector<HeadingMessage>& messages);
   /// Sends every queued message with recv_stamp_ns <= now_ns (sim clock);
-  /// returns how many were sent. Never throws.
+  /// returns how many were sent. Never throws. Same as send() over take_due().
   int send_due(TimeNs now_ns);
+  /// Removes and returns the queued messages with recv_stamp_ns <= now_ns, oldest first.
+  /// Touches only the queue (and `dropped` in enqueue()): a caller may guard the queue and
+  /// the sockets with different locks.
+  std::vector<HeadingMessage> take_due(TimeNs now_ns);
+  /// Sends one message from its robot's socket; counts it as sent or as an error (an unknown
+  /// robot id is neither). Touches only the sockets and the `sent` / `errors` counters.
+  bool send(const HeadingMessage& m);
 
   /// The source endpoint of a robot (configure the receiver's robot map with it).
   [[nodiscard]] boost::asio::ip::udp::endpoint source_of(int robot_id) const;

@@ -70,6 +70,8 @@ class World {
   SimFrame skip();
   [[nodiscard]] bool done() const;
   [[nodiscard]] int frame_index() const;
+  /// Sim clock of the frame the next step() or skip() makes, ns.
+  [[nodiscard]] TimeNs next_stamp_ns() const;
   [[nodiscard]] int frame_count() const;
   /// The camera at render size (write it as camera.yaml of a sequence).
   [[nodiscard]] const SimCamera& camera() const;
