@@ -150,11 +150,6 @@ void FrameProcessor::track(TimeNs stamp, FrameOutput& out) {
 
 void FrameProcessor::filter_headings(TimeNs stamp, FrameOutput& out) {
   if (!heading_ || !cfg_.heading.filter.enabled) return;
-  const auto apply = [](const heading::FilteredHeading& f, Observation& o) {
-    o.rel_heading_rad = f.rel_heading_rad;
-    o.heading_confidence = f.confidence;
-    if (o.ground_status == GroundStatus::kValid) o.abs_heading_rad = f.abs_heading_rad;
-  };
   std::vector<int> live;
   live.reserve(out.tracklets.size());
   std::vector<char> used(out.observations.size(), 0);
@@ -162,25 +157,20 @@ void FrameProcessor::filter_headings(TimeNs stamp, FrameOutput& out) {
     live.push_back(t.id);
     if (t.history.empty()) continue;
     track::TrackletSample& now = t.history.front();
-    if (now.detected && now.stamp_ns == stamp && now.obs.has_heading) {
-      for (std::size_t j = 0; j < out.observations.size() && j < raw_headings_.size(); ++j) {
-        Observation& o = out.observations[j];
-        if (used[j] != 0 || !o.has_heading || !(o.box == now.obs.box)) continue;
-        used[j] = 1;
-        const double bearing = o.ground_status == GroundStatus::kValid
-                                   ? o.bearing_rad
-                                   : camera_.bearing(o.foot_px);
-        const heading::FilteredHeading f = heading_filters_.update(
-            t.id, stamp, raw_headings_[j], observer_heading_rad_ + bearing, 1.0);
-        apply(f, o);
-        break;
-      }
-    }
-    for (track::TrackletSample& s : t.history) {
-      if (!s.detected || !s.obs.has_heading) continue;
-      if (const heading::FilteredHeading* f = heading_filters_.find(t.id, s.stamp_ns)) {
-        apply(*f, s.obs);
-      }
+    if (!now.detected || now.stamp_ns != stamp || !now.obs.has_heading) continue;
+    for (std::size_t j = 0; j < out.observations.size() && j < raw_headings_.size(); ++j) {
+      Observation& o = out.observations[j];
+      if (used[j] != 0 || !o.has_heading || !(o.box == now.obs.box)) continue;
+      used[j] = 1;
+      const double bearing =
+          o.ground_status == GroundStatus::kValid ? o.bearing_rad : camera_.bearing(o.foot_px);
+      const heading::FilteredHeading f = heading_filters_.update(
+          t.id, stamp, raw_headings_[j], observer_heading_rad_ + bearing, 1.0);
+      const track::HeadingAmendment h{f.rel_heading_rad, f.abs_heading_rad, f.confidence};
+      track::apply_heading(h, o);
+      track::apply_heading(h, now.obs);  // this frame's copy; the tracker keeps it for later frames
+      (void)tracker_.amend_newest_heading(t.id, stamp, h);
+      break;
     }
   }
   heading_filters_.retain(live);

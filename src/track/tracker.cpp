@@ -51,6 +51,22 @@ TrackerConfig parse_tracker_config(const config::Map& m) {
   return c;
 }
 
+void apply_heading(const HeadingAmendment& h, Observation& obs) {
+  obs.rel_heading_rad = h.rel_heading_rad;
+  obs.heading_confidence = h.confidence;
+  if (obs.ground_status == GroundStatus::kValid) obs.abs_heading_rad = h.abs_heading_rad;
+}
+
+const char* to_string(AmendResult r) {
+  switch (r) {
+    case AmendResult::kAmended: return "amended";
+    case AmendResult::kUnknownTrack: return "unknown_track";
+    case AmendResult::kNoSample: return "no_sample";
+    case AmendResult::kNoHeading: return "no_heading";
+  }
+  return "?";
+}
+
 Tracker::Tracker(TrackerConfig config, cv::Size image_size)
     : config_(std::move(config)),
       c_max_px_(std::hypot(static_cast<double>(image_size.width),
@@ -60,6 +76,19 @@ Tracker::Tracker(TrackerConfig config, cv::Size image_size)
                                 std::to_string(image_size.width) + "x" +
                                 std::to_string(image_size.height));
   }
+}
+
+AmendResult Tracker::amend_newest_heading(int id, TimeNs stamp, const HeadingAmendment& h) {
+  // tracklets_ is sorted by id (new ids are appended, removal keeps the order).
+  const auto it = std::lower_bound(tracklets_.begin(), tracklets_.end(), id,
+                                   [](const Tracklet& t, int v) { return t.id < v; });
+  if (it == tracklets_.end() || it->id != id) return AmendResult::kUnknownTrack;
+  if (it->history.empty()) return AmendResult::kNoSample;
+  TrackletSample& now = it->history.front();
+  if (!now.detected || now.stamp_ns != stamp) return AmendResult::kNoSample;
+  if (!now.obs.has_heading) return AmendResult::kNoHeading;
+  apply_heading(h, now.obs);
+  return AmendResult::kAmended;
 }
 
 void Tracker::set_config(const TrackerConfig& config) {

@@ -193,5 +193,87 @@ TEST(TrackerConfig, ParsesAndValidates) {
   EXPECT_THROW(Tracker(TrackerConfig{}, {0, 480}), std::invalid_argument);
 }
 
+// A detection with a heading (and a valid ground point when `ground`).
+Observation headed(float cx, float cy, double rel_rad, bool ground = true) {
+  Observation o = det(cx, cy);
+  o.has_heading = true;
+  o.rel_heading_rad = rel_rad;
+  o.heading_confidence = 0.25;
+  o.abs_heading_rad = rel_rad + 1.0;
+  o.ground_status = ground ? GroundStatus::kValid : GroundStatus::kAboveHorizon;
+  return o;
+}
+
+TEST(TrackerAmend, AmendsTheNewestSampleOfTheRightTracklet) {
+  Tracker tr(base(), {640, 480});
+  tr.update({headed(100, 100, 0.1), headed(400, 300, 0.2)}, 0);
+  const auto& ts = tr.update({headed(102, 100, 0.3), headed(402, 300, 0.4)}, kFrame);
+  ASSERT_EQ(ts.size(), 2u);
+  EXPECT_EQ(tr.amend_newest_heading(1, kFrame, {-1.5, 2.5, 0.9}), AmendResult::kAmended);
+  const Observation& amended = tr.tracklets()[1].history.front().obs;
+  EXPECT_EQ(amended.rel_heading_rad, -1.5);
+  EXPECT_EQ(amended.abs_heading_rad, 2.5);
+  EXPECT_EQ(amended.heading_confidence, 0.9);
+  EXPECT_EQ(amended.box, headed(402, 300, 0.4).box);  // nothing else changes
+  // The older sample and the other tracklet keep their headings.
+  EXPECT_EQ(tr.tracklets()[1].history[1].obs.rel_heading_rad, 0.2);
+  const Observation& other = tr.tracklets()[0].history.front().obs;
+  EXPECT_EQ(other.rel_heading_rad, 0.3);
+  EXPECT_EQ(other.heading_confidence, 0.25);
+  EXPECT_EQ(&ts, &tr.tracklets());  // update()'s reference sees the amendment
+}
+
+TEST(TrackerAmend, UnknownIdGivesTheStatus) {
+  Tracker tr(base(), {640, 480});
+  EXPECT_EQ(tr.amend_newest_heading(0, 0, {}), AmendResult::kUnknownTrack);  // no tracklet yet
+  tr.update({headed(100, 100, 0.1)}, 0);
+  EXPECT_EQ(tr.amend_newest_heading(7, 0, {}), AmendResult::kUnknownTrack);
+  EXPECT_EQ(tr.amend_newest_heading(-1, 0, {}), AmendResult::kUnknownTrack);
+  EXPECT_STREQ(to_string(AmendResult::kUnknownTrack), "unknown_track");
+  EXPECT_EQ(tr.tracklets()[0].history.front().obs.rel_heading_rad, 0.1);
+}
+
+TEST(TrackerAmend, MissedFrameOrOtherStampGivesNoSample) {
+  Tracker tr(base(), {640, 480});
+  tr.update({headed(100, 100, 0.1)}, 0);
+  EXPECT_EQ(tr.amend_newest_heading(0, kFrame, {}), AmendResult::kNoSample);  // not this stamp
+  tr.update({}, kFrame);  // missed: the newest sample holds no detection
+  ASSERT_EQ(tr.tracklets().size(), 1u);
+  EXPECT_EQ(tr.amend_newest_heading(0, kFrame, {}), AmendResult::kNoSample);
+  EXPECT_EQ(tr.tracklets()[0].history[1].obs.rel_heading_rad, 0.1);
+}
+
+TEST(TrackerAmend, DetectionWithoutHeadingIsNotAmended) {
+  Tracker tr(base(), {640, 480});
+  tr.update({det(100, 100)}, 0);
+  EXPECT_EQ(tr.amend_newest_heading(0, 0, {1.0, 1.0, 1.0}), AmendResult::kNoHeading);
+  EXPECT_EQ(tr.tracklets()[0].history.front().obs.heading_confidence, 0.0);
+}
+
+TEST(TrackerAmend, AbsoluteHeadingOnlyWithAValidGroundPoint) {
+  Tracker tr(base(), {640, 480});
+  tr.update({headed(100, 100, 0.1, /*ground=*/false)}, 0);
+  EXPECT_EQ(tr.amend_newest_heading(0, 0, {0.7, 2.0, 0.5}), AmendResult::kAmended);
+  const Observation& o = tr.tracklets()[0].history.front().obs;
+  EXPECT_EQ(o.rel_heading_rad, 0.7);
+  EXPECT_DOUBLE_EQ(o.abs_heading_rad, 1.1);  // undefined above the horizon: left as it was
+}
+
+TEST(TrackerAmend, LaterFramesSeeTheAmendedValue) {
+  Tracker tr(base(), {640, 480});
+  tr.update({headed(100, 100, 0.1)}, 0);
+  ASSERT_EQ(tr.amend_newest_heading(0, 0, {-0.6, 0.4, 0.8}), AmendResult::kAmended);
+  for (int f = 1; f < 4; ++f) {
+    const std::vector<Tracklet> copy = tr.update({headed(100 + f, 100, 0.1 * f)}, f * kFrame);
+    ASSERT_EQ(copy.size(), 1u);
+    ASSERT_EQ(copy[0].history.size(), static_cast<std::size_t>(f + 1));
+    const Observation& first = copy[0].history.back().obs;  // the frame-0 sample
+    EXPECT_EQ(first.rel_heading_rad, -0.6) << "frame " << f;
+    EXPECT_EQ(first.abs_heading_rad, 0.4);
+    EXPECT_EQ(first.heading_confidence, 0.8);
+    EXPECT_EQ(copy[0].history.front().obs.rel_heading_rad, 0.1 * f);  // newest: raw
+  }
+}
+
 }  // namespace
 }  // namespace twinsight::track

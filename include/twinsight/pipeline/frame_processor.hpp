@@ -94,7 +94,8 @@ class FrameProcessor {
   /// Tracker update, then (heading.filter.enabled) the per-tracklet heading
   /// filter: each associated observation's rel/abs heading and confidence are
   /// replaced by the filtered ones, in out.observations and in the tracklets'
-  /// history (the raw per-frame estimates stay in raw_headings()).
+  /// history (the raw per-frame estimates stay in raw_headings()). The tracker
+  /// keeps the filtered heading of each newest sample (Tracker::amend_newest_heading).
   void track(TimeNs stamp, FrameOutput& out);
   void identify(const ident::HeadingLookup& headings, TimeNs stamp, FrameOutput& out);
 

@@ -54,6 +54,26 @@ struct TrackerConfig {
 /// Reads the keys above (names as the fields) from `m` and calls m.finish().
 TrackerConfig parse_tracker_config(const config::Map& m);
 
+/// A heading that replaces the one a tracklet's newest sample holds (the
+/// per-tracklet heading filter's output, heading/filter.hpp). Plain data.
+struct HeadingAmendment {
+  double rel_heading_rad = 0.0;  ///< Replaces Observation::rel_heading_rad.
+  double abs_heading_rad = 0.0;  ///< Replaces abs_heading_rad where ground_status is kValid.
+  double confidence = 0.0;       ///< Replaces heading_confidence, [0, 1].
+};
+
+/// Writes `h` into `obs` (rel heading and confidence; the absolute heading only
+/// where obs.ground_status == kValid, the only case it is defined).
+void apply_heading(const HeadingAmendment& h, Observation& obs);
+
+enum class AmendResult : std::uint8_t {
+  kAmended,       ///< The newest sample now holds the amended heading.
+  kUnknownTrack,  ///< No live tracklet has this id.
+  kNoSample,      ///< The newest sample is not a detection at this stamp (or no sample).
+  kNoHeading,     ///< The newest sample's detection has no heading (has_heading false).
+};
+const char* to_string(AmendResult r);
+
 /// Per-update counters (cumulative since construction).
 struct TrackerStats {
   std::uint64_t updates = 0;
@@ -73,6 +93,13 @@ class Tracker {
   /// `detections`, runs the lifecycle, and returns the live tracklets (not
   /// kDeleted), sorted by id. The reference stays valid until the next call.
   const std::vector<Tracklet>& update(const std::vector<Observation>& detections, TimeNs stamp);
+
+  /// Amends, in the tracker's own state, the heading of tracklet `id`'s newest
+  /// sample (history.front(), which must be a detection made at `stamp`) with
+  /// apply_heading(), so that tracklets() and the results of later update()s
+  /// carry it. Nothing else changes. Call it between update()s; references from
+  /// update() see the change.
+  AmendResult amend_newest_heading(int id, TimeNs stamp, const HeadingAmendment& h);
 
   /// Takes effect from the next update(); existing filters keep their state.
   void set_config(const TrackerConfig& config);
