@@ -6,7 +6,6 @@
 #include <sstream>
 
 #include "twinsight/core/angle.hpp"
-#include "twinsight/eval/detection_match.hpp"
 #include "twinsight/eval/runner.hpp"
 
 namespace twinsight::eval {
@@ -42,15 +41,7 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
   std::vector<cv::Rect2f> boxes;
   boxes.reserve(dets.size());
   for (const Observation& d : dets) boxes.push_back(d.box);
-  MatchOptions mo;
-  mo.min_iou = opt_.min_iou;
-  mo.min_visible_fraction = opt_.min_visible_fraction;
-  mo.min_distance_m = opt_.min_distance_m;
-  mo.max_distance_m = opt_.max_distance_m;
-  mo.ignore_min_iou = opt_.ignore_min_iou;
-  mo.ignore_min_cover = opt_.ignore_min_cover;
-  mo.fallen_min_iou = opt_.fallen_min_iou;
-  const FrameMatch fm = match_detections(truth, boxes, mo);
+  const FrameMatch fm = match_detections(truth, boxes, opt_.match);
   t_.false_positives += fm.false_positives;
   t_.false_positives_strict += fm.false_positives_strict;
   t_.ignored_detections += fm.ignored;

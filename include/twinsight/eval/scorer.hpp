@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "twinsight/dataset/sequence.hpp"
+#include "twinsight/eval/detection_match.hpp"
 #include "twinsight/metrics/mot_io.hpp"
 #include "twinsight/metrics/mot_metrics.hpp"
 #include "twinsight/pipeline/frame_processor.hpp"
@@ -36,13 +37,9 @@
 namespace twinsight::eval {
 
 struct ScoreOptions {
-  double min_iou = 0.5;
-  double min_visible_fraction = 0.5;
-  double min_distance_m = 1.0;
-  double max_distance_m = 6.0;
-  double ignore_min_iou = 0.3;    ///< See MatchOptions.
-  double ignore_min_cover = 0.5;  ///< See MatchOptions.
-  double fallen_min_iou = 0.3;
+  /// Eligible robots, detection success, false positives, fallen robots
+  /// (min_iou, min_visible_fraction, min/max_distance_m, ignore_*, fallen_min_iou).
+  MatchOptions match;
   double foot_tolerance_px = 8.0;
   double heading_tolerance_rad = 18.0 * 3.14159265358979323846 / 180.0;
   double ground_min_distance_m = 1.0;
