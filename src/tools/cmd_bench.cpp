@@ -19,6 +19,7 @@
 #include "twinsight/net/heading_store.hpp"
 #include "twinsight/pipeline/frame_processor.hpp"
 #include "twinsight/pipeline/pose_builder.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -47,8 +48,8 @@ DetectorRun run_detector(const D& det, const std::vector<cv::Mat>& frames,
   return r;
 }
 
-void usage() {
-  std::fprintf(stderr,
+void usage(std::FILE* out) {
+  std::fprintf(out,
                "usage: twinsight bench --seq DIR [--frames N] [--config FILE] [--baseline MODEL]\n"
                "  Times, on one thread and the same frames: our cascade detector, the OpenCV\n"
                "  HOG+SVM baseline (default data/models/detector_baseline.yml), heading + foot per\n"
@@ -60,22 +61,23 @@ void usage() {
 int cmd_bench(int argc, char** argv) {
   std::string seq_dir, config_path, baseline_path = "data/models/detector_baseline.yml";
   int max_frames = 100;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has = i + 1 < argc;
-    if (a == "--seq" && has) seq_dir = argv[++i];
-    else if (a == "--frames" && has) max_frames = std::atoi(argv[++i]);
-    else if (a == "--config" && has) config_path = argv[++i];
-    else if (a == "--baseline" && has) baseline_path = argv[++i];
-    else {
-      usage();
-      return a == "--help" ? 0 : 2;
+  const CommandInfo command{"twinsight bench", usage, HelpFlags::kLongOnly};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--seq")) {
+      seq_dir = a.value();
+    } else if (a.is("--frames")) {
+      max_frames = a.integer<int>(1);
+    } else if (a.is("--config")) {
+      config_path = a.value();
+    } else if (a.is("--baseline")) {
+      baseline_path = a.value();
+    } else {
+      return false;
     }
-  }
-  if (seq_dir.empty()) {
-    usage();
-    return 2;
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
+  if (seq_dir.empty()) return usage_error(command, "--seq DIR is required");
   cv::setNumThreads(0);  // one thread: OpenCV's own parallel loops off (baseline included)
   try {
     pipeline::ProcessorConfig cfg;

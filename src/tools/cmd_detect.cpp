@@ -10,6 +10,8 @@
 #include <ctime>
 #include <exception>
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +23,7 @@
 #include "twinsight/detect/baseline.hpp"
 #include "twinsight/detect/detector.hpp"
 #include "twinsight/eval/detection_match.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -56,88 +59,67 @@ int cmd_detect(int argc, char** argv) {
   int first = 0, last = -1;
   bool eval = false, quiet = false, errors = false;
   DetectorConfig dc;
-  bool have_min = false, have_max = false, have_scale = false, have_stride = false, have_roi = false,
-       have_nb = false, have_coarse = false, have_refine = false;
-  DetectorConfig over;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        detect_usage(stdout);
-        return 0;
-      } else if (a == "--model") {
-        model_path = next();
-      } else if (a == "--baseline") {
-        baseline_path = next();
-      } else if (a == "--config") {
-        config_path = next();
-      } else if (a == "--image") {
-        images.push_back(next());
-      } else if (a == "--data") {
-        data = next();
-      } else if (a == "--frames") {
-        const std::string r = next();
-        const auto colon = r.find(':');
-        if (colon == std::string::npos) throw std::runtime_error("--frames A:B");
-        first = std::stoi(r.substr(0, colon));
-        last = std::stoi(r.substr(colon + 1));
-      } else if (a == "--eval") {
-        eval = true;
-      } else if (a == "--quiet") {
-        quiet = true;
-      } else if (a == "--errors") {
-        errors = true;
-      } else if (a == "--draw") {
-        draw = next();
-      } else if (a == "--min-h") {
-        over.min_window_h_px = std::stod(next());
-        have_min = true;
-      } else if (a == "--max-h") {
-        over.max_window_h_px = std::stod(next());
-        have_max = true;
-      } else if (a == "--scale") {
-        over.scale_factor = std::stod(next());
-        have_scale = true;
-      } else if (a == "--stride") {
-        over.stride_px = std::stoi(next());
-        have_stride = true;
-      } else if (a == "--coarse-stride") {
-        over.coarse_stride_px = std::stoi(next());
-        have_coarse = true;
-      } else if (a == "--refine-stages") {
-        over.refine_stages = std::stoi(next());
-        have_refine = true;
-      } else if (a == "--roi-v-min") {
-        over.roi_v_min_px = std::stoi(next());
-        have_roi = true;
-      } else if (a == "--neighbors") {
-        over.min_neighbors = std::stoi(next());
-        have_nb = true;
-      } else {
-        throw std::runtime_error("unknown argument '" + a + "'");
-      }
+  std::vector<std::function<void(DetectorConfig&)>> overrides;  // flags over --config's keys
+  const CommandInfo command{"twinsight detect", detect_usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--model")) {
+      model_path = a.value();
+    } else if (a.is("--baseline")) {
+      baseline_path = a.value();
+    } else if (a.is("--config")) {
+      config_path = a.value();
+    } else if (a.is("--image")) {
+      images.push_back(a.value());
+    } else if (a.is("--data")) {
+      data = a.value();
+    } else if (a.is("--frames")) {
+      const std::string r = a.value();
+      const auto colon = r.find(':');
+      if (colon == std::string::npos) a.bad_value(r, "A:B");
+      constexpr int kMin = std::numeric_limits<int>::min(), kMax = std::numeric_limits<int>::max();
+      first = static_cast<int>(parse_integer("--frames A", r.substr(0, colon), kMin, kMax));
+      last = static_cast<int>(parse_integer("--frames B", r.substr(colon + 1), kMin, kMax));
+    } else if (a.is("--eval")) {
+      eval = true;
+    } else if (a.is("--quiet")) {
+      quiet = true;
+    } else if (a.is("--errors")) {
+      errors = true;
+    } else if (a.is("--draw")) {
+      draw = a.value();
+    } else if (a.is("--min-h")) {
+      overrides.push_back([v = a.real()](DetectorConfig& c) { c.min_window_h_px = v; });
+    } else if (a.is("--max-h")) {
+      overrides.push_back([v = a.real()](DetectorConfig& c) { c.max_window_h_px = v; });
+    } else if (a.is("--scale")) {
+      overrides.push_back([v = a.real()](DetectorConfig& c) { c.scale_factor = v; });
+    } else if (a.is("--stride")) {
+      overrides.push_back([v = a.integer<int>()](DetectorConfig& c) { c.stride_px = v; });
+    } else if (a.is("--coarse-stride")) {
+      overrides.push_back([v = a.integer<int>()](DetectorConfig& c) { c.coarse_stride_px = v; });
+    } else if (a.is("--refine-stages")) {
+      overrides.push_back([v = a.integer<int>()](DetectorConfig& c) { c.refine_stages = v; });
+    } else if (a.is("--roi-v-min")) {
+      overrides.push_back([v = a.integer<int>()](DetectorConfig& c) { c.roi_v_min_px = v; });
+    } else if (a.is("--neighbors")) {
+      overrides.push_back([v = a.integer<int>()](DetectorConfig& c) { c.min_neighbors = v; });
+    } else {
+      return false;
     }
-    if (images.empty() && data.empty()) throw std::runtime_error("give --image FILE or --data SEQ_DIR");
-    if (eval && data.empty()) throw std::runtime_error("--eval needs --data");
-    if (!config_path.empty()) dc = parse_detector_config(config::Map::load_file(config_path));
-    if (have_min) dc.min_window_h_px = over.min_window_h_px;
-    if (have_max) dc.max_window_h_px = over.max_window_h_px;
-    if (have_scale) dc.scale_factor = over.scale_factor;
-    if (have_stride) dc.stride_px = over.stride_px;
-    if (have_roi) dc.roi_v_min_px = over.roi_v_min_px;
-    if (have_nb) dc.min_neighbors = over.min_neighbors;
-    if (have_coarse) dc.coarse_stride_px = over.coarse_stride_px;
-    if (have_refine) dc.refine_stages = over.refine_stages;
-    if (!model_path.empty()) dc.model_path = model_path;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight detect: %s\n\n", e.what());
-    detect_usage(stderr);
-    return 2;
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
+  if (images.empty() && data.empty()) {
+    return usage_error(command, "give --image FILE or --data SEQ_DIR");
   }
+  if (eval && data.empty()) return usage_error(command, "--eval needs --data");
+  try {
+    if (!config_path.empty()) dc = parse_detector_config(config::Map::load_file(config_path));
+  } catch (const std::exception& e) {
+    return usage_error(command, e.what());
+  }
+  for (const auto& set : overrides) set(dc);
+  if (!model_path.empty()) dc.model_path = model_path;
   try {
     std::unique_ptr<Detector> cascade;
     std::unique_ptr<BaselineDetector> baseline;

@@ -14,12 +14,13 @@
 #include "twinsight/metrics/mot_io.hpp"
 #include "twinsight/metrics/mot_metrics.hpp"
 #include "twinsight/record/datagram_log.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
 
-void usage() {
-  std::fprintf(stderr,
+void usage(std::FILE* out) {
+  std::fprintf(out,
                "usage: twinsight eval --seq DIR [--seq DIR...] [--config FILE] [--frames N]\n"
                "                      [--out DIR] [--json]\n"
                "       twinsight eval --mot GT_FILE RESULT_FILE\n"
@@ -54,38 +55,29 @@ int cmd_eval(int argc, char** argv) {
   std::string config_path, out_dir;
   int frames = -1;
   bool json = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "--seq") seqs.push_back(next());
-      else if (a == "--config") config_path = next();
-      else if (a == "--out") out_dir = next();
-      else if (a == "--frames") frames = std::stoi(next());
-      else if (a == "--json") json = true;
-      else if (a == "--mot") {
-        const std::string gt = next();
-        return eval_mot(gt, next());
-      } else if (a == "--help" || a == "-h") {
-        usage();
-        return 0;
-      } else {
-        std::fprintf(stderr, "twinsight eval: unknown argument '%s'\n", a.c_str());
-        usage();
-        return 2;
-      }
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "twinsight eval: %s\n", e.what());
-      return 2;
+  std::vector<std::string> mot;  // --mot GT RESULT
+  const CommandInfo command{"twinsight eval", usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--seq")) {
+      seqs.push_back(a.value());
+    } else if (a.is("--config")) {
+      config_path = a.value();
+    } else if (a.is("--out")) {
+      out_dir = a.value();
+    } else if (a.is("--frames")) {
+      frames = a.integer<int>();
+    } else if (a.is("--json")) {
+      json = true;
+    } else if (a.is("--mot")) {
+      mot = {a.value(), a.value()};
+    } else {
+      return false;
     }
-  }
-  if (seqs.empty()) {
-    usage();
-    return 2;
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
+  if (!mot.empty()) return eval_mot(mot[0], mot[1]);
+  if (seqs.empty()) return usage_error(command, "give --seq DIR or --mot GT RESULT");
   try {
     pipeline::ProcessorConfig cfg;
     net::HeadingStoreConfig hcfg;

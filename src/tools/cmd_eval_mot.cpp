@@ -2,12 +2,12 @@
 // scores MOTChallenge results against ground truth (CLEAR MOT, IDF1, HOTA;
 // see metrics/mot_metrics.hpp) and prints the metrics table.
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
 
 #include "twinsight/metrics/mot_metrics.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -42,40 +42,22 @@ int cmd_eval_mot(int argc, char** argv) {
   std::vector<std::string> files;
   metrics::MotEvalOptions opt;
   int decimals = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      eval_mot_usage(stdout);
-      return 0;
+  const CommandInfo command{"twinsight eval-mot", eval_mot_usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--iou")) {
+      opt.iou_threshold = a.real(1e-9, 1.0);  // (0, 1]
+    } else if (a.is("--decimals")) {
+      decimals = a.integer(0, 8);
+    } else if (a.is_flag()) {
+      return false;
+    } else {
+      files.push_back(a.arg());
     }
-    if (a == "--iou" || a == "--decimals") {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "twinsight eval-mot: %s needs a value\n", a.c_str());
-        return 2;
-      }
-      const double v = std::atof(argv[++i]);
-      if (a == "--iou") {
-        if (!(v > 0.0 && v <= 1.0)) {
-          std::fprintf(stderr, "twinsight eval-mot: --iou must be in (0, 1]\n");
-          return 2;
-        }
-        opt.iou_threshold = v;
-      } else {
-        decimals = static_cast<int>(v);
-        if (decimals < 0 || decimals > 8) decimals = 1;
-      }
-      continue;
-    }
-    if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "twinsight eval-mot: unknown option '%s'\n", a.c_str());
-      eval_mot_usage(stderr);
-      return 2;
-    }
-    files.push_back(a);
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
   if (files.empty() || files.size() % 2 != 0) {
-    eval_mot_usage(stderr);
-    return 2;
+    return usage_error(command, "give GT RESULT pairs of files");
   }
   try {
     std::vector<metrics::SequenceReport> reports;

@@ -2,15 +2,13 @@
 // second) to a daemon's heading port, for reliability tests (see net/flood.hpp and
 // scripts/flood_bench).
 #include <atomic>
-#include <cerrno>
-#include <cmath>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
-#include <string_view>
 
 #include "twinsight/net/flood.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -33,72 +31,40 @@ constexpr const char* kFloodUsage =
     "Prints 'flood: sent=N errors=E elapsed_s=T rate_hz=R'. SIGINT/SIGTERM stop early.\n"
     "Exits 0, 1 when the socket cannot be bound, 2 on bad usage.\n";
 
+void flood_usage(std::FILE* out) { std::fputs(kFloodUsage, out); }
+
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
-
-bool number(const char* s, double min, double max, double& out) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s, &end);
-  if (errno != 0 || end == s || *end != '\0' || !std::isfinite(v) || v < min || v > max) {
-    return false;
-  }
-  out = v;
-  return true;
-}
 
 }  // namespace
 
 int cmd_flood(int argc, char** argv) {
   net::FloodOptions o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::fputs(kFloodUsage, stdout);
-      return 0;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "flood: unknown option or missing value '%s'\n\n%s", argv[i],
-                   kFloodUsage);
-      return 2;
-    }
-    const char* v = argv[++i];
-    double d = 0.0;
-    bool ok = true;
-    if (a == "--to") {
-      o.to_address = v;
-    } else if (a == "--from") {
-      o.from_address = v;
-    } else if (a == "--port") {
-      ok = number(v, 1, 65535, d) && d == std::floor(d);
-      o.to_port = static_cast<int>(d);
-    } else if (a == "--from-port") {
-      ok = number(v, 0, 65535, d) && d == std::floor(d);
-      o.from_port = static_cast<int>(d);
-    } else if (a == "--rate-hz") {
-      ok = number(v, 1e-3, 1e7, d);
-      o.rate_hz = d;
-    } else if (a == "--duration-s") {
-      ok = number(v, 0, 1e6, d);
-      o.duration_s = d;
-    } else if (a == "--count") {
-      ok = number(v, 0, 1e12, d) && d == std::floor(d);
-      o.count = static_cast<std::uint64_t>(d);
-    } else if (a == "--heading-rad") {
-      ok = number(v, -7, 7, d);
-      o.heading_rad = d;
-    } else if (a == "--stamp-offset-s") {
-      ok = number(v, -1e6, 1e6, d);
-      o.stamp_offset_s = d;
+  const ArgsRead read = read_args(argc, argv, {"flood", flood_usage}, [&](ArgReader& a) {
+    if (a.is("--to")) {
+      o.to_address = a.value();
+    } else if (a.is("--from")) {
+      o.from_address = a.value();
+    } else if (a.is("--port")) {
+      o.to_port = a.integer(1, 65535);
+    } else if (a.is("--from-port")) {
+      o.from_port = a.integer(0, 65535);
+    } else if (a.is("--rate-hz")) {
+      o.rate_hz = a.real(1e-3, 1e7);
+    } else if (a.is("--duration-s")) {
+      o.duration_s = a.real(0, 1e6);
+    } else if (a.is("--count")) {
+      o.count = a.integer<std::uint64_t>(0, 1'000'000'000'000);
+    } else if (a.is("--heading-rad")) {
+      o.heading_rad = a.real(-7, 7);
+    } else if (a.is("--stamp-offset-s")) {
+      o.stamp_offset_s = a.real(-1e6, 1e6);
     } else {
-      std::fprintf(stderr, "flood: unknown option '%s'\n\n%s", argv[i - 1], kFloodUsage);
-      return 2;
+      return false;
     }
-    if (!ok) {
-      std::fprintf(stderr, "flood: bad value '%s' for %s\n", v, argv[i - 1]);
-      return 2;
-    }
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const net::FloodResult r = net::run_flood(o, &g_stop);

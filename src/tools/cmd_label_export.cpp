@@ -6,6 +6,7 @@
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/replay/label_export.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -29,37 +30,25 @@ void label_export_usage(std::FILE* out) {
 int cmd_label_export(int argc, char** argv) {
   std::string rec, out, config_path;
   replay::LabelExportOptions opt;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--rec") {
-        rec = next();
-      } else if (a == "--out") {
-        out = next();
-      } else if (a == "--config") {
-        config_path = next();
-      } else if (a == "--every") {
-        opt.every_nth_frame = std::stoi(next());
-        if (opt.every_nth_frame < 1) throw std::invalid_argument("--every must be >= 1");
-      } else if (a == "--correct-with-truth") {
-        opt.correct_with_truth = true;
-      } else if (a == "--help" || a == "-h") {
-        label_export_usage(stdout);
-        return 0;
-      } else {
-        throw std::invalid_argument("unknown argument '" + a + "'");
-      }
+  const CommandInfo command{"twinsight label-export", label_export_usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--rec")) {
+      rec = a.value();
+    } else if (a.is("--out")) {
+      out = a.value();
+    } else if (a.is("--config")) {
+      config_path = a.value();
+    } else if (a.is("--every")) {
+      opt.every_nth_frame = a.integer<int>(1);
+    } else if (a.is("--correct-with-truth")) {
+      opt.correct_with_truth = true;
+    } else {
+      return false;
     }
-    if (rec.empty() || out.empty()) throw std::invalid_argument("--rec and --out are required");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight label-export: %s\n", e.what());
-    label_export_usage(stderr);
-    return 2;
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
+  if (rec.empty() || out.empty()) return usage_error(command, "--rec and --out are required");
   try {
     pipeline::ProcessorConfig cfg;
     net::HeadingStoreConfig hcfg;

@@ -4,11 +4,12 @@
 #include <string>
 
 #include "twinsight/plot/soak.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
-void usage() {
-  std::fprintf(stderr,
+void usage(std::FILE* out) {
+  std::fprintf(out,
                "usage: twinsight plot-soak --dir DIR\n"
                "Reads DIR/soak.csv (header %s)\n"
                "and DIR/latency_hist.csv (header %s), written by scripts/soak,\n"
@@ -20,23 +21,14 @@ void usage() {
 
 int cmd_plot_soak(int argc, char** argv) {
   std::string dir;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--dir" && i + 1 < argc) {
-      dir = argv[++i];
-    } else if (a == "--help" || a == "-h") {
-      usage();
-      return 0;
-    } else {
-      std::fprintf(stderr, "twinsight plot-soak: unknown or incomplete argument '%s'\n", a.c_str());
-      usage();
-      return 2;
-    }
-  }
-  if (dir.empty()) {
-    usage();
-    return 2;
-  }
+  const CommandInfo command{"twinsight plot-soak", usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (!a.is("--dir")) return false;
+    dir = a.value();
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
+  if (dir.empty()) return usage_error(command, "--dir DIR is required");
   try {
     plot::SoakPlots plots;
     const Status st = plot::write_soak_plots(dir, plots);

@@ -3,44 +3,43 @@
 #include <string>
 
 #include "twinsight/replay/sequence_recording.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
+
+namespace {
+
+void record_seq_usage(std::FILE* out) {
+  std::fprintf(out,
+      "usage: twinsight record-seq --seq SEQ_DIR --out REC_DIR [--max-size-mb MB] "
+      "[--no-labels]\n"
+      "Writes the recording twinsightd would make of a sequence (docs/recording.md):\n"
+      "frames through the recorder, headings.csv as the NimbRo datagrams the robots\n"
+      "send (datagrams.jsonl), gt.csv as labels (unless --no-labels).\n");
+}
+
+}  // namespace
 
 int cmd_record_seq(int argc, char** argv) {
   std::string seq, out;
   replay::SequenceRecordingOptions opt;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--seq") {
-        seq = next();
-      } else if (a == "--out") {
-        out = next();
-      } else if (a == "--max-size-mb") {
-        opt.recording.max_size_mb = std::stod(next());
-      } else if (a == "--no-labels") {
-        opt.copy_labels = false;
-      } else if (a == "--help" || a == "-h") {
-        std::printf(
-            "usage: twinsight record-seq --seq SEQ_DIR --out REC_DIR [--max-size-mb MB] "
-            "[--no-labels]\n"
-            "Writes the recording twinsightd would make of a sequence (docs/recording.md):\n"
-            "frames through the recorder, headings.csv as the NimbRo datagrams the robots\n"
-            "send (datagrams.jsonl), gt.csv as labels (unless --no-labels).\n");
-        return 0;
-      } else {
-        throw std::invalid_argument("unknown argument '" + a + "'");
-      }
+  const CommandInfo command{"twinsight record-seq", record_seq_usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--seq")) {
+      seq = a.value();
+    } else if (a.is("--out")) {
+      out = a.value();
+    } else if (a.is("--max-size-mb")) {
+      opt.recording.max_size_mb = a.real(1.0, 1e7);  // recording.max_size_mb's range
+    } else if (a.is("--no-labels")) {
+      opt.copy_labels = false;
+    } else {
+      return false;
     }
-    if (seq.empty() || out.empty()) throw std::invalid_argument("--seq and --out are required");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight record-seq: %s (see --help)\n", e.what());
-    return 2;
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
+  if (seq.empty() || out.empty()) return usage_error(command, "--seq and --out are required");
   try {
     const replay::SequenceRecordingResult r = replay::record_sequence(seq, out, opt);
     std::printf("%s: %d frames, %d messages as %d datagrams; recorder %s: %llu frames, %llu "

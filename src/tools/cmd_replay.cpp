@@ -5,6 +5,7 @@
 #include "twinsight/config/reader.hpp"
 #include "twinsight/eval/scorer.hpp"
 #include "twinsight/replay/replay.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -28,43 +29,26 @@ void replay_usage(std::FILE* out) {
 int cmd_replay(int argc, char** argv) {
   std::string rec, config_path, out_dir;
   replay::ReplayOptions opt;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--rec") {
-        rec = next();
-      } else if (a == "--config") {
-        config_path = next();
-      } else if (a == "--out") {
-        out_dir = next();
-      } else if (a == "--frames") {
-        opt.max_frames = std::stoi(next());
-      } else if (a == "--speed") {
-        const std::string s = next();
-        if (s == "max") {
-          opt.speed = replay::Speed::kMax;
-        } else if (s == "realtime") {
-          opt.speed = replay::Speed::kRealtime;
-        } else {
-          throw std::invalid_argument("--speed: got '" + s + "', expected realtime or max");
-        }
-      } else if (a == "--help" || a == "-h") {
-        replay_usage(stdout);
-        return 0;
-      } else {
-        throw std::invalid_argument("unknown argument '" + a + "'");
-      }
+  const CommandInfo command{"twinsight replay", replay_usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--rec")) {
+      rec = a.value();
+    } else if (a.is("--config")) {
+      config_path = a.value();
+    } else if (a.is("--out")) {
+      out_dir = a.value();
+    } else if (a.is("--frames")) {
+      opt.max_frames = a.integer<int>();
+    } else if (a.is("--speed")) {
+      opt.speed =
+          a.choice({"realtime", "max"}) == "max" ? replay::Speed::kMax : replay::Speed::kRealtime;
+    } else {
+      return false;
     }
-    if (rec.empty()) throw std::invalid_argument("--rec DIR is required");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight replay: %s\n", e.what());
-    replay_usage(stderr);
-    return 2;
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
+  if (rec.empty()) return usage_error(command, "--rec DIR is required");
   try {
     pipeline::ProcessorConfig cfg;
     net::HeadingStoreConfig hcfg;

@@ -15,6 +15,7 @@
 #include "twinsight/sim/scenario.hpp"
 #include "twinsight/sim/sequence_writer.hpp"
 #include "twinsight/sim/world.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -103,51 +104,42 @@ int cmd_sim(int argc, char** argv) {
   long seed = -1, frames = -1, every = 1;
   int width = 0, height = 0;
   bool clean = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      sim_usage(stdout);
-      return 0;
-    } else if (a == "--scenario") {
-      scenario = value();
-    } else if (a == "--out") {
-      out = value();
-    } else if (a == "--seed") {
-      seed = std::stol(value());
-    } else if (a == "--frames") {
-      frames = std::stol(value());
-    } else if (a == "--every") {
-      every = std::max(1L, std::stol(value()));
-    } else if (a == "--size") {
-      const std::string v = value();
+  const CommandInfo command{"twinsight sim", sim_usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--scenario")) {
+      scenario = a.value();
+    } else if (a.is("--out")) {
+      out = a.value();
+    } else if (a.is("--seed")) {
+      seed = a.integer<long>();
+    } else if (a.is("--frames")) {
+      frames = a.integer<long>();
+    } else if (a.is("--every")) {
+      every = std::max(1L, a.integer<long>());
+    } else if (a.is("--size")) {
+      const std::string v = a.value();
       if (std::sscanf(v.c_str(), "%dx%d", &width, &height) != 2 || width < 64 || height < 48) {
-        std::fprintf(stderr, "twinsight sim: --size: got '%s', expected WxH\n", v.c_str());
-        return 2;
+        a.bad_value(v, "WxH (at least 64x48)");
       }
-    } else if (a == "--clean") {
+    } else if (a.is("--clean")) {
       clean = true;
-    } else if (a == "--contact-sheet") {
-      sheet = value();
-    } else if (a == "--bench") {
-      bench = value();
+    } else if (a.is("--contact-sheet")) {
+      sheet = a.value();
+    } else if (a.is("--bench")) {
+      bench = a.value();
     } else {
-      std::fprintf(stderr, "twinsight sim: unknown argument '%s'\n", a.c_str());
-      sim_usage(stderr);
-      return 2;
+      return false;
     }
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
   // One core: OpenCV's own worker threads off, so the figures are single-threaded.
   cv::setNumThreads(0);
   try {
     if (!sheet.empty()) return contact_sheet(sheet, seed);
     const std::string file = !bench.empty() ? bench : scenario;
     if (file.empty() || (bench.empty() && out.empty())) {
-      sim_usage(stderr);
-      return 2;
+      return usage_error(command, "give --scenario FILE --out DIR, --bench FILE or --contact-sheet");
     }
     const sim::Scenario s = sim::load_scenario(file);
     const std::uint64_t sd = seed >= 0 ? static_cast<std::uint64_t>(seed) : s.seed;

@@ -3,13 +3,13 @@
 // writes MOTChallenge results. The config file has two optional sections,
 // `tracker:` (track::parse_tracker_config) and `mot:` (track::parse_sequence_options).
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <string>
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/metrics/mot_io.hpp"
 #include "twinsight/track/sequence.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -32,39 +32,24 @@ int cmd_track(int argc, char** argv) {
   std::string out_path;
   std::string config_path;
   double fps = 0.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "twinsight track: %s needs a value\n", name);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      track_usage(stdout);
-      return 0;
-    } else if (a == "--det") {
-      det_path = value("--det");
-    } else if (a == "--out") {
-      out_path = value("--out");
-    } else if (a == "--config") {
-      config_path = value("--config");
-    } else if (a == "--fps") {
-      fps = std::atof(value("--fps").c_str());
-      if (!(fps > 0.0)) {
-        std::fprintf(stderr, "twinsight track: --fps must be positive\n");
-        return 2;
-      }
+  const CommandInfo command{"twinsight track", track_usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--det")) {
+      det_path = a.value();
+    } else if (a.is("--out")) {
+      out_path = a.value();
+    } else if (a.is("--config")) {
+      config_path = a.value();
+    } else if (a.is("--fps")) {
+      fps = a.real(1e-3, 1e4);  // mot.fps's range
     } else {
-      std::fprintf(stderr, "twinsight track: unknown argument '%s'\n", a.c_str());
-      track_usage(stderr);
-      return 2;
+      return false;
     }
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
   if (det_path.empty() || out_path.empty()) {
-    track_usage(stderr);
-    return 2;
+    return usage_error(command, "--det and --out are required");
   }
   try {
     track::TrackerConfig cfg;

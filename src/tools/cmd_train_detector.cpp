@@ -2,6 +2,7 @@
 // the OpenCV HOG+SVM baseline) from sequences, CSV labels, TORSO-21
 // annotations or procedurally generated scenes. Progress on stderr.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -13,6 +14,7 @@
 #include "twinsight/detect/labels.hpp"
 #include "twinsight/detect/synth.hpp"
 #include "twinsight/detect/trainer.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -69,93 +71,61 @@ int cmd_train_detector(int argc, char** argv) {
   int synthetic = 0;
   int frame_step = 1;
   TrainerConfig cfg;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::runtime_error("missing value after " + a);
-        return argv[++i];
-      };
-      auto next_int = [&]() { return std::stoi(next()); };
-      if (a == "--help" || a == "-h") {
-        train_detector_usage(stdout);
-        return 0;
-      } else if (a == "--data") {
-        seqs.push_back(next());
-      } else if (a == "--csv") {
-        csvs.push_back(next());
-      } else if (a == "--torso21") {
-        torsos.push_back(next());
-      } else if (a == "--synthetic") {
-        synthetic = next_int();
-      } else if (a == "--frame-step") {
-        frame_step = next_int();
-      } else if (a == "--out") {
-        out = next();
-      } else if (a == "--baseline-out") {
-        baseline_out = next();
-      } else if (a == "--stages") {
-        cfg.stages = next_int();
-      } else if (a == "--positives") {
-        cfg.positives = next_int();
-      } else if (a == "--negatives") {
-        cfg.negatives = next_int();
-      } else if (a == "--max-weak") {
-        cfg.max_weak_per_stage = next_int();
-      } else if (a == "--min-neg-h") {
-        cfg.min_negative_window_h_px = next_int();
-      } else if (a == "--max-neg-h") {
-        cfg.max_negative_window_h_px = next_int();
-      } else if (a == "--max-mining-windows") {
-        cfg.max_mining_windows = std::stoll(next());
-      } else if (a == "--stage-threshold") {
-        const std::string k = next();
-        if (k != "hit" && k != "fp") {
-          throw std::runtime_error("--stage-threshold: got '" + k + "', expected hit or fp");
-        }
-        cfg.stage_threshold = k == "fp" ? StageThreshold::kFpRate : StageThreshold::kHitRate;
-      } else if (a == "--negative-reuse") {
-        const std::string k = next();
-        if (k != "none" && k != "carry") {
-          throw std::runtime_error("--negative-reuse: got '" + k + "', expected none or carry");
-        }
-        cfg.negative_reuse = k == "carry" ? NegativeReuse::kCarry : NegativeReuse::kNone;
-      } else if (a == "--shift-px") {
-        cfg.max_shift_px = std::stod(next());
-      } else if (a == "--scale-jitter") {
-        cfg.max_scale_jitter = std::stod(next());
-      } else if (a == "--time-budget-s") {
-        cfg.max_train_seconds = std::stod(next());
-      } else if (a == "--threads") {
-        cfg.threads = next_int();
-      } else if (a == "--seed") {
-        cfg.seed = std::stoull(next());
-      } else if (a == "--learner") {
-        const std::string k = next();
-        if (k == "linear") {
-          cfg.learner = WeakKind::kLinear;
-        } else if (k == "stump") {
-          cfg.learner = WeakKind::kStump;
-        } else {
-          throw std::runtime_error("--learner: got '" + k + "', expected linear or stump");
-        }
-      } else {
-        throw std::runtime_error("unknown argument '" + a + "'");
-      }
+  const CommandInfo command{"twinsight train-detector", train_detector_usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--data")) {
+      seqs.push_back(a.value());
+    } else if (a.is("--csv")) {
+      csvs.push_back(a.value());
+    } else if (a.is("--torso21")) {
+      torsos.push_back(a.value());
+    } else if (a.is("--synthetic")) {
+      synthetic = a.integer<int>();
+    } else if (a.is("--frame-step")) {
+      frame_step = a.integer<int>();
+    } else if (a.is("--out")) {
+      out = a.value();
+    } else if (a.is("--baseline-out")) {
+      baseline_out = a.value();
+    } else if (a.is("--stages")) {
+      cfg.stages = a.integer<int>(1);
+    } else if (a.is("--positives")) {
+      cfg.positives = a.integer<int>(10);
+    } else if (a.is("--negatives")) {
+      cfg.negatives = a.integer<int>(10);
+    } else if (a.is("--max-weak")) {
+      cfg.max_weak_per_stage = a.integer<int>();
+    } else if (a.is("--min-neg-h")) {
+      cfg.min_negative_window_h_px = a.integer<int>();
+    } else if (a.is("--max-neg-h")) {
+      cfg.max_negative_window_h_px = a.integer<int>();
+    } else if (a.is("--max-mining-windows")) {
+      cfg.max_mining_windows = a.integer<std::int64_t>(1);
+    } else if (a.is("--stage-threshold")) {
+      cfg.stage_threshold =
+          a.choice({"hit", "fp"}) == "fp" ? StageThreshold::kFpRate : StageThreshold::kHitRate;
+    } else if (a.is("--negative-reuse")) {
+      cfg.negative_reuse =
+          a.choice({"none", "carry"}) == "carry" ? NegativeReuse::kCarry : NegativeReuse::kNone;
+    } else if (a.is("--shift-px")) {
+      cfg.max_shift_px = a.real(0.0);
+    } else if (a.is("--scale-jitter")) {
+      cfg.max_scale_jitter = a.real(0.0);
+    } else if (a.is("--time-budget-s")) {
+      cfg.max_train_seconds = a.real(0.0);
+    } else if (a.is("--threads")) {
+      cfg.threads = a.integer<int>(1);
+    } else if (a.is("--seed")) {
+      cfg.seed = a.integer<std::uint64_t>();
+    } else if (a.is("--learner")) {
+      cfg.learner = a.choice({"linear", "stump"}) == "stump" ? WeakKind::kStump : WeakKind::kLinear;
+    } else {
+      return false;
     }
-    if (out.empty()) throw std::runtime_error("--out MODEL.yml is required");
-    if (cfg.stages < 1 || cfg.positives < 10 || cfg.negatives < 10 || cfg.threads < 1 ||
-        cfg.max_mining_windows < 1 || cfg.max_shift_px < 0 || cfg.max_scale_jitter < 0 ||
-        cfg.max_train_seconds < 0) {
-      throw std::runtime_error(
-          "--stages >= 1, --positives/--negatives >= 10, --threads >= 1, "
-          "--max-mining-windows >= 1, --shift-px/--scale-jitter/--time-budget-s >= 0");
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight train-detector: %s\n\n", e.what());
-    train_detector_usage(stderr);
-    return 2;
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
+  if (out.empty()) return usage_error(command, "--out MODEL.yml is required");
   const auto t_start = std::chrono::steady_clock::now();
   try {
     std::vector<LabeledImage> data;

@@ -26,6 +26,7 @@
 #include "twinsight/heading/features.hpp"
 #include "twinsight/heading/model.hpp"
 #include "twinsight/heading/trainer.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -108,14 +109,11 @@ std::vector<double> parse_range(const std::string& s) {
 Args parse_args(int argc, char** argv) {
   Args a;
   std::vector<std::string>* list = nullptr;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(s + " needs a value");
-      return argv[++i];
-    };
+  ArgReader args(argc, argv);
+  while (args.next()) {
+    const std::string& s = args.arg();
     if (s.rfind("--", 0) != 0) {
-      if (list == nullptr) throw std::invalid_argument("unexpected argument '" + s + "'");
+      if (list == nullptr) throw ArgError("unexpected argument '" + s + "'");
       list->push_back(s);
       continue;
     }
@@ -127,70 +125,76 @@ Args parse_args(int argc, char** argv) {
     } else if (s == "--eval") {
       list = &a.eval;
     } else if (s == "--out") {
-      a.out = value();
+      a.out = args.value();
     } else if (s == "--model") {
-      a.model = value();
+      a.model = args.value();
     } else if (s == "--folds") {
-      a.train.folds = std::stoi(value());
+      a.train.folds = args.integer<int>(2);
     } else if (s == "--seed") {
-      a.train.seed = std::stoi(value());
+      a.train.seed = args.integer<int>();
     } else if (s == "--threads") {
-      a.train.threads = std::stoi(value());
+      a.train.threads = args.integer<int>();
     } else if (s == "--log2c") {
-      a.train.log2_c = parse_range(value());
+      a.train.log2_c = parse_range(args.value());
     } else if (s == "--log2g") {
-      a.train.log2_gamma = parse_range(value());
+      a.train.log2_gamma = parse_range(args.value());
     } else if (s == "--max-grid-samples") {
-      a.train.max_grid_samples = std::stoi(value());
+      a.train.max_grid_samples = args.integer<int>();
     } else if (s == "--max-samples") {
-      a.max_samples = std::max(0, std::stoi(value()));
+      a.max_samples = std::max(0, args.integer<int>());
     } else if (s == "--every") {
-      a.every = std::max(1, std::stoi(value()));
+      a.every = std::max(1, args.integer<int>());
     } else if (s == "--min-visible") {
-      a.min_visible = std::stod(value());
+      a.min_visible = args.real();
     } else if (s == "--min-box-h") {
-      a.min_box_h = std::stod(value());
+      a.min_box_h = args.real();
     } else if (s == "--mirror") {
       a.mirror = true;
     } else if (s == "--jitter") {
-      a.jitter = std::stod(value());
+      a.jitter = args.real();
     } else if (s == "--eval-jitter") {
-      a.eval_jitter = std::stod(value());
+      a.eval_jitter = args.real();
     } else if (s == "--foot-to-centre-m") {
-      a.foot_to_centre_m = std::stod(value());
+      a.foot_to_centre_m = args.real();
     } else if (s == "--foot-config") {
-      a.foot = foot::parse_foot_config(config::Map::load_file(value()).map("foot"));
+      a.foot = foot::parse_foot_config(config::Map::load_file(args.value()).map("foot"));
     } else if (s == "--verbose") {
       a.verbose = true;
     } else if (s == "--window") {
-      a.window = std::stoi(value());
+      a.window = args.integer<int>();
     } else if (s == "--layout") {
-      const std::string id = value();
-      if (!heading::parse_layout_kind(id, a.layout)) {
-        throw std::invalid_argument("--layout: unknown id '" + id + "' (paper or body_cells)");
-      }
+      const std::string id = args.value();
+      if (!heading::parse_layout_kind(id, a.layout)) args.bad_value(id, "paper or body_cells");
     } else if (s == "--no-hue-hog") {
       a.hue_hog = false;
     } else if (s == "--body-grid") {
-      const std::string g = value();
+      const std::string g = args.value();
       if (std::sscanf(g.c_str(), "%dx%d", &a.body_cols, &a.body_rows) != 2) {
-        throw std::invalid_argument("--body-grid: expected COLSxROWS, got '" + g + "'");
+        args.bad_value(g, "COLSxROWS");
       }
     } else {
-      throw std::invalid_argument("unknown option '" + s + "'");
+      args.unknown();
     }
   }
   const bool training = !a.data.empty() || !a.csv.empty();
   if (!training && a.eval.empty()) throw std::invalid_argument("need --data, --csv or --eval");
   if (training && a.out.empty()) throw std::invalid_argument("--data/--csv needs --out");
   if (!training && a.model.empty()) throw std::invalid_argument("--eval needs --model or --data");
-  if (a.train.folds < 2) throw std::invalid_argument("--folds must be >= 2");
   return a;
 }
 
 bool usable(const dataset::RobotTruth& t, const Args& a) {
   return t.visible_fraction >= a.min_visible && !t.fallen && t.box.height >= a.min_box_h &&
          t.box.width >= 4.0F;
+}
+
+// Frame f's image when it shows a usable robot, else empty (also when the
+// sequence holds no image of it: `sim --every N` writes some frames only).
+cv::Mat usable_frame(const dataset::Sequence& seq, std::size_t f, const Args& a) {
+  bool any = false;
+  for (const auto& t : seq.truth[f]) any = any || usable(t, a);
+  if (!any || !std::filesystem::exists(seq.frame_path(static_cast<int>(f)))) return {};
+  return seq.load_frame(static_cast<int>(f));
 }
 
 cv::Rect2f jittered(const cv::Rect2f& b, double f, std::mt19937& rng) {
@@ -239,11 +243,7 @@ int train(const Args& a, const heading::FeatureLayout& layout) {
     from += (from.empty() ? "" : " ") + dir;
     int used = 0;
     for (std::size_t f = 0; f < seq.frames.size(); f += static_cast<std::size_t>(a.every)) {
-      bool any = false;
-      for (const auto& t : seq.truth[f]) any = any || usable(t, a);
-      // Sequences written with `sim --every N` hold images of some frames only.
-      if (!any || !std::filesystem::exists(seq.frame_path(static_cast<int>(f)))) continue;
-      const cv::Mat img = seq.load_frame(static_cast<int>(f));
+      const cv::Mat img = usable_frame(seq, f, a);
       if (img.empty()) continue;
       cv::Mat flipped;
       if (a.mirror) cv::flip(img, flipped, 1);
@@ -350,11 +350,7 @@ int evaluate(const Args& a, const std::string& model_path) {
     geometry::CameraModel cam(calib, {});
     foot::FootDetector feet(a.foot);
     for (std::size_t f = 0; f < seq.frames.size(); f += static_cast<std::size_t>(a.every)) {
-      bool any = false;
-      for (const auto& t : seq.truth[f]) any = any || usable(t, a);
-      // Sequences written with `sim --every N` hold images of some frames only.
-      if (!any || !std::filesystem::exists(seq.frame_path(static_cast<int>(f)))) continue;
-      const cv::Mat img = seq.load_frame(static_cast<int>(f));
+      const cv::Mat img = usable_frame(seq, f, a);
       if (img.empty()) continue;
       const auto& fi = seq.frames[f];
       cam.set_pose({fi.cam_height_m, fi.cam_pitch_rad, fi.cam_roll_rad, 0.0});
