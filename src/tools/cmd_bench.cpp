@@ -10,7 +10,6 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include "twinsight/config/reader.hpp"
 #include "twinsight/core/paths.hpp"
 #include "twinsight/dataset/sequence.hpp"
 #include "twinsight/detect/baseline.hpp"
@@ -20,6 +19,7 @@
 #include "twinsight/pipeline/frame_processor.hpp"
 #include "twinsight/pipeline/pose_builder.hpp"
 #include "twinsight/tools/args.hpp"
+#include "twinsight/tools/chain_config.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -80,13 +80,9 @@ int cmd_bench(int argc, char** argv) {
   if (seq_dir.empty()) return usage_error(command, "--seq DIR is required");
   cv::setNumThreads(0);  // one thread: OpenCV's own parallel loops off (baseline included)
   try {
-    pipeline::ProcessorConfig cfg;
-    net::HeadingStoreConfig hcfg;
-    if (!config_path.empty()) {
-      const config::Map root = config::Map::load_file(config_path);
-      cfg = pipeline::parse_processor_config(root);
-      hcfg = net::parse_heading_store_config(root.map("heading_store"));
-    }
+    ChainConfig chain = load_chain_config(config_path);
+    pipeline::ProcessorConfig& cfg = chain.processor;
+    const net::HeadingStoreConfig& hcfg = chain.heading_store;
     const dataset::Sequence seq = dataset::load_sequence(seq_dir);
     cfg.camera.calibration_file = seq.camera_path();
     std::vector<cv::Mat> frames;

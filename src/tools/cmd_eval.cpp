@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "twinsight/config/reader.hpp"
 #include "twinsight/eval/plots.hpp"
 #include "twinsight/eval/robot_frames_csv.hpp"
 #include "twinsight/eval/runner.hpp"
@@ -15,6 +14,7 @@
 #include "twinsight/metrics/mot_metrics.hpp"
 #include "twinsight/record/datagram_log.hpp"
 #include "twinsight/tools/args.hpp"
+#include "twinsight/tools/chain_config.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -79,21 +79,12 @@ int cmd_eval(int argc, char** argv) {
   if (!mot.empty()) return eval_mot(mot[0], mot[1]);
   if (seqs.empty()) return usage_error(command, "give --seq DIR or --mot GT RESULT");
   try {
-    pipeline::ProcessorConfig cfg;
-    net::HeadingStoreConfig hcfg;
-    net::ReassemblerConfig reassembly;
-    if (!config_path.empty()) {
-      const config::Map root = config::Map::load_file(config_path);
-      cfg = pipeline::parse_processor_config(root);
-      hcfg = net::parse_heading_store_config(root.map("heading_store"));
-      const config::Map rx = root.map("heading_receiver");
-      if (rx.has("reassembly")) reassembly = net::parse_reassembler_config(rx.map("reassembly"));
-    }
+    const ChainConfig chain = load_chain_config(config_path);
     if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
     for (const std::string& dir : seqs) {
       dataset::Sequence seq = dataset::load_sequence(dir);
       // A recording (docs/recording.md): its heading datagrams instead of headings.csv.
-      if (record::load_datagram_headings(dir, seq, reassembly)) {
+      if (record::load_datagram_headings(dir, seq, chain.reassembly)) {
         std::printf("%s: headings from %s (%zu messages)\n", dir.c_str(), record::kDatagramLogName,
                     seq.headings.size());
       }
@@ -105,7 +96,7 @@ int cmd_eval(int argc, char** argv) {
       }
       eval::RunOptions run;
       run.max_frames = frames;
-      const eval::RunResult r = eval::run_sequence(seq, cfg, hcfg, {}, run);
+      const eval::RunResult r = eval::run_sequence(seq, chain.processor, chain.heading_store, {}, run);
       const std::string name = std::filesystem::path(dir).filename().string();
       const std::string md = eval::format_markdown(r.table, r.mot);
       const std::string js = eval::format_json(r.table, r.mot);

@@ -4,9 +4,9 @@
 #include <fstream>
 #include <string>
 
-#include "twinsight/config/reader.hpp"
 #include "twinsight/replay/label_export.hpp"
 #include "twinsight/tools/args.hpp"
+#include "twinsight/tools/chain_config.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -50,16 +50,9 @@ int cmd_label_export(int argc, char** argv) {
   if (read != ArgsRead::kRun) return exit_code(read);
   if (rec.empty() || out.empty()) return usage_error(command, "--rec and --out are required");
   try {
-    pipeline::ProcessorConfig cfg;
-    net::HeadingStoreConfig hcfg;
-    if (!config_path.empty()) {
-      const config::Map root = config::Map::load_file(config_path);
-      cfg = pipeline::parse_processor_config(root);
-      hcfg = net::parse_heading_store_config(root.map("heading_store"));
-      const config::Map rx = root.map("heading_receiver");
-      if (rx.has("reassembly")) opt.reassembly = net::parse_reassembler_config(rx.map("reassembly"));
-    }
-    const replay::LabelExportResult r = replay::export_labels(rec, out, cfg, hcfg, opt);
+    const ChainConfig chain = load_chain_config(config_path);
+    opt.reassembly = chain.reassembly;
+    const replay::LabelExportResult r = replay::export_labels(rec, out, chain.processor, chain.heading_store, opt);
     std::ofstream f(out);
     f << r.csv;
     if (!f) throw std::runtime_error(out + ": cannot write");

@@ -2,10 +2,10 @@
 #include <cstdio>
 #include <string>
 
-#include "twinsight/config/reader.hpp"
 #include "twinsight/eval/scorer.hpp"
 #include "twinsight/replay/replay.hpp"
 #include "twinsight/tools/args.hpp"
+#include "twinsight/tools/chain_config.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -50,16 +50,9 @@ int cmd_replay(int argc, char** argv) {
   if (read != ArgsRead::kRun) return exit_code(read);
   if (rec.empty()) return usage_error(command, "--rec DIR is required");
   try {
-    pipeline::ProcessorConfig cfg;
-    net::HeadingStoreConfig hcfg;
-    if (!config_path.empty()) {
-      const config::Map root = config::Map::load_file(config_path);
-      cfg = pipeline::parse_processor_config(root);
-      hcfg = net::parse_heading_store_config(root.map("heading_store"));
-      const config::Map rx = root.map("heading_receiver");
-      if (rx.has("reassembly")) opt.reassembly = net::parse_reassembler_config(rx.map("reassembly"));
-    }
-    const replay::ReplayResult r = replay::replay_recording(rec, cfg, hcfg, opt);
+    const ChainConfig chain = load_chain_config(config_path);
+    opt.reassembly = chain.reassembly;
+    const replay::ReplayResult r = replay::replay_recording(rec, chain.processor, chain.heading_store, opt);
     std::printf("replay %s: %d frames, headings from %s (%d", rec.c_str(), r.frames,
                 replay::to_string(r.headings), r.headings_fed);
     if (r.headings == replay::HeadingSource::kDatagrams) {
