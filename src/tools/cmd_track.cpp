@@ -5,10 +5,11 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/metrics/mot_io.hpp"
-#include "twinsight/track/sequence.hpp"
+#include "twinsight/metrics/mot_tracking.hpp"
 #include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
@@ -52,34 +53,13 @@ int cmd_track(int argc, char** argv) {
     return usage_error(command, "--det and --out are required");
   }
   try {
-    track::TrackerConfig cfg;
-    track::SequenceOptions opt;
+    metrics::MotTrackingConfig cfg;
     if (!config_path.empty()) {
-      const config::Map m = config::Map::load_file(config_path);
-      cfg = track::parse_tracker_config(m.map("tracker"));
-      opt = track::parse_sequence_options(m.map("mot"));
-      m.finish();
+      cfg = metrics::parse_mot_tracking_config(config::Map::load_file(config_path));
     }
-    if (fps > 0.0) opt.fps = fps;
-    std::vector<track::BoxDetection> dets;
-    for (const metrics::MotRow& r : metrics::read_mot_file(det_path)) {
-      dets.push_back({r.frame,
-                      cv::Rect2f(static_cast<float>(r.left_px), static_cast<float>(r.top_px),
-                                 static_cast<float>(r.width_px), static_cast<float>(r.height_px)),
-                      static_cast<float>(r.conf)});
-    }
-    std::vector<metrics::MotRow> rows;
-    for (const track::TrackedBox& b : track::track_sequence(dets, cfg, opt)) {
-      metrics::MotRow r;
-      r.frame = b.frame;
-      r.id = b.id;
-      r.left_px = b.box.x;
-      r.top_px = b.box.y;
-      r.width_px = b.box.width;
-      r.height_px = b.box.height;
-      r.conf = b.score;
-      rows.push_back(r);
-    }
+    if (fps > 0.0) cfg.sequence.fps = fps;
+    const std::vector<metrics::MotRow> dets = metrics::read_mot_file(det_path);
+    const std::vector<metrics::MotRow> rows = metrics::track_mot(dets, cfg.tracker, cfg.sequence);
     metrics::write_mot_file(out_path, rows);
     std::fprintf(stderr, "twinsight track: %zu detections -> %zu result rows in %s\n", dets.size(),
                  rows.size(), out_path.c_str());

@@ -1,0 +1,110 @@
+// `twinsight mot-sensitivity`: the one-parameter-at-a-time sensitivity of MOTA
+// around config/track_mot.yaml on the MOTChallenge TUD sequences shipped in
+// tests/data/motchallenge (docs/tracking.md). A printout, not a check.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "twinsight/config/reader.hpp"
+#include "twinsight/metrics/mot_io.hpp"
+#include "twinsight/metrics/mot_metrics.hpp"
+#include "twinsight/metrics/mot_tracking.hpp"
+#include "twinsight/tools/args.hpp"
+
+namespace twinsight::tools {
+namespace {
+
+void mot_sensitivity_usage(std::FILE* out) {
+  std::fprintf(out,
+      "usage: twinsight mot-sensitivity [--config FILE] [--data DIR]\n"
+      "Prints MOTA (percent) of the tracklet layer on TUD-Campus and TUD-Stadtmitte\n"
+      "for the config and for one-parameter changes of its tracker section.\n"
+      "  --config FILE  sections 'tracker:' and 'mot:' (default <source>/config/track_mot.yaml)\n"
+      "  --data DIR     folders TUD-Campus, TUD-Stadtmitte with det.txt and gt.txt\n"
+      "                 (default <source>/tests/data/motchallenge)\n");
+}
+
+double mota(const std::string& dir, const std::string& seq, const track::TrackerConfig& cfg,
+            const track::SequenceOptions& opt) {
+  const auto res = metrics::track_mot(metrics::read_mot_file(dir + "/" + seq + "/det.txt"), cfg,
+                                      opt);
+  const auto gt = metrics::read_mot_file(dir + "/" + seq + "/gt.txt");
+  return metrics::summarize(metrics::count_mot(gt, res)).mota;
+}
+
+void print_table(const std::string& dir, const metrics::MotTrackingConfig& base) {
+  auto row = [&](const std::string& what, const track::TrackerConfig& c) {
+    std::printf("%-28s Campus %.1f  Stadtmitte %.1f\n", what.c_str(),
+                100 * mota(dir, "TUD-Campus", c, base.sequence),
+                100 * mota(dir, "TUD-Stadtmitte", c, base.sequence));
+  };
+  row("track_mot.yaml", base.tracker);
+  for (double v : {35.0, 40.0, 50.0, 60.0}) {
+    track::TrackerConfig c = base.tracker;
+    c.max_distance_px = v;
+    row("max_distance_px " + std::to_string(static_cast<int>(v)), c);
+  }
+  for (int v : {3, 4}) {
+    track::TrackerConfig c = base.tracker;
+    c.min_hits_frames = v;
+    row("min_hits_frames " + std::to_string(v), c);
+  }
+  for (int v : {8, 10, 20}) {
+    track::TrackerConfig c = base.tracker;
+    c.max_misses_frames = v;
+    row("max_misses_frames " + std::to_string(v), c);
+  }
+  for (double v : {3.0, 7.0, 10.0}) {
+    track::TrackerConfig c = base.tracker;
+    c.noise.measurement_noise_px = v;
+    row("measurement_noise_px " + std::to_string(static_cast<int>(v)), c);
+  }
+  for (double v : {100.0, 1000.0, 3000.0}) {
+    track::TrackerConfig c = base.tracker;
+    c.noise.jerk_psd_px2_s5 = v;
+    row("jerk_psd_px2_s5 " + std::to_string(static_cast<int>(v)), c);
+  }
+  for (double v : {0.3, 0.6}) {
+    track::TrackerConfig c = base.tracker;
+    c.size_smoothing = v;
+    row("size_smoothing " + std::to_string(v).substr(0, 4), c);
+  }
+  for (double v : {0.0, 0.2}) {
+    track::TrackerConfig c = base.tracker;
+    c.min_iou = v;
+    row("min_iou " + std::to_string(v).substr(0, 3), c);
+  }
+  track::TrackerConfig c = base.tracker;
+  c.min_hits_far_frames = 2;
+  row("min_hits_far_frames 2", c);
+}
+
+}  // namespace
+
+int cmd_mot_sensitivity(int argc, char** argv) {
+  std::string config_path = std::string(TWINSIGHT_SOURCE_DIR) + "/config/track_mot.yaml";
+  std::string data_dir = std::string(TWINSIGHT_SOURCE_DIR) + "/tests/data/motchallenge";
+  const ArgsRead read =
+      read_args(argc, argv, {"twinsight mot-sensitivity", mot_sensitivity_usage}, [&](ArgReader& a) {
+        if (a.is("--config")) {
+          config_path = a.value();
+        } else if (a.is("--data")) {
+          data_dir = a.value();
+        } else {
+          return false;
+        }
+        return true;
+      });
+  if (read != ArgsRead::kRun) return exit_code(read);
+  try {
+    const metrics::MotTrackingConfig base =
+        metrics::parse_mot_tracking_config(config::Map::load_file(config_path));
+    print_table(data_dir, base);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twinsight mot-sensitivity: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace twinsight::tools
