@@ -1,5 +1,7 @@
 #include "twinsight/metrics/mot_tracking.hpp"
 
+#include <array>
+
 #include <gtest/gtest.h>
 
 namespace twinsight::metrics {
@@ -27,13 +29,10 @@ TEST(MotTracking, DetectionRowsBecomeTrackerInput) {
 TEST(MotTracking, TrackedBoxesBecomeResultRows) {
   const auto rows = to_mot_rows({{4, 2, cv::Rect2f(1, 2, 3, 4), 0.5F}});
   ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0].frame, 4);
-  EXPECT_EQ(rows[0].id, 2);
-  EXPECT_EQ(rows[0].left_px, 1.0);
-  EXPECT_EQ(rows[0].top_px, 2.0);
-  EXPECT_EQ(rows[0].width_px, 3.0);
-  EXPECT_EQ(rows[0].height_px, 4.0);
-  EXPECT_EQ(rows[0].conf, 0.5);
+  const MotRow& r = rows[0];
+  EXPECT_EQ((std::array{r.frame, r.id}), (std::array{4, 2}));
+  EXPECT_EQ((std::array{r.left_px, r.top_px, r.width_px, r.height_px, r.conf}),
+            (std::array{1.0, 2.0, 3.0, 4.0, 0.5}));
 }
 
 TEST(MotTracking, TracksAMovingBox) {

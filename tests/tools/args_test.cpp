@@ -84,37 +84,38 @@ TEST(ArgReader, UnknownFlagIsNamed) {
   EXPECT_EQ(error_of([&] { args.unknown(); }), "unknown argument '--frobnicate'");
 }
 
-TEST(ArgReader, NotANumberNamesFlagAndValue) {
-  Argv a({"--frames", "ten", "--every", "3x", "--scale", "1.5.2"});
+// The error of `read` on the reader at "FLAG VALUE" ("" when none).
+template <typename F>
+std::string error_reading(const std::string& flag, const std::string& value, F read) {
+  Argv a({flag, value});
   ArgReader args = a.reader();
-  ASSERT_TRUE(args.next());
-  EXPECT_EQ(error_of([&] { (void)args.integer(0, 9); }),
+  EXPECT_TRUE(args.next());
+  return error_of([&] { read(args); });
+}
+
+TEST(ArgReader, NotANumberNamesFlagAndValue) {
+  EXPECT_EQ(error_reading("--frames", "ten", [](ArgReader& r) { (void)r.integer(0, 9); }),
             "--frames: expected an integer in [0, 9], got 'ten'");
-  ASSERT_TRUE(args.next());
-  EXPECT_EQ(error_of([&] { (void)args.integer(1, 100); }),
+  EXPECT_EQ(error_reading("--every", "3x", [](ArgReader& r) { (void)r.integer(1, 100); }),
             "--every: expected an integer in [1, 100], got '3x'");
-  ASSERT_TRUE(args.next());
-  EXPECT_EQ(error_of([&] { (void)args.real(0.0, 2.0); }),
+  EXPECT_EQ(error_reading("--scale", "1.5.2", [](ArgReader& r) { (void)r.real(0.0, 2.0); }),
             "--scale: expected a number in [0, 2], got '1.5.2'");
 }
 
 TEST(ArgReader, OutOfRangeNamesFlagValueAndRange) {
-  Argv a({"--port", "70000", "--iou", "1.5", "--big", "99999999999"});
-  ArgReader args = a.reader();
-  ASSERT_TRUE(args.next());
-  EXPECT_EQ(error_of([&] { (void)args.integer(1, 65535); }),
+  EXPECT_EQ(error_reading("--port", "70000", [](ArgReader& r) { (void)r.integer(1, 65535); }),
             "--port: expected an integer in [1, 65535], got '70000'");
-  ASSERT_TRUE(args.next());
-  EXPECT_EQ(error_of([&] { (void)args.real(0.0, 1.0); }),
+  EXPECT_EQ(error_reading("--iou", "1.5", [](ArgReader& r) { (void)r.real(0.0, 1.0); }),
             "--iou: expected a number in [0, 1], got '1.5'");
-  ASSERT_TRUE(args.next());  // beyond int: the type's own range
-  EXPECT_EQ(error_of([&] { (void)args.integer<int>(); }),
+  // Beyond int: the type's own range.
+  EXPECT_EQ(error_reading("--big", "99999999999", [](ArgReader& r) { (void)r.integer<int>(); }),
             "--big: expected an integer in [-2147483648, 2147483647], got '99999999999'");
+  EXPECT_EQ(error_reading("--seed", "-1", [](ArgReader& r) { (void)r.integer<std::uint64_t>(); }),
+            "--seed: expected an integer in [0, 18446744073709551615], got '-1'");
 }
 
 TEST(ArgReader, ReadsSignedUnsignedAndRealNumbers) {
-  Argv a({"--a", "-5", "--b", "+7", "--c", "18446744073709551615", "--d", "-2.5e-1", "--e",
-          "-1"});
+  Argv a({"--a", "-5", "--b", "+7", "--c", "18446744073709551615", "--d", "-2.5e-1"});
   ArgReader args = a.reader();
   ASSERT_TRUE(args.next());
   EXPECT_EQ(args.integer<long>(), -5);
@@ -124,9 +125,6 @@ TEST(ArgReader, ReadsSignedUnsignedAndRealNumbers) {
   EXPECT_EQ(args.integer<std::uint64_t>(), UINT64_MAX);
   ASSERT_TRUE(args.next());
   EXPECT_DOUBLE_EQ(args.real(), -0.25);
-  ASSERT_TRUE(args.next());
-  EXPECT_EQ(error_of([&] { (void)args.integer<std::uint64_t>(); }),
-            "--e: expected an integer in [0, 18446744073709551615], got '-1'");
 }
 
 TEST(ArgReader, RejectsNonFiniteAndEmptyNumbers) {
