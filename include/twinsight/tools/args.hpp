@@ -1,19 +1,21 @@
-// The argument reader of the `twinsight` subcommands: walks argv (argv[0] = the
-// subcommand's name) one argument at a time and reads flag values, checked:
-//   ArgReader args(argc, argv);
-//   while (args.next()) {
-//     if (args.is("--seq")) seqs.push_back(args.value());
-//     else if (args.is("--frames")) frames = args.integer(-1, 1000000);
-//     else if (args.is("--json")) json = true;
-//     else args.unknown();
-//   }
-// Every error throws ArgError, whose message names the flag and the value:
+// The argument reader of the `twinsight` subcommands (argv[0] = the
+// subcommand's name). read_args() is the loop every subcommand runs; its
+// handler reads the current argument's value, checked:
+//   const CommandInfo command{"twinsight eval", usage};
+//   const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+//     if (a.is("--seq")) seqs.push_back(a.value());
+//     else if (a.is("--frames")) frames = a.integer(-1, 1000000);
+//     else if (a.is("--json")) json = true;
+//     else return false;  // not taken: "unknown argument"
+//     return true;
+//   });
+//   if (read != ArgsRead::kRun) return exit_code(read);  // after --help or a bad argument
+// Every error is an ArgError, whose message names the flag and the value:
 //   "--frames needs a value"
 //   "--frames: expected an integer in [-1, 1000000], got 'ten'"
 //   "--speed: got 'fast', expected realtime or max"
 //   "unknown argument '--frobnicate'"
 // A value is the next argument whatever it looks like ("--seed -1" works).
-// read_args() is the loop every subcommand runs: help flags, ArgError, usage.
 // Thread-compatible; argv must outlive the reader.
 #pragma once
 #include <concepts>
