@@ -3,13 +3,14 @@
 // writes MOTChallenge results. The config file has two optional sections,
 // `tracker:` (track::parse_tracker_config) and `mot:` (track::parse_sequence_options).
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/metrics/mot_io.hpp"
-#include "twinsight/track/sequence.hpp"
+#include "twinsight/metrics/mot_tracking.hpp"
+#include "twinsight/tools/args.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -32,69 +33,33 @@ int cmd_track(int argc, char** argv) {
   std::string out_path;
   std::string config_path;
   double fps = 0.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "twinsight track: %s needs a value\n", name);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      track_usage(stdout);
-      return 0;
-    } else if (a == "--det") {
-      det_path = value("--det");
-    } else if (a == "--out") {
-      out_path = value("--out");
-    } else if (a == "--config") {
-      config_path = value("--config");
-    } else if (a == "--fps") {
-      fps = std::atof(value("--fps").c_str());
-      if (!(fps > 0.0)) {
-        std::fprintf(stderr, "twinsight track: --fps must be positive\n");
-        return 2;
-      }
+  const CommandInfo command{"twinsight track", track_usage};
+  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
+    if (a.is("--det")) {
+      det_path = a.value();
+    } else if (a.is("--out")) {
+      out_path = a.value();
+    } else if (a.is("--config")) {
+      config_path = a.value();
+    } else if (a.is("--fps")) {
+      fps = a.real(1e-3, 1e4);  // mot.fps's range
     } else {
-      std::fprintf(stderr, "twinsight track: unknown argument '%s'\n", a.c_str());
-      track_usage(stderr);
-      return 2;
+      return false;
     }
-  }
+    return true;
+  });
+  if (read != ArgsRead::kRun) return exit_code(read);
   if (det_path.empty() || out_path.empty()) {
-    track_usage(stderr);
-    return 2;
+    return usage_error(command, "--det and --out are required");
   }
   try {
-    track::TrackerConfig cfg;
-    track::SequenceOptions opt;
+    metrics::MotTrackingConfig cfg;
     if (!config_path.empty()) {
-      const config::Map m = config::Map::load_file(config_path);
-      cfg = track::parse_tracker_config(m.map("tracker"));
-      opt = track::parse_sequence_options(m.map("mot"));
-      m.finish();
+      cfg = metrics::parse_mot_tracking_config(config::Map::load_file(config_path));
     }
-    if (fps > 0.0) opt.fps = fps;
-    std::vector<track::BoxDetection> dets;
-    for (const metrics::MotRow& r : metrics::read_mot_file(det_path)) {
-      dets.push_back({r.frame,
-                      cv::Rect2f(static_cast<float>(r.left_px), static_cast<float>(r.top_px),
-                                 static_cast<float>(r.width_px), static_cast<float>(r.height_px)),
-                      static_cast<float>(r.conf)});
-    }
-    std::vector<metrics::MotRow> rows;
-    for (const track::TrackedBox& b : track::track_sequence(dets, cfg, opt)) {
-      metrics::MotRow r;
-      r.frame = b.frame;
-      r.id = b.id;
-      r.left_px = b.box.x;
-      r.top_px = b.box.y;
-      r.width_px = b.box.width;
-      r.height_px = b.box.height;
-      r.conf = b.score;
-      rows.push_back(r);
-    }
+    if (fps > 0.0) cfg.sequence.fps = fps;
+    const std::vector<metrics::MotRow> dets = metrics::read_mot_file(det_path);
+    const std::vector<metrics::MotRow> rows = metrics::track_mot(dets, cfg.tracker, cfg.sequence);
     metrics::write_mot_file(out_path, rows);
     std::fprintf(stderr, "twinsight track: %zu detections -> %zu result rows in %s\n", dets.size(),
                  rows.size(), out_path.c_str());
