@@ -76,7 +76,6 @@ heading:                      # heading SVM (docs/heading_foot_geometry.md)
     class_kernel_std_rad: 0.45  # [restart] von Mises kernel width per class, [0.05, 2]
     half_window_rad: 0.8      # [restart] mode neighbourhood of the estimate, [0.01, pi]
     max_dt_s: 1.0             # [restart] longer gaps restart the filter, [0.01, 60]
-    history_frames: 64        # [restart] filtered outputs kept per tracklet, [1, 10000]
     raw_gate_rad: 0.3         # [restart] report the raw heading when within this of the filtered one; 0 = always filtered, [0, pi]
 
 foot:                         # field-green segmentation and foot scan

@@ -46,7 +46,6 @@ HeadingFilterConfig parse_heading_filter_config(const config::Map& m) {
   m.read("class_kernel_std_rad", c.class_kernel_std_rad, 0.05, 2.0);
   m.read("half_window_rad", c.half_window_rad, 0.01, kPi);
   m.read("max_dt_s", c.max_dt_s, 0.01, 60.0);
-  m.read("history_frames", c.history_frames, 1, 10000);
   m.read("raw_gate_rad", c.raw_gate_rad, 0.0, kPi);
   m.finish();
   return c;
@@ -143,28 +142,15 @@ FilteredHeading HeadingBayesFilter::estimate() const {
 FilteredHeading HeadingFilterBank::update(int id, TimeNs stamp, const HeadingPrediction& raw,
                                           double offset_rad, double weight) {
   auto it = filters_.find(id);
-  if (it == filters_.end()) it = filters_.emplace(id, Entry{HeadingBayesFilter(cfg_), {}}).first;
-  FilteredHeading f = it->second.filter.update(stamp, raw.probability, offset_rad, weight);
+  if (it == filters_.end()) it = filters_.emplace(id, HeadingBayesFilter(cfg_)).first;
+  FilteredHeading f = it->second.update(stamp, raw.probability, offset_rad, weight);
   if (cfg_.raw_gate_rad > 0.0 &&
       angle_distance(raw.rel_heading_rad, f.rel_heading_rad) <= cfg_.raw_gate_rad) {
     f.rel_heading_rad = wrap_angle(raw.rel_heading_rad);
     f.abs_heading_rad = wrap_angle(raw.rel_heading_rad + offset_rad);
     f.source = HeadingSource::kRaw;
   }
-  auto& outs = it->second.outputs;
-  outs.push_front(f);
-  while (static_cast<int>(outs.size()) > cfg_.history_frames) outs.pop_back();
   return f;
-}
-
-const FilteredHeading* HeadingFilterBank::find(int id, TimeNs stamp) const {
-  const auto it = filters_.find(id);
-  if (it == filters_.end()) return nullptr;
-  for (const FilteredHeading& f : it->second.outputs) {
-    if (f.stamp_ns == stamp) return &f;
-    if (f.stamp_ns < stamp) break;
-  }
-  return nullptr;
 }
 
 void HeadingFilterBank::retain(const std::vector<int>& live_ids) {

@@ -129,21 +129,24 @@ TEST(HeadingFilter, SplitProbabilitiesGiveAHeadingBetweenClassCentres) {
   EXPECT_LT(rad_to_deg(out.abs_heading_rad), 16.0);
 }
 
-TEST(HeadingFilter, BankKeepsOutputsPerTrackletAndDropsDeadOnes) {
+TEST(HeadingFilter, BankFiltersPerTrackletAndDropsDeadOnes) {
   HeadingFilterBank bank(enabled_config());
+  FilteredHeading one, two;
   for (int i = 0; i < 5; ++i) {
-    bank.update(1, i * kFrameNs, raw_of(deg_to_rad(0.0)), 0.0, 1.0);
-    bank.update(2, i * kFrameNs, raw_of(deg_to_rad(180.0)), 0.0, 1.0);
+    one = bank.update(1, i * kFrameNs, raw_of(deg_to_rad(0.0)), 0.0, 1.0);
+    two = bank.update(2, i * kFrameNs, raw_of(deg_to_rad(180.0)), 0.0, 1.0);
   }
-  ASSERT_NE(bank.find(1, 2 * kFrameNs), nullptr);
-  EXPECT_LT(angle_distance(bank.find(1, 4 * kFrameNs)->abs_heading_rad, 0.0), deg_to_rad(10.0));
-  EXPECT_LT(angle_distance(bank.find(2, 4 * kFrameNs)->abs_heading_rad, kPi), deg_to_rad(10.0));
-  EXPECT_EQ(bank.find(1, 7 * kFrameNs), nullptr);
-  EXPECT_EQ(bank.find(3, 0), nullptr);
+  EXPECT_EQ(bank.size(), 2U);
+  EXPECT_EQ(one.stamp_ns, 4 * kFrameNs);
+  EXPECT_LT(angle_distance(one.abs_heading_rad, 0.0), deg_to_rad(10.0));
+  EXPECT_LT(angle_distance(two.abs_heading_rad, kPi), deg_to_rad(10.0));
   bank.retain({2});
   EXPECT_EQ(bank.size(), 1U);
-  EXPECT_EQ(bank.find(1, 0), nullptr);
-  ASSERT_NE(bank.find(2, 0), nullptr);
+  // Tracklet 1's filter is gone: a new one starts from the uniform prior, so a single
+  // 90 deg estimate is followed at once, where the old filter (sure of 0 deg) would not.
+  const FilteredHeading fresh = bank.update(1, 5 * kFrameNs, raw_of(deg_to_rad(90.0)), 0.0, 1.0);
+  EXPECT_LT(angle_distance(fresh.abs_heading_rad, deg_to_rad(90.0)), deg_to_rad(15.0));
+  EXPECT_EQ(bank.size(), 2U);
 }
 
 TEST(HeadingFilter, RawGateKeepsTheFramesOwnHeadingNearTheFilteredOne) {
@@ -160,8 +163,6 @@ TEST(HeadingFilter, RawGateKeepsTheFramesOwnHeadingNearTheFilteredOne) {
   FilteredHeading flip = bank.update(7, 31 * kFrameNs, raw_of(deg_to_rad(-140.0)), 0.5, 1.0);
   EXPECT_EQ(flip.source, HeadingSource::kFiltered);
   EXPECT_LT(rad_to_deg(angle_distance(flip.rel_heading_rad, deg_to_rad(40.0))), 15.0);
-  ASSERT_NE(bank.find(7, 30 * kFrameNs), nullptr);
-  EXPECT_EQ(bank.find(7, 30 * kFrameNs)->source, HeadingSource::kRaw);
 }
 
 TEST(HeadingFilter, ConfigParsedAndRangeChecked) {
@@ -173,13 +174,12 @@ TEST(HeadingFilter, ConfigParsedAndRangeChecked) {
   EXPECT_EQ(d.bins, 72);
   const HeadingFilterConfig c =
       parse("enabled: true\nbins: 36\nturn_rate_std_rad_s: 1.5\nreset_rate_per_s: 0.2\n"
-            "likelihood_floor: 0.05\nhalf_window_rad: 0.5\nmax_dt_s: 2\nhistory_frames: 10\n"
+            "likelihood_floor: 0.05\nhalf_window_rad: 0.5\nmax_dt_s: 2\n"
             "class_kernel_std_rad: 0.3\nraw_gate_rad: 0.4\n");
   EXPECT_TRUE(c.enabled);
   EXPECT_EQ(c.bins, 36);
   EXPECT_DOUBLE_EQ(c.turn_rate_std_rad_s, 1.5);
   EXPECT_DOUBLE_EQ(c.likelihood_floor, 0.05);
-  EXPECT_EQ(c.history_frames, 10);
   EXPECT_DOUBLE_EQ(c.class_kernel_std_rad, 0.3);
   EXPECT_DOUBLE_EQ(c.raw_gate_rad, 0.4);
   EXPECT_THROW(parse("bins: 4\n"), config::ConfigError);

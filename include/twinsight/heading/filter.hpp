@@ -19,7 +19,6 @@
 #pragma once
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <vector>
 
@@ -39,7 +38,6 @@ struct HeadingFilterConfig {
   double class_kernel_std_rad = 0.45; ///< Width of each class's kernel, [0.05, 2].
   double half_window_rad = 0.8;       ///< Mode neighbourhood of the estimate, (0, pi].
   double max_dt_s = 1.0;              ///< Longer gaps restart the filter.
-  int history_frames = 64;            ///< Filtered outputs kept per tracklet (lookup by stamp).
   /// Bank output: the frame's raw (per-frame) heading when it lies within this
   /// of the filtered one, else the filtered one; 0 = always the filtered one.
   double raw_gate_rad = 0.3;
@@ -85,30 +83,24 @@ class HeadingBayesFilter {
   int updates_ = 0;
 };
 
-/// Filters per tracklet id, with the recent filtered outputs of each so that a
-/// tracklet's history can be rewritten with them. Owned by the pipeline thread.
+/// Filters per tracklet id (the pipeline writes each output into the tracker's newest
+/// sample: track::Tracker::amend_newest_heading). Owned by the pipeline thread.
 class HeadingFilterBank {
  public:
   explicit HeadingFilterBank(const HeadingFilterConfig& cfg) : cfg_(cfg) {}
   /// Updates (creating when new) the filter of tracklet `id` with `raw`'s class
-  /// probabilities (see HeadingBayesFilter::update) and returns (and keeps) the
-  /// output: filtered, or raw.rel_heading_rad under raw_gate_rad.
+  /// probabilities (see HeadingBayesFilter::update) and returns the output:
+  /// filtered, or raw.rel_heading_rad under raw_gate_rad.
   FilteredHeading update(int id, TimeNs stamp, const HeadingPrediction& raw, double offset_rad,
                          double weight);
-  /// The output of tracklet `id` at `stamp`, or nullptr.
-  [[nodiscard]] const FilteredHeading* find(int id, TimeNs stamp) const;
   /// Drops the filters of ids not in `live_ids`.
   void retain(const std::vector<int>& live_ids);
   [[nodiscard]] std::size_t size() const { return filters_.size(); }
   [[nodiscard]] const HeadingFilterConfig& config() const { return cfg_; }
 
  private:
-  struct Entry {
-    HeadingBayesFilter filter;
-    std::deque<FilteredHeading> outputs;  ///< Newest first.
-  };
   HeadingFilterConfig cfg_;
-  std::map<int, Entry> filters_;
+  std::map<int, HeadingBayesFilter> filters_;
 };
 
 }  // namespace twinsight::heading
