@@ -92,6 +92,7 @@ foot:                         # field-green segmentation and foot scan
   min_row_fraction: 0.2       # robot pixels the foot row needs, fraction of box width, [0, 1]
   knee_gap_fraction: 0.06     # parts this far below the legs still count (knee gap), of box height, [0, 0.5]
   knee_part_min_height_fraction: 0.12  # ... if this tall (a shin, not a field line), of box height, [0, 1]
+  knee_link_below: true       # ... and straight under the kept legs (false: bounding boxes overlapping)
   u_from_lowest_row: true     # foot u = mean column of the lowest robot row reached
   mark_tail_fraction: 0.03    # non-green going on this far below the sole = a field mark, of box height, [0, 0.5]
 

@@ -37,6 +37,23 @@ RowSpan row_span(const cv::Mat& mask, int r, int lo, int hi) {
   return s;
 }
 
+// Whether component `l` (bounding box x, top, w, h) lies straight under a
+// kept pixel with at most `gap` rows between them: in some column, its
+// topmost pixel has a kept pixel at most `gap` rows above it.
+bool under_kept(const cv::Mat& labels, const std::vector<std::uint8_t>& keep, int l, int x,
+                int top, int w, int h, int gap) {
+  for (int c = x; c < x + w; ++c) {
+    int first = -1;
+    for (int r = top; r < top + h && first < 0; ++r) {
+      if (labels.at<int>(r, c) == l) first = r;
+    }
+    for (int r = first - 1; first > 0 && r >= std::max(0, first - 1 - gap); --r) {
+      if (keep[static_cast<std::size_t>(labels.at<int>(r, c))] != 0) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 FootConfig parse_foot_config(const config::Map& m) {
@@ -59,6 +76,7 @@ FootConfig parse_foot_config(const config::Map& m) {
   m.read("min_row_fraction", c.min_row_fraction, 0.0, 1.0);
   m.read("knee_gap_fraction", c.knee_gap_fraction, 0.0, 0.5);
   m.read("knee_part_min_height_fraction", c.knee_part_min_height_fraction, 0.0, 1.0);
+  m.read("knee_link_below", c.knee_link_below);
   m.read("u_from_lowest_row", c.u_from_lowest_row);
   m.read("mark_tail_fraction", c.mark_tail_fraction, 0.0, 0.5);
   m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
@@ -255,6 +273,17 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
       // A shin (with its foot) is tall; a field line a little below the
       // soles is a thin band.
       if (stats.at<int>(l, cv::CC_STAT_HEIGHT) < min_part_rows) continue;
+      if (cfg_.knee_link_below) {
+        // The part must lie straight under kept pixels somewhere (at most
+        // `gap` green rows between, same column): a shin under its thigh.
+        // An object that only overlaps the legs' bounding box (clutter
+        // beside and below the feet) does not.
+        if (under_kept(labels, keep, l, x, top, w, stats.at<int>(l, cv::CC_STAT_HEIGHT), gap)) {
+          keep[static_cast<std::size_t>(l)] = 1;
+          grew = true;
+        }
+        continue;
+      }
       for (int k = 1; k < n; ++k) {
         if (keep[static_cast<std::size_t>(k)] == 0) continue;
         const int kx = stats.at<int>(k, cv::CC_STAT_LEFT), kw = stats.at<int>(k, cv::CC_STAT_WIDTH);

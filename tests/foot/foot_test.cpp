@@ -134,6 +134,30 @@ TEST(Foot, FieldMarkUnderTheSoleIsNotTheFoot) {
   EXPECT_NEAR(obs.foot_px.y, 333.0F, 1.0F);
 }
 
+// Clutter beside the robot: an L-shaped object that comes into the ROI in the
+// side margin just below the feet (within the knee gap of the legs' bounding
+// box) and reaches under the box 20 rows below the soles.
+TEST(Foot, ClutterBesideTheFeetIsNotLinkedAcrossTheKneeGap) {
+  cv::Mat img = field();
+  draw_robot(img, 320, 200, 330);
+  const cv::Scalar white(235, 235, 235);
+  cv::rectangle(img, cv::Point(289, 334), cv::Point(293, 365), white, cv::FILLED);
+  cv::rectangle(img, cv::Point(289, 350), cv::Point(330, 365), white, cv::FILLED);
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 140);
+  FootDetector det;
+  det.observe_frame(img);
+  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
+  EXPECT_NEAR(obs.foot_px.x, 320.0F, 6.0F);
+  FootConfig bbox_link;
+  bbox_link.knee_link_below = false;  // Linked by its bounding box: the foot in the clutter.
+  FootDetector old(bbox_link);
+  old.observe_frame(img);
+  ASSERT_EQ(old.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_GT(obs.foot_px.y, 355.0F);
+}
+
 TEST(Foot, UnreliableFieldFallsBackToBoxBottom) {
   FootDetector det;
   cv::Mat img = field(cv::Scalar(120, 120, 130));  // Grey carpet: no field green.
@@ -224,6 +248,10 @@ TEST(FootConfig, ParsesAndRejects) {
           .mark_tail_fraction,
       0.05);
   EXPECT_THROW(parse_foot_config(config::Map::load_string("mark_tail_fraction: 0.6\n", "t.yaml")),
+               config::ConfigError);
+  EXPECT_FALSE(parse_foot_config(config::Map::load_string("knee_link_below: false\n", "t.yaml"))
+                   .knee_link_below);
+  EXPECT_THROW(parse_foot_config(config::Map::load_string("knee_link_below: 2\n", "t.yaml")),
                config::ConfigError);
 }
 

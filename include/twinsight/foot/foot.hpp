@@ -54,6 +54,12 @@ struct FootConfig {
   /// ... if at least this fraction of the box height tall (a shin; a field
   /// line just below the soles is a thin band). 0: any height.
   double knee_part_min_height_fraction = 0.12;
+  /// A part is linked across the knee gap only where its top row lies
+  /// straight under kept pixels (within the gap); false: where its top is
+  /// within the gap below a kept part's bottom and their bounding boxes
+  /// overlap horizontally (clutter beside the feet and under the box was
+  /// linked that way).
+  bool knee_link_below = true;
   /// u of the lowest row followed (as the true foot pixel: the mean column of
   /// the lowest robot row) instead of the opened row's.
   bool u_from_lowest_row = true;
