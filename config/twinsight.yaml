@@ -88,6 +88,7 @@ foot:                         # field-green segmentation and foot scan
   auto_green: true            # estimate the field green from each frame
   auto_hue_halfwidth: 14      # green = estimated hue +- this, OpenCV hue, [1, 60]
   auto_update_rate: 0.05      # weight of each new frame in the estimate, [0, 1]
+  auto_sat_fraction: 0.55     # green's saturation floor, fraction of the field's median S, [0, 1]
   min_roi_green_fraction: 0.15  # less green around a box: unreliable, fall back to the box bottom, [0, 1]
   min_row_fraction: 0.2       # robot pixels the foot row needs, fraction of box width, [0, 1]
   knee_gap_fraction: 0.06     # parts this far below the legs still count (knee gap), of box height, [0, 0.5]

@@ -158,6 +158,49 @@ TEST(Foot, ClutterBesideTheFeetIsNotLinkedAcrossTheKneeGap) {
   EXPECT_GT(obs.foot_px.y, 355.0F);
 }
 
+// The soles' lower edge blurred over the grass: the left sole ends in a solid
+// row (v 326), the right one a row lower in a row that is 85 % sole and 15 %
+// grass (v 327), as the optics blur leaves the lowest row of a sole whose
+// edge lies just below the pixel centres. Such a pixel keeps the grass's hue
+// and S ~ 92 against the grass's 187: with the saturation floor at 0.35 of
+// the median S (65) it was mostly green, the foot came out at v 326 between
+// the soles or on a few noisy pixels of the blend row; at 0.55 (103) the blend
+// row is robot.
+TEST(Foot, BlendedLowerEdgeOfADarkSoleIsRobot) {
+  const cv::Vec3d grass(45, 150, 40), sole(30, 33, 35);  // BGR.
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(grass[0], grass[1], grass[2]));
+  draw_robot(img, 320, 200, 318);
+  const cv::Scalar dark(sole[0], sole[1], sole[2]);
+  cv::rectangle(img, cv::Point(298, 318), cv::Point(318, 326), dark, cv::FILLED);
+  cv::rectangle(img, cv::Point(322, 318), cv::Point(342, 326), dark, cv::FILLED);
+  const cv::Vec3d blend = 0.85 * sole + 0.15 * grass;
+  cv::rectangle(img, cv::Point(322, 327), cv::Point(342, 327),
+                cv::Scalar(blend[0], blend[1], blend[2]), cv::FILLED);
+  cv::Mat noise(img.size(), CV_8UC3);
+  cv::theRNG().state = 7;
+  cv::randn(noise, 0, 3);
+  img += noise;
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 132);
+  FootDetector det;
+  det.observe_frame(img);
+  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 327.0F, 0.5F);
+  EXPECT_NEAR(obs.foot_px.x, 332.0F, 3.0F);
+  // The blend row (21 pixels) in the field mask: robot now, mostly green before.
+  const auto robot_in_blend_row = [&](const FootDetector& d) {
+    cv::Mat green;
+    d.green_mask(img(cv::Rect(322, 327, 21, 1)), green);
+    return 21 - cv::countNonZero(green);
+  };
+  EXPECT_GE(robot_in_blend_row(det), 17);
+  FootConfig low;
+  low.auto_sat_fraction = 0.35;  // Before.
+  FootDetector old(low);
+  old.observe_frame(img);
+  EXPECT_LE(robot_in_blend_row(old), 6);
+}
+
 TEST(Foot, UnreliableFieldFallsBackToBoxBottom) {
   FootDetector det;
   cv::Mat img = field(cv::Scalar(120, 120, 130));  // Grey carpet: no field green.

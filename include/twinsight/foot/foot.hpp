@@ -35,7 +35,11 @@ struct FootConfig {
   // Automatic field-green estimate.
   bool auto_green = true;
   int auto_hue_halfwidth = 14;         ///< Green = estimated hue +- this.
-  double auto_sat_fraction = 0.35;     ///< Saturation floor = max(sat_min, this * median S).
+  /// Saturation floor = max(sat_min, this * median S). 0.55 (was 0.35): a
+  /// pixel at the soles' lower edge that is mostly dark sole blended with
+  /// some (shadowed) grass keeps the grass's hue and much of its saturation
+  /// (S is blind to darkening), and was taken for green.
+  double auto_sat_fraction = 0.55;
   double auto_update_rate = 0.05;      ///< Exponential-average weight of each new frame.
   double auto_region_fraction = 0.5;   ///< Lower part of the image that is sampled.
   double min_field_fraction = 0.2;     ///< Sampled pixels that must be green to trust the estimate.
