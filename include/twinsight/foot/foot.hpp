@@ -58,8 +58,9 @@ struct FootConfig {
   /// ... if at least this fraction of the box height tall (a shin; a field
   /// line just below the soles is a thin band). 0: any height.
   double knee_part_min_height_fraction = 0.12;
-  /// A part is linked across the knee gap only where its top row lies
-  /// straight under kept pixels (within the gap); false: where its top is
+  /// A part is linked across the knee gap only where it lies straight under
+  /// kept pixels (in some column its topmost pixel has a kept pixel at most
+  /// the gap above it: a shin under its thigh); false: where its top is
   /// within the gap below a kept part's bottom and their bounding boxes
   /// overlap horizontally (clutter beside the feet and under the box was
   /// linked that way).
