@@ -40,8 +40,8 @@ RowSpan row_span(const cv::Mat& mask, int r, int lo, int hi) {
 // Whether component `l` (bounding box x, top, w, h) lies straight under a
 // kept pixel with at most `gap` rows between them: in some column, its
 // topmost pixel has a kept pixel at most `gap` rows above it.
-bool under_kept(const cv::Mat& labels, const std::vector<std::uint8_t>& keep, int l, int x,
-                int top, int w, int h, int gap) {
+bool under_kept(const cv::Mat& labels, const std::vector<std::uint8_t>& keep, int l, int x, int top,
+                int w, int h, int gap) {
   for (int c = x; c < x + w; ++c) {
     int first = -1;
     for (int r = top; r < top + h && first < 0; ++r) {
