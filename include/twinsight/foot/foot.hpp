@@ -35,7 +35,11 @@ struct FootConfig {
   // Automatic field-green estimate.
   bool auto_green = true;
   int auto_hue_halfwidth = 14;         ///< Green = estimated hue +- this.
-  double auto_sat_fraction = 0.35;     ///< Saturation floor = max(sat_min, this * median S).
+  /// Saturation floor = max(sat_min, this * median S). 0.55 (was 0.35): a
+  /// pixel at the soles' lower edge that is mostly dark sole blended with
+  /// some (shadowed) grass keeps the grass's hue and much of its saturation
+  /// (S is blind to darkening), and was taken for green.
+  double auto_sat_fraction = 0.55;
   double auto_update_rate = 0.05;      ///< Exponential-average weight of each new frame.
   double auto_region_fraction = 0.5;   ///< Lower part of the image that is sampled.
   double min_field_fraction = 0.2;     ///< Sampled pixels that must be green to trust the estimate.
@@ -54,6 +58,13 @@ struct FootConfig {
   /// ... if at least this fraction of the box height tall (a shin; a field
   /// line just below the soles is a thin band). 0: any height.
   double knee_part_min_height_fraction = 0.12;
+  /// A part is linked across the knee gap only where it lies straight under
+  /// kept pixels (in some column its topmost pixel has a kept pixel at most
+  /// the gap above it: a shin under its thigh); false: where its top is
+  /// within the gap below a kept part's bottom and their bounding boxes
+  /// overlap horizontally (clutter beside the feet and under the box was
+  /// linked that way).
+  bool knee_link_below = true;
   /// u of the lowest row followed (as the true foot pixel: the mean column of
   /// the lowest robot row) instead of the opened row's.
   bool u_from_lowest_row = true;
