@@ -152,26 +152,22 @@ void FrameProcessor::filter_headings(TimeNs stamp, FrameOutput& out) {
   if (!heading_ || !cfg_.heading.filter.enabled) return;
   std::vector<int> live;
   live.reserve(out.tracklets.size());
-  std::vector<char> used(out.observations.size(), 0);
   for (track::Tracklet& t : out.tracklets) {
     live.push_back(t.id);
     if (t.history.empty()) continue;
     track::TrackletSample& now = t.history.front();
     if (!now.detected || now.stamp_ns != stamp || !now.obs.has_heading) continue;
-    for (std::size_t j = 0; j < out.observations.size() && j < raw_headings_.size(); ++j) {
-      Observation& o = out.observations[j];
-      if (used[j] != 0 || !o.has_heading || !(o.box == now.obs.box)) continue;
-      used[j] = 1;
-      const double bearing =
-          o.ground_status == GroundStatus::kValid ? o.bearing_rad : camera_.bearing(o.foot_px);
-      const heading::FilteredHeading f = heading_filters_.update(
-          t.id, stamp, raw_headings_[j], observer_heading_rad_ + bearing, 1.0);
-      const track::HeadingAmendment h{f.rel_heading_rad, f.abs_heading_rad, f.confidence};
-      track::apply_heading(h, o);
-      track::apply_heading(h, now.obs);  // this frame's copy; the tracker keeps it for later frames
-      (void)tracker_.amend_newest_heading(t.id, stamp, h);
-      break;
-    }
+    const auto j = static_cast<std::size_t>(now.obs_index);  // this frame's observation
+    if (now.obs_index < 0 || j >= raw_headings_.size()) continue;
+    Observation& o = out.observations[j];
+    const double bearing =
+        o.ground_status == GroundStatus::kValid ? o.bearing_rad : camera_.bearing(o.foot_px);
+    const heading::FilteredHeading f = heading_filters_.update(
+        t.id, stamp, raw_headings_[j], observer_heading_rad_ + bearing, 1.0);
+    const track::HeadingAmendment h{f.rel_heading_rad, f.abs_heading_rad, f.confidence};
+    track::apply_heading(h, o);
+    track::apply_heading(h, now.obs);  // this frame's copy; the tracker keeps it for later frames
+    (void)tracker_.amend_newest_heading(t.id, stamp, h);
   }
   heading_filters_.retain(live);
 }

@@ -199,6 +199,7 @@ const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& det
       }
       s.detected = true;
       s.obs = o;
+      s.obs_index = det[det_of[i]];
     } else {
       ++t.misses;
       if (t.state == TrackletState::kTentative || t.misses > cfg.max_misses_frames) {
@@ -241,6 +242,7 @@ const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& det
     s.detected = true;
     s.pos_px = c;
     s.obs = o;
+    s.obs_index = det[j];
     t.history.push_front(s);
     ConstantAccelerationKalman f;
     f.init({c.x, c.y}, cfg.noise);

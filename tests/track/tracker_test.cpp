@@ -44,6 +44,22 @@ TEST(Tracker, FollowsTwoTargetsWithStableIds) {
   EXPECT_TRUE(t.history.front().detected);
 }
 
+TEST(Tracker, SamplesNameTheObservationTheyWereAssociatedWith) {
+  Tracker tr(base(), {640, 480});
+  (void)tr.update({det(100, 200), det(400, 100)}, 0);
+  // Same targets, the input in the other order, plus a miss of nothing: indices follow.
+  const auto& ts = tr.update({det(402, 101), det(103, 200)}, kFrame);
+  ASSERT_EQ(ts.size(), 2u);
+  EXPECT_EQ(ts[0].history.front().obs_index, 1);  // tracklet 0 (x ~ 100) took input 1
+  EXPECT_EQ(ts[1].history.front().obs_index, 0);
+  EXPECT_EQ(ts[0].history.back().obs_index, 0);  // at its creation it was input 0
+  const auto& missed = tr.update({det(106, 200)}, 2 * kFrame);
+  ASSERT_EQ(missed.size(), 2u);
+  EXPECT_EQ(missed[0].history.front().obs_index, 0);
+  EXPECT_FALSE(missed[1].history.front().detected);
+  EXPECT_EQ(missed[1].history.front().obs_index, -1);
+}
+
 TEST(Tracker, LazyInitialisationNearExistingTracklet) {
   Tracker tr(base(), {640, 480});
   tr.update({det(100, 100)}, 0);

@@ -23,6 +23,7 @@ struct TrackletSample {
   bool detected = false;  ///< A detection was associated in this frame.
   cv::Point2f pos_px;     ///< Filtered box centre (T_pos).
   Observation obs;        ///< The associated detection (valid when detected).
+  int obs_index = -1;     ///< Its index in that frame's update() input (-1 when not detected).
 };
 
 struct Tracklet {
