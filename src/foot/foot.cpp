@@ -16,23 +16,34 @@ cv::Point2f box_bottom(const cv::Rect2f& box) {
 
 // The non-zero pixels of row `r` of `mask` within columns [lo - 1, hi + 1]:
 // their count, column sum and span. Used to follow a sole (and a mark under
-// it) downwards one row at a time.
+// it) downwards one row at a time. With overhang >= 0, runs of non-zero
+// pixels that go on more than `overhang` columns beyond that window (either
+// side) are left out: a field line under the sole, not its tip.
 struct RowSpan {
   int count = 0;
   double sum_u = 0.0;
   int lo = 0, hi = -1;  ///< hi < lo: none.
 };
-RowSpan row_span(const cv::Mat& mask, int r, int lo, int hi) {
+RowSpan row_span(const cv::Mat& mask, int r, int lo, int hi, int overhang = -1) {
   RowSpan s;
   s.lo = mask.cols;
   const auto* q = mask.ptr<std::uint8_t>(r);
-  for (int c = std::max(0, lo - 1); c <= std::min(mask.cols - 1, hi + 1); ++c) {
-    if (q[c] != 0) {
-      ++s.count;
-      s.sum_u += c;
-      s.lo = std::min(s.lo, c);
-      s.hi = std::max(s.hi, c);
+  const int a = std::max(0, lo - 1), b = std::min(mask.cols - 1, hi + 1);
+  for (int c = a; c <= b; ++c) {
+    if (q[c] == 0) continue;
+    if (overhang >= 0) {
+      int start = c, end = c;
+      while (start > 0 && q[start - 1] != 0) --start;
+      while (end + 1 < mask.cols && q[end + 1] != 0) ++end;
+      if (start < a - overhang || end > b + overhang) {
+        c = end;  // The whole run is skipped.
+        continue;
+      }
     }
+    ++s.count;
+    s.sum_u += c;
+    s.lo = std::min(s.lo, c);
+    s.hi = std::max(s.hi, c);
   }
   return s;
 }
@@ -79,6 +90,8 @@ FootConfig parse_foot_config(const config::Map& m) {
   m.read("knee_link_below", c.knee_link_below);
   m.read("u_from_lowest_row", c.u_from_lowest_row);
   m.read("mark_tail_fraction", c.mark_tail_fraction, 0.0, 0.5);
+  m.read("follow_overhang_fraction", c.follow_overhang_fraction, -1.0, 1.0);
+  m.read("border_run_is_line", c.border_run_is_line);
   m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
   m.read("min_roi_green_fraction", c.min_roi_green_fraction, 0.0, 1.0);
   if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
@@ -309,13 +322,32 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
     return std::max(2, static_cast<int>(std::lround(cfg_.min_row_fraction * visible)));
   };
   const int margin_cols = roi.width - (bx1 - bx0);
+  // Sides of the ROI that the image does not clip: a kept run reaching such
+  // a border is a field line (border_run_is_line).
+  const bool left_open = cfg_.border_run_is_line && roi.x == want.x;
+  const bool right_open = cfg_.border_run_is_line && roi.br().x == want.br().x;
+  const int overhang =
+      cfg_.follow_overhang_fraction < 0.0
+          ? -1
+          : static_cast<int>(std::lround(cfg_.follow_overhang_fraction * box.width));
   for (int r = roi.height - 1; r >= 0; --r) {
     const auto* m = robot.ptr<std::uint8_t>(r);
     const auto* lab = labels.ptr<int>(r);
+    const auto kept = [&](int c) { return keep[static_cast<std::size_t>(lab[c])] != 0; };
+    // Robot columns of this row are [line_lo, line_hi): the kept runs from
+    // the open borders inwards are a line's.
+    int line_lo = 0, line_hi = roi.width;
+    if (left_open) {
+      while (line_lo < roi.width && kept(line_lo)) ++line_lo;
+    }
+    if (right_open) {
+      while (line_hi > line_lo && kept(line_hi - 1)) --line_hi;
+    }
+    const int c0 = std::max(bx0, line_lo), c1 = std::min(bx1, line_hi);
     int count = 0;
     double sum_u = 0.0;
-    for (int c = bx0; c < bx1; ++c) {
-      if (keep[static_cast<std::size_t>(lab[c])] != 0) {
+    for (int c = c0; c < c1; ++c) {
+      if (kept(c)) {
         ++count;
         sum_u += c;
       }
@@ -329,9 +361,9 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
     }
     // The opening eats the thin tip of a slanted sole: follow the raw mask a
     // few rows further down below the columns of the row found.
-    int lo = bx1, hi = bx0 - 1;
-    for (int c = bx0; c < bx1; ++c) {
-      if (keep[static_cast<std::size_t>(lab[c])] != 0) {
+    int lo = c1, hi = c0 - 1;
+    for (int c = c0; c < c1; ++c) {
+      if (kept(c)) {
         lo = std::min(lo, c);
         hi = std::max(hi, c);
       }
@@ -340,7 +372,7 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
     double best_u = sum_u / count;
     const double opened_span_u = 0.5 * (lo + hi);
     for (int rr = r + 1; rr < roi.height && rr <= r + cfg_.morph_kernel_px; ++rr) {
-      const RowSpan span = row_span(raw, rr, lo, hi);
+      const RowSpan span = row_span(raw, rr, lo, hi, overhang);
       if (span.count == 0) break;
       best_r = rr;
       // With u_from_lowest_row, u is that of the lowest row reached (as the
@@ -360,7 +392,7 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
       const int extra = std::max(1, static_cast<int>(std::lround(cfg_.mark_tail_fraction * box.height)));
       int tlo = lo, thi = hi, rows = 0;
       for (int rr = best_r + 1; rr < roi.height && rows < extra; ++rr, ++rows) {
-        const RowSpan span = row_span(raw, rr, tlo, thi);
+        const RowSpan span = row_span(raw, rr, tlo, thi, overhang);
         if (span.count == 0) break;
         tlo = span.lo;
         thi = span.hi;

@@ -1,5 +1,6 @@
 #include "twinsight/foot/foot.hpp"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -65,7 +66,9 @@ TEST(Foot, NearerRobotBelowIsMaskedWithTheOtherBoxes) {
   obs.box = cv::Rect2f(296, 196, 48, 134);
   const std::vector<cv::Rect2f> boxes = {obs.box, cv::Rect2f(311, 296, 48, 144)};
   ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
-  EXPECT_GT(obs.foot_px.y, 340.0F);  // Without the other boxes: the nearer robot's body.
+  // Without the other boxes: wrong (the nearer robot's body, or, since it
+  // runs on to the ROI's border, nothing of either robot below v 300).
+  EXPECT_GT(std::abs(obs.foot_px.y - 330.0F), 8.0F);
   ASSERT_EQ(det.refine(img, obs, boxes), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);  // Its left leg shows beside the near box.
 }
@@ -201,6 +204,62 @@ TEST(Foot, BlendedLowerEdgeOfADarkSoleIsRobot) {
   EXPECT_LE(robot_in_blend_row(old), 6);
 }
 
+// Both soles as one dark bar (rows 325-330) and a thin white field line
+// coming in from the left that touches the soles' corner from below (2 rows:
+// the opening erases it, the rows followed in the raw mask do not).
+TEST(Foot, FieldLineRunningOnBeyondTheSoleIsNotFollowed) {
+  cv::Mat img = field();
+  draw_robot(img, 320, 200, 324);
+  cv::rectangle(img, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
+  cv::rectangle(img, cv::Point(0, 331), cv::Point(297, 332), cv::Scalar(235, 235, 235), cv::FILLED);
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 140);
+  FootDetector det;
+  det.observe_frame(img);
+  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.0F);
+  EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
+  FootConfig off;
+  off.follow_overhang_fraction = -1.0;  // Followed into the line: lower, and to the left.
+  FootDetector old(off);
+  old.observe_frame(img);
+  ASSERT_EQ(old.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_GT(obs.foot_px.y, 331.5F);
+  EXPECT_LT(obs.foot_px.x, 300.0F);
+}
+
+// The same line, 4 rows thick (it survives the opening and joins the soles'
+// component), reaching the ROI's left border: its pixels are not the robot's.
+TEST(Foot, FieldLineFromTheRoiBorderIsNotTheRobotRow) {
+  cv::Mat img = field();
+  draw_robot(img, 320, 200, 324);
+  cv::rectangle(img, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
+  cv::rectangle(img, cv::Point(0, 328), cv::Point(320, 331), cv::Scalar(235, 235, 235), cv::FILLED);
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 140);
+  FootDetector det;
+  det.observe_frame(img);
+  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  // The sole's rows joined to the line go with it: the foot is the sole's
+  // last row alone, a little high but on the robot's axis.
+  EXPECT_NEAR(obs.foot_px.y, 330.0F, 4.0F);
+  EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
+  FootConfig off;
+  off.border_run_is_line = false;  // The line's lowest row, inside the box, taken for the feet.
+  FootDetector old(off);
+  old.observe_frame(img);
+  ASSERT_EQ(old.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 331.0F, 1.0F);
+  EXPECT_LT(obs.foot_px.x, 312.0F);
+  // Where the image clips the ROI (the robot at the image's left edge), a
+  // run reaching the border may be the robot's own: it counts.
+  cv::Mat edge = img.colRange(291, img.cols).clone();
+  obs.box = cv::Rect2f(5, 196, 48, 140);
+  det.observe_frame(edge);
+  ASSERT_EQ(det.refine(edge, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 331.0F, 1.0F);
+}
+
 TEST(Foot, UnreliableFieldFallsBackToBoxBottom) {
   FootDetector det;
   cv::Mat img = field(cv::Scalar(120, 120, 130));  // Grey carpet: no field green.
@@ -295,6 +354,15 @@ TEST(FootConfig, ParsesAndRejects) {
   EXPECT_FALSE(parse_foot_config(config::Map::load_string("knee_link_below: false\n", "t.yaml"))
                    .knee_link_below);
   EXPECT_THROW(parse_foot_config(config::Map::load_string("knee_link_below: 2\n", "t.yaml")),
+               config::ConfigError);
+  const FootConfig l = parse_foot_config(config::Map::load_string(
+      "follow_overhang_fraction: -1\nborder_run_is_line: false\n", "t.yaml"));
+  EXPECT_DOUBLE_EQ(l.follow_overhang_fraction, -1.0);
+  EXPECT_FALSE(l.border_run_is_line);
+  EXPECT_THROW(
+      parse_foot_config(config::Map::load_string("follow_overhang_fraction: 1.5\n", "t.yaml")),
+      config::ConfigError);
+  EXPECT_THROW(parse_foot_config(config::Map::load_string("border_run_is_line: maybe\n", "t.yaml")),
                config::ConfigError);
 }
 

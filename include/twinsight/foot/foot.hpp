@@ -73,6 +73,16 @@ struct FootConfig {
   /// mark touching the sole, not the sole: the foot stays at the opened row,
   /// u at the centre of its span. 0: off.
   double mark_tail_fraction = 0.03;
+  /// In the rows followed below the robot row, a run of raw non-green pixels
+  /// that reaches more than this fraction of the box width beyond the row
+  /// above's span (either side) is a field line under the sole, not the
+  /// sole's tip (which narrows downwards): it is skipped. < 0: off.
+  double follow_overhang_fraction = 0.05;
+  /// In the robot-row scan, a run of kept pixels that reaches the ROI's side
+  /// border (where the image does not clip the ROI) is a field line crossing
+  /// under the feet and joined to a sole: its pixels count neither for the
+  /// row nor for u.
+  bool border_run_is_line = true;
   double line_margin_fraction = 0.6;      ///< A row whose side margins are this non-green is a field line.
   double min_roi_green_fraction = 0.15;   ///< Less green in the ROI: unreliable, box bottom.
 };
