@@ -97,6 +97,7 @@ foot:                         # field-green segmentation and foot scan
   mark_tail_fraction: 0.03    # non-green going on this far below the sole = a field mark, of box height, [0, 0.5]
   follow_overhang_fraction: 0.05  # a run below the sole reaching this far past it = a field line, of box width, [-1 off, 1]
   border_run_is_line: true    # a run of the foot rows reaching the ROI's side border = a field line
+  nearer_margin_fraction: 0.1  # another box hides this robot's pixels if its bottom is this much lower, of box height, [0, 1]
 
 camera:                       # the observer's camera (here: the sim scenario's camera)
   calibration_file: data/camera/sim_1280x720.yaml  # [restart] OpenCV FileStorage calibration

@@ -92,6 +92,7 @@ FootConfig parse_foot_config(const config::Map& m) {
   m.read("mark_tail_fraction", c.mark_tail_fraction, 0.0, 0.5);
   m.read("follow_overhang_fraction", c.follow_overhang_fraction, -1.0, 1.0);
   m.read("border_run_is_line", c.border_run_is_line);
+  m.read("nearer_margin_fraction", c.nearer_margin_fraction, 0.0, 1.0);
   m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
   m.read("min_roi_green_fraction", c.min_roi_green_fraction, 0.0, 1.0);
   if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
@@ -231,11 +232,13 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
   } else {
     robot = raw;
   }
-  // Nearer robots (box bottom lower in the image) in front of this one.
+  // Nearer robots (box bottom lower in the image by the margin) in front of
+  // this one.
   const float bottom = box.y + box.height;
+  const auto near_margin = static_cast<float>(cfg_.nearer_margin_fraction * box.height);
   cv::Mat hidden;  // Pixels of nearer robots' boxes (1), lazily allocated.
   for (const cv::Rect2f& o : others) {
-    if (o == box || !(o.y + o.height > bottom + 2.0F)) continue;
+    if (o == box || !(o.y + o.height > bottom + near_margin)) continue;
     const cv::Rect r = cv::Rect(cv::Point(static_cast<int>(std::floor(o.x)) - roi.x,
                                           static_cast<int>(std::floor(o.y)) - roi.y),
                                 cv::Point(static_cast<int>(std::ceil(o.x + o.width)) - roi.x,

@@ -73,6 +73,32 @@ TEST(Foot, NearerRobotBelowIsMaskedWithTheOtherBoxes) {
   EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);  // Its left leg shows beside the near box.
 }
 
+// Two robots side by side at about the same depth, boxes overlapping. A's
+// feet are in truth 3 rows lower than B's, but A's (noisy) box bottom is 4 px
+// higher than B's. With a 2 px margin B's box hid A's right leg and A's foot
+// came out on its left leg alone.
+TEST(Foot, RobotsSideBySideDoNotHideEachOther) {
+  cv::Mat img = field();
+  draw_robot(img, 320, 200, 334);  // A.
+  draw_robot(img, 350, 197, 331);  // B.
+  const cv::Rect2f a(296, 196, 48, 134), b(326, 196, 48, 138);
+  const std::vector<cv::Rect2f> boxes = {a, b};
+  Observation obs;
+  obs.box = a;
+  FootDetector det;
+  det.observe_frame(img);
+  ASSERT_EQ(det.refine(img, obs, boxes), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 334.0F, 1.0F);
+  EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);  // The mean of A's two legs.
+  FootConfig two_px;
+  two_px.nearer_margin_fraction = 2.0 / 134.0;
+  FootDetector old(two_px);
+  old.observe_frame(img);
+  ASSERT_EQ(old.refine(img, obs, boxes), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 334.0F, 1.0F);
+  EXPECT_LT(obs.foot_px.x, 312.0F);
+}
+
 TEST(Foot, ShinsBelowAGreenKneeGapStillCount) {
   // A standing robot: thighs and shins drawn apart with a 5 px green gap at
   // the knee, inside the scanned region. Before knee_gap_fraction only the
@@ -359,6 +385,13 @@ TEST(FootConfig, ParsesAndRejects) {
       "follow_overhang_fraction: -1\nborder_run_is_line: false\n", "t.yaml"));
   EXPECT_DOUBLE_EQ(l.follow_overhang_fraction, -1.0);
   EXPECT_FALSE(l.border_run_is_line);
+  EXPECT_DOUBLE_EQ(
+      parse_foot_config(config::Map::load_string("nearer_margin_fraction: 0.2\n", "t.yaml"))
+          .nearer_margin_fraction,
+      0.2);
+  EXPECT_THROW(
+      parse_foot_config(config::Map::load_string("nearer_margin_fraction: -0.1\n", "t.yaml")),
+      config::ConfigError);
   EXPECT_THROW(
       parse_foot_config(config::Map::load_string("follow_overhang_fraction: 1.5\n", "t.yaml")),
       config::ConfigError);

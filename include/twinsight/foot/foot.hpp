@@ -85,6 +85,11 @@ struct FootConfig {
   bool border_run_is_line = true;
   double line_margin_fraction = 0.6;      ///< A row whose side margins are this non-green is a field line.
   double min_roi_green_fraction = 0.15;   ///< Less green in the ROI: unreliable, box bottom.
+  /// Another robot's box hides this robot's pixels inside it only if its
+  /// bottom is lower by more than this fraction of this box's height (it
+  /// stands nearer); closer bottoms are two robots side by side, whose box
+  /// bottoms are too noisy to say which is in front. Was 2 px.
+  double nearer_margin_fraction = 0.1;
 };
 
 /// Keys: the member names above, range-checked. Calls m.finish().
