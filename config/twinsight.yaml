@@ -98,6 +98,7 @@ foot:                         # field-green segmentation and foot scan
   follow_overhang_fraction: 0.05  # a run below the sole reaching this far past it = a field line, of box width, [-1 off, 1]
   border_run_is_line: true    # a run of the foot rows reaching the ROI's side border = a field line
   nearer_margin_fraction: 0.1  # another box hides this robot's pixels if its bottom is this much lower, of box height, [0, 1]
+  max_rise_fraction: 0.2      # a foot row this far above the box bottom is no foot: box bottom, of box height, [0, 1]
 
 camera:                       # the observer's camera (here: the sim scenario's camera)
   calibration_file: data/camera/sim_1280x720.yaml  # [restart] OpenCV FileStorage calibration

@@ -93,6 +93,7 @@ FootConfig parse_foot_config(const config::Map& m) {
   m.read("follow_overhang_fraction", c.follow_overhang_fraction, -1.0, 1.0);
   m.read("border_run_is_line", c.border_run_is_line);
   m.read("nearer_margin_fraction", c.nearer_margin_fraction, 0.0, 1.0);
+  m.read("max_rise_fraction", c.max_rise_fraction, 0.0, 1.0);
   m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
   m.read("min_roi_green_fraction", c.min_roi_green_fraction, 0.0, 1.0);
   if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
@@ -407,6 +408,9 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
         best_r = r;
         best_u = opened_span_u;
       }
+    }
+    if (bottom - static_cast<float>(roi.y + best_r) > cfg_.max_rise_fraction * box.height) {
+      return obs.foot_status;  // Box bottom: the row found is no foot.
     }
     obs.foot_px = cv::Point2f(static_cast<float>(roi.x + best_u), static_cast<float>(roi.y + best_r));
     obs.foot_status = FootStatus::kSegmented;

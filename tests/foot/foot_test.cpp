@@ -65,10 +65,10 @@ TEST(Foot, NearerRobotBelowIsMaskedWithTheOtherBoxes) {
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 134);
   const std::vector<cv::Rect2f> boxes = {obs.box, cv::Rect2f(311, 296, 48, 144)};
-  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
-  // Without the other boxes: wrong (the nearer robot's body, or, since it
-  // runs on to the ROI's border, nothing of either robot below v 300).
-  EXPECT_GT(std::abs(obs.foot_px.y - 330.0F), 8.0F);
+  // Without the other boxes no foot of this robot is found: the nearer
+  // robot's body runs on to the ROI's border (a line, to the scan), and what
+  // is left ends at v 299, too far above the box bottom to be a foot.
+  EXPECT_EQ(det.refine(img, obs), FootStatus::kBoxBottom);
   ASSERT_EQ(det.refine(img, obs, boxes), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);  // Its left leg shows beside the near box.
 }
@@ -99,6 +99,31 @@ TEST(Foot, RobotsSideBySideDoNotHideEachOther) {
   EXPECT_LT(obs.foot_px.x, 312.0F);
 }
 
+// A far robot whose legs a nearer robot hides: with the nearer box masked,
+// all that is left in the far robot's ROI is its hanging arm, ending 40 px
+// above its box bottom. That is no foot: the box bottom, flagged.
+TEST(Foot, ARowFarAboveTheBoxBottomFallsBackToIt) {
+  cv::Mat img = field();
+  draw_robot(img, 320, 200, 330);  // Far robot.
+  cv::rectangle(img, cv::Point(297, 200), cv::Point(302, 290), cv::Scalar(60, 60, 60),
+                cv::FILLED);         // Its arm.
+  draw_robot(img, 324, 280, 440);  // Nearer robot in front of its legs.
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 134);
+  const std::vector<cv::Rect2f> boxes = {obs.box, cv::Rect2f(304, 276, 40, 168)};
+  FootDetector det;
+  det.observe_frame(img);
+  EXPECT_EQ(det.refine(img, obs, boxes), FootStatus::kBoxBottom);
+  EXPECT_FLOAT_EQ(obs.foot_px.x, 320.0F);
+  EXPECT_FLOAT_EQ(obs.foot_px.y, 330.0F);
+  FootConfig off;
+  off.max_rise_fraction = 1.0;
+  FootDetector old(off);
+  old.observe_frame(img);
+  ASSERT_EQ(old.refine(img, obs, boxes), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 290.0F, 1.5F);  // The arm's lower end.
+}
+
 TEST(Foot, ShinsBelowAGreenKneeGapStillCount) {
   // A standing robot: thighs and shins drawn apart with a 5 px green gap at
   // the knee, inside the scanned region. Before knee_gap_fraction only the
@@ -127,7 +152,12 @@ TEST(Foot, ShinsBelowAGreenKneeGapStillCount) {
   no_gap.knee_gap_fraction = 0.0;  // Gap 2 px at most: the shins are lost again.
   FootDetector strict(no_gap);
   strict.observe_frame(img);
-  ASSERT_EQ(strict.refine(img, obs), FootStatus::kSegmented);
+  // The knee, 44 px above the box bottom, is too high for a foot.
+  EXPECT_EQ(strict.refine(img, obs), FootStatus::kBoxBottom);
+  no_gap.max_rise_fraction = 1.0;
+  FootDetector no_rise_check(no_gap);
+  no_rise_check.observe_frame(img);
+  ASSERT_EQ(no_rise_check.refine(img, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 287.0F, 1.5F);
 }
 
@@ -392,6 +422,12 @@ TEST(FootConfig, ParsesAndRejects) {
   EXPECT_THROW(
       parse_foot_config(config::Map::load_string("nearer_margin_fraction: -0.1\n", "t.yaml")),
       config::ConfigError);
+  EXPECT_DOUBLE_EQ(
+      parse_foot_config(config::Map::load_string("max_rise_fraction: 0.3\n", "t.yaml"))
+          .max_rise_fraction,
+      0.3);
+  EXPECT_THROW(parse_foot_config(config::Map::load_string("max_rise_fraction: 2\n", "t.yaml")),
+               config::ConfigError);
   EXPECT_THROW(
       parse_foot_config(config::Map::load_string("follow_overhang_fraction: 1.5\n", "t.yaml")),
       config::ConfigError);

@@ -90,6 +90,11 @@ struct FootConfig {
   /// stands nearer); closer bottoms are two robots side by side, whose box
   /// bottoms are too noisy to say which is in front. Was 2 px.
   double nearer_margin_fraction = 0.1;
+  /// A foot row found more than this fraction of the box height above the
+  /// box bottom is not trusted (what is left of a robot whose feet a nearer
+  /// one hides, once its box is masked: an arm, a cut-off leg): box bottom,
+  /// kBoxBottom. >= 1: off.
+  double max_rise_fraction = 0.2;
 };
 
 /// Keys: the member names above, range-checked. Calls m.finish().
