@@ -269,9 +269,12 @@ class Daemon {
     if (view) view->stop();
     live_view_ = nullptr;
     sender_ = nullptr;
-    spdlog::info("stopped: {} frames captured, {} processed, {} dropped, {} source failures",
-                 capture.frames(), pipeline.stats().frames.load(), queue.dropped(),
-                 capture.read_failures() + capture.open_failures());
+    spdlog::info(
+        "stopped: {} frames captured, {} processed, {} dropped, {} source failures, "
+        "{} skipped by the source (seq gaps; {} seq restarts)",
+        capture.frames(), pipeline.stats().frames.load(), queue.dropped(),
+        capture.read_failures() + capture.open_failures(), capture.seq_gaps(),
+        capture.seq_restarts());
     finish_latency();
     capture_ = nullptr;
     pipeline_ = nullptr;
@@ -416,6 +419,7 @@ class Daemon {
     s.frames_out = now.frames_out - last_.frames_out;
     s.drops = now.drops - last_.drops;
     s.drops_total = now.drops;
+    s.src_gaps_total = capture_->seq_gaps();
     s.source_failures_total = capture_->read_failures() + capture_->open_failures();
     const double frames = static_cast<double>(s.frames_out);
     s.total_ms =

@@ -8,13 +8,14 @@ double rate(std::uint64_t n, double s) { return s > 0.0 ? static_cast<double>(n)
 }  // namespace
 
 std::string format_status(const StatusSample& s) {
-  char buf[256];
+  char buf[320];
   std::snprintf(buf, sizeof buf,
                 "status: src=%s state=%s fps_in=%.1f fps_out=%.1f drops=%llu (total %llu) "
-                "src_failures=%llu ms[total=%.2f",
+                "src_gaps=%llu src_failures=%llu ms[total=%.2f",
                 s.source.c_str(), s.capture_state.c_str(), rate(s.frames_in, s.period_s),
                 rate(s.frames_out, s.period_s), static_cast<unsigned long long>(s.drops),
                 static_cast<unsigned long long>(s.drops_total),
+                static_cast<unsigned long long>(s.src_gaps_total),
                 static_cast<unsigned long long>(s.source_failures_total), s.total_ms);
   std::string out = buf;
   for (const auto& [name, ms] : s.stage_ms) {

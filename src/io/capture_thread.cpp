@@ -110,6 +110,7 @@ void CaptureThread::run() {
         continue;
       }
       opened_ = true;
+      seq_gap_counter_.reset();  // a reopened source numbers its frames afresh
       reopens_.fetch_add(1);
       backoff_ms = options_.reopen_initial_ms;
       io_errors = 0;
@@ -121,6 +122,9 @@ void CaptureThread::run() {
     if (s.is_ok()) {
       io_errors = 0;
       frame.captured_ns = monotonic_now();
+      const SeqObservation seq = seq_gap_counter_.observe(frame.seq);
+      if (seq.gaps > 0) seq_gaps_.fetch_add(seq.gaps);
+      if (seq.step == SeqStep::kRestart) seq_restarts_.fetch_add(1);
       if (frame.stamp_ns == 0) frame.stamp_ns = frame.captured_ns;
       queue_.push(std::move(frame));
       frame = Frame{};

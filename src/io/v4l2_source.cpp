@@ -140,7 +140,6 @@ Status V4l2Source::open() {
   v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   if (xioctl(fd_, VIDIOC_STREAMON, &type) == -1) return fail("VIDIOC_STREAMON", errno);
   streaming_ = true;
-  seq_ = 0;
   spdlog::info("{}: streaming {}x{} {} at {} fps, {} buffers", describe(), width_, height_,
                fourcc_text(fourcc_), cfg_.fps_hz, buffers_.size());
   return Status::ok();
@@ -203,7 +202,9 @@ Status V4l2Source::read(Frame& out) {
   }
   if (!st.is_ok()) return st;
   out.stamp_ns = stamp;
-  out.seq = seq_++;
+  // The driver's count of frames since STREAMON: the frames it dropped (no free buffer) and
+  // the corrupt ones refused above leave gaps, which the capture thread counts.
+  out.seq = b.sequence;
   return Status::ok();
 }
 

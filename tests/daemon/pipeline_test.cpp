@@ -116,6 +116,7 @@ TEST(Status, FormatsOneLine) {
   s.frames_out = 58;
   s.drops = 2;
   s.drops_total = 5;
+  s.src_gaps_total = 4;
   s.stage_ms = {{"detect", 12.5}};
   s.total_ms = 13.0;
   s.packets_out = 58;
@@ -127,7 +128,8 @@ TEST(Status, FormatsOneLine) {
   s.send_errors_total = 2;
   EXPECT_EQ(format_status(s),
             "status: src=gst:x state=streaming fps_in=30.0 fps_out=29.0 drops=2 (total 5) "
-            "src_failures=0 ms[total=13.00 detect=12.50] packets in/out/bad=0/58/0 cfg=3 "
+            "src_gaps=4 src_failures=0 ms[total=13.00 detect=12.50] "
+            "packets in/out/bad=0/58/0 cfg=3 "
             "latency_ms[p50=14.20 p99=20.50 max=22.25 n=58] "
             "latency_total_ms[p50=14.10 p99=21.00 max=40.00 n=1000] "
             "faults[reopens=1 unknown_sender=7 send_errors=2]");

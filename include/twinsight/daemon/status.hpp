@@ -27,6 +27,8 @@ struct StatusSample {
   std::uint64_t frames_out = 0;     ///< Processed in the period.
   std::uint64_t drops = 0;          ///< Queue drops in the period.
   std::uint64_t drops_total = 0;
+  /// Frames the source skipped before the daemon saw them (Frame::seq gaps), since start.
+  std::uint64_t src_gaps_total = 0;
   std::uint64_t source_failures_total = 0;  ///< Read + open failures since start.
   std::vector<std::pair<std::string, double>> stage_ms;  ///< Mean ms per frame, per stage.
   double total_ms = 0.0;            ///< Mean pipeline ms per frame (all stages + output).
@@ -46,7 +48,7 @@ struct StatusSample {
   std::uint64_t send_errors_total = 0;      ///< Pose datagrams the socket refused.
 };
 
-/// "status: src=... state=streaming fps_in=30.0 fps_out=30.0 drops=0 (total 0) ...
+/// "status: src=... state=streaming fps_in=30.0 fps_out=30.0 drops=0 (total 0) src_gaps=0 ...
 ///  latency_ms[p50=.. p99=.. max=.. n=..] latency_total_ms[p50=.. p99=.. max=.. n=..]
 ///  faults[reopens=.. unknown_sender=.. send_errors=..]"
 std::string format_status(const StatusSample& s);

@@ -1,6 +1,7 @@
 // The capture thread: owns a FrameSource, reads frames, stamps those the
 // source left unstamped, pushes them into the frame queue (newest wins), and
-// reopens a failed or vanished source with exponential backoff.
+// reopens a failed or vanished source with exponential backoff. It also counts the frames the
+// source skipped before the daemon saw them: holes in Frame::seq (io/seq_gaps.hpp).
 //
 // Threading: the object is created, started and stopped by one controlling
 // thread; the source is touched only by the capture thread it starts; all
@@ -17,6 +18,7 @@
 #include "twinsight/core/frame.hpp"
 #include "twinsight/core/status.hpp"
 #include "twinsight/io/frame_source.hpp"
+#include "twinsight/io/seq_gaps.hpp"
 #include "twinsight/io/source_config.hpp"
 #include "twinsight/io/spsc_queue.hpp"
 
@@ -62,6 +64,11 @@ class CaptureThread {
   [[nodiscard]] std::uint64_t open_failures() const { return open_failures_.load(); }
   [[nodiscard]] std::uint64_t reopens() const { return reopens_.load(); }      ///< Successful.
   [[nodiscard]] std::uint64_t ends() const { return ends_.load(); }            ///< End of stream seen.
+  /// Sequence numbers missing between consecutive frames read (frames the source skipped
+  /// before the daemon saw them: Frame::seq jump - 1, summed). Not counted across a (re)open.
+  [[nodiscard]] std::uint64_t seq_gaps() const { return seq_gaps_.load(); }
+  /// Frames whose seq went backwards or repeated within one open (restart, wrap): no gap.
+  [[nodiscard]] std::uint64_t seq_restarts() const { return seq_restarts_.load(); }
   /// Last error message (for logs), thread-safe copy.
   [[nodiscard]] std::string last_error() const;
   [[nodiscard]] const std::string& describe() const { return name_; }
@@ -78,6 +85,7 @@ class CaptureThread {
   std::string name_;
   std::thread thread_;
   bool opened_ = false;  // controlling thread before start(), then capture thread.
+  SeqGapCounter seq_gap_counter_;  // capture thread only.
 
   std::atomic<CaptureState> state_{CaptureState::kIdle};
   std::atomic<bool> stop_{false};
@@ -86,6 +94,8 @@ class CaptureThread {
   std::atomic<std::uint64_t> open_failures_{0};
   std::atomic<std::uint64_t> reopens_{0};
   std::atomic<std::uint64_t> ends_{0};
+  std::atomic<std::uint64_t> seq_gaps_{0};
+  std::atomic<std::uint64_t> seq_restarts_{0};
 
   mutable std::mutex mu_;  // guards last_error_ and the backoff sleep
   std::condition_variable cv_;

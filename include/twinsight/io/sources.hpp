@@ -72,7 +72,9 @@ class GstreamerSource final : public FrameSource {
   std::uint64_t seq_ = 0;
 };
 
-/// A V4L2 camera: mmap streaming, YUYV or MJPEG, controls from config.
+/// A V4L2 camera: mmap streaming, YUYV or MJPEG, controls from config. Frame::seq is the
+/// driver's buffer sequence (v4l2_buffer.sequence: from 0 at each open, gaps where the driver
+/// dropped frames); the other sources number the frames they deliver 0, 1, 2, ...
 class V4l2Source final : public FrameSource {
  public:
   explicit V4l2Source(SourceConfig cfg);
@@ -99,7 +101,6 @@ class V4l2Source final : public FrameSource {
   std::uint32_t fourcc_ = 0;
   int width_ = 0;
   int height_ = 0;
-  std::uint64_t seq_ = 0;
   std::atomic<bool> interrupted_{false};
 };
 
