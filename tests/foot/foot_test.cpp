@@ -30,6 +30,15 @@ void draw_robot(cv::Mat& img, int cx, int top_v, int bottom_v) {
                 cv::Scalar(220, 220, 220), cv::FILLED);
 }
 
+// A fresh detector with `cfg` that observes `img` once, then refines `obs`
+// (with the frame's other boxes): for the "what the old rule did" checks.
+FootStatus refine_fresh(const FootConfig& cfg, const cv::Mat& img, Observation& obs,
+                        const std::vector<cv::Rect2f>& others = {}) {
+  FootDetector det(cfg);
+  det.observe_frame(img);
+  return det.refine(img, obs, others);
+}
+
 TEST(Foot, FindsLowestNonGreenRowWhenBoxBottomIsOff) {
   FootDetector det;
   for (const int offset : {-12, -6, 0, 8, 15}) {
@@ -92,9 +101,7 @@ TEST(Foot, RobotsSideBySideDoNotHideEachOther) {
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);  // The mean of A's two legs.
   FootConfig two_px;
   two_px.nearer_margin_fraction = 2.0 / 134.0;
-  FootDetector old(two_px);
-  old.observe_frame(img);
-  ASSERT_EQ(old.refine(img, obs, boxes), FootStatus::kSegmented);
+  ASSERT_EQ(refine_fresh(two_px, img, obs, boxes), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 334.0F, 1.0F);
   EXPECT_LT(obs.foot_px.x, 312.0F);
 }
@@ -118,9 +125,7 @@ TEST(Foot, ARowFarAboveTheBoxBottomFallsBackToIt) {
   EXPECT_FLOAT_EQ(obs.foot_px.y, 330.0F);
   FootConfig off;
   off.max_rise_fraction = 1.0;
-  FootDetector old(off);
-  old.observe_frame(img);
-  ASSERT_EQ(old.refine(img, obs, boxes), FootStatus::kSegmented);
+  ASSERT_EQ(refine_fresh(off, img, obs, boxes), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 290.0F, 1.5F);  // The arm's lower end.
 }
 
@@ -150,14 +155,10 @@ TEST(Foot, ShinsBelowAGreenKneeGapStillCount) {
 
   FootConfig no_gap;
   no_gap.knee_gap_fraction = 0.0;  // Gap 2 px at most: the shins are lost again.
-  FootDetector strict(no_gap);
-  strict.observe_frame(img);
   // The knee, 44 px above the box bottom, is too high for a foot.
-  EXPECT_EQ(strict.refine(img, obs), FootStatus::kBoxBottom);
+  EXPECT_EQ(refine_fresh(no_gap, img, obs), FootStatus::kBoxBottom);
   no_gap.max_rise_fraction = 1.0;
-  FootDetector no_rise_check(no_gap);
-  no_rise_check.observe_frame(img);
-  ASSERT_EQ(no_rise_check.refine(img, obs), FootStatus::kSegmented);
+  ASSERT_EQ(refine_fresh(no_gap, img, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 287.0F, 1.5F);
 }
 
@@ -178,9 +179,7 @@ TEST(Foot, FieldMarkUnderTheSoleIsNotTheFoot) {
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
   FootConfig off;
   off.mark_tail_fraction = 0.0;  // Followed into the mark: lower and to the left.
-  FootDetector old(off);
-  old.observe_frame(img);
-  ASSERT_EQ(old.refine(img, obs), FootStatus::kSegmented);
+  ASSERT_EQ(refine_fresh(off, img, obs), FootStatus::kSegmented);
   EXPECT_GT(obs.foot_px.y, 332.0F);
   EXPECT_LT(obs.foot_px.x, 310.0F);
   // A short tip (3 rows) below the sole is still followed.
@@ -211,9 +210,7 @@ TEST(Foot, ClutterBesideTheFeetIsNotLinkedAcrossTheKneeGap) {
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 6.0F);
   FootConfig bbox_link;
   bbox_link.knee_link_below = false;  // Linked by its bounding box: the foot in the clutter.
-  FootDetector old(bbox_link);
-  old.observe_frame(img);
-  ASSERT_EQ(old.refine(img, obs), FootStatus::kSegmented);
+  ASSERT_EQ(refine_fresh(bbox_link, img, obs), FootStatus::kSegmented);
   EXPECT_GT(obs.foot_px.y, 355.0F);
 }
 
@@ -277,9 +274,7 @@ TEST(Foot, FieldLineRunningOnBeyondTheSoleIsNotFollowed) {
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
   FootConfig off;
   off.follow_overhang_fraction = -1.0;  // Followed into the line: lower, and to the left.
-  FootDetector old(off);
-  old.observe_frame(img);
-  ASSERT_EQ(old.refine(img, obs), FootStatus::kSegmented);
+  ASSERT_EQ(refine_fresh(off, img, obs), FootStatus::kSegmented);
   EXPECT_GT(obs.foot_px.y, 331.5F);
   EXPECT_LT(obs.foot_px.x, 300.0F);
 }
@@ -302,9 +297,7 @@ TEST(Foot, FieldLineFromTheRoiBorderIsNotTheRobotRow) {
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
   FootConfig off;
   off.border_run_is_line = false;  // The line's lowest row, inside the box, taken for the feet.
-  FootDetector old(off);
-  old.observe_frame(img);
-  ASSERT_EQ(old.refine(img, obs), FootStatus::kSegmented);
+  ASSERT_EQ(refine_fresh(off, img, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 331.0F, 1.0F);
   EXPECT_LT(obs.foot_px.x, 312.0F);
   // Where the image clips the ROI (the robot at the image's left edge), a
