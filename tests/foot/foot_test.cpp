@@ -113,7 +113,7 @@ TEST(Foot, ARowFarAboveTheBoxBottomFallsBackToIt) {
   cv::Mat img = field();
   draw_robot(img, 320, 200, 330);  // Far robot.
   cv::rectangle(img, cv::Point(297, 200), cv::Point(302, 290), cv::Scalar(60, 60, 60),
-                cv::FILLED);         // Its arm.
+                cv::FILLED);       // Its arm.
   draw_robot(img, 324, 280, 440);  // Nearer robot in front of its legs.
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 134);
@@ -415,10 +415,9 @@ TEST(FootConfig, ParsesAndRejects) {
   EXPECT_THROW(
       parse_foot_config(config::Map::load_string("nearer_margin_fraction: -0.1\n", "t.yaml")),
       config::ConfigError);
-  EXPECT_DOUBLE_EQ(
-      parse_foot_config(config::Map::load_string("max_rise_fraction: 0.3\n", "t.yaml"))
-          .max_rise_fraction,
-      0.3);
+  EXPECT_DOUBLE_EQ(parse_foot_config(config::Map::load_string("max_rise_fraction: 0.3\n", "t.yaml"))
+                       .max_rise_fraction,
+                   0.3);
   EXPECT_THROW(parse_foot_config(config::Map::load_string("max_rise_fraction: 2\n", "t.yaml")),
                config::ConfigError);
   EXPECT_THROW(

@@ -8,10 +8,10 @@
 namespace twinsight {
 
 enum class FootStatus : std::uint8_t {
-  kNotComputed,   ///< Foot stage did not run.
-  kSegmented,     ///< Lowest non-green row found by the green scan.
-  kBoxBottom,     ///< Fell back to the box bottom: field colour unreliable, no robot row,
-                  ///< or the row found implausibly far above the box bottom.
+  kNotComputed,  ///< Foot stage did not run.
+  kSegmented,    ///< Lowest non-green row found by the green scan.
+  kBoxBottom,    ///< Fell back to the box bottom: field colour unreliable, no robot row,
+                 ///< or the row found implausibly far above the box bottom.
 };
 
 enum class GroundStatus : std::uint8_t {
