@@ -49,7 +49,8 @@ const char* to_string(RobotFrameState s) {
 void write_robot_frames_csv(const Table1& t, std::ostream& os) {
   os << "frame,robot_id,state,label,distance_m,visible_fraction,fallen,true_foot_u_px,"
         "true_foot_v_px,box_x_px,box_y_px,box_w_px,box_h_px,foot_u_px,foot_v_px,foot_status,"
-        "foot_error_px,true_rel_heading_deg,rel_heading_deg,heading_error_deg,ground_error_m\n";
+        "foot_error_px,true_rel_heading_deg,rel_heading_deg,heading_error_deg,ground_error_m,"
+        "counted\n";
   const double nan = std::nan("");
   for (const RobotFrame& r : t.robot_frames) {
     const bool matched = r.box.width > 0.0F;
@@ -71,7 +72,7 @@ void write_robot_frames_csv(const Table1& t, std::ostream& os) {
     field(os, rad_to_deg(r.rel_heading_rad));
     field(os, rad_to_deg(r.heading_error_rad));
     field(os, r.ground_error_m);
-    os << '\n';
+    os << ',' << (r.counted ? 1 : 0) << '\n';
   }
 }
 

@@ -122,6 +122,7 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
     rf.true_foot_px = g.foot_px;
     rf.true_rel_heading_rad = g.rel_heading_rad;
     const TruthClass tc = fm.truth_class[i];
+    rf.counted = tc == TruthClass::kEligible;
     const bool seen = tc != TruthClass::kInvisible && tc != TruthClass::kFallenHidden;
     const int j = seen ? fm.det_of_truth[i] : -1;
     if (j < 0) {

@@ -106,9 +106,9 @@ TEST(EvalPlots, RobotFramesCsvHasOneRowPerRobotFrameWithTheMatchedDetection) {
   // Robot 2: wrong label 1, foot (425, 210) vs truth (425, 200): 10 px.
   EXPECT_EQ(lines[2],
             "0,2,wrong,1,3,1,0,425,200,400,100,50,100,425,210,segmented,10,57.2958,114.592,"
-            "57.2958,0.3");
+            "57.2958,0.3,1");
   // Robot 4: missed: no detection fields.
-  EXPECT_EQ(lines[4], "0,4,missed,-1,5,1,0,925,200,,,,,,,not_computed,,57.2958,,,");
+  EXPECT_EQ(lines[4], "0,4,missed,-1,5,1,0,925,200,,,,,,,not_computed,,57.2958,,,,1");
   const std::string bad = "/nonexistent_dir_twinsight/robot_frames.csv";
   const Status st = write_robot_frames_csv(sc.table(), bad);
   EXPECT_EQ(st.code, StatusCode::kIoError);

@@ -6,7 +6,8 @@
 //   true_foot_u_px, true_foot_v_px, box_x_px, box_y_px, box_w_px, box_h_px,
 //   foot_u_px, foot_v_px, foot_status (not_computed|segmented|box_bottom),
 //   foot_error_px, true_rel_heading_deg, rel_heading_deg, heading_error_deg,
-//   ground_error_m
+//   ground_error_m, counted (0/1: an eligible robot, in Table 1's counts; a
+//   matched robot under 50 % visible or out of range has a box but is not)
 // Unmeasured values are empty fields. Pure; thread-compatible.
 #pragma once
 #include <ostream>

@@ -77,6 +77,7 @@ struct RobotFrame {
   double heading_error_rad = std::numeric_limits<double>::quiet_NaN();  ///< |rho error|.
   double foot_error_px = std::numeric_limits<double>::quiet_NaN();      ///< Euclidean.
   double ground_error_m = std::numeric_limits<double>::quiet_NaN();     ///< Valid ground points.
+  bool counted = false;  ///< An eligible robot: in Table 1's detection, foot, heading and ground counts.
 };
 
 struct Table1 {
