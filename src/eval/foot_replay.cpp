@@ -21,10 +21,9 @@ std::vector<FootBox> read_foot_boxes(const std::string& path) {
     b.visible_fraction = t.number(i, "visible_fraction");
     b.true_foot_px = cv::Point2f(static_cast<float>(t.number(i, "true_foot_u_px")),
                                  static_cast<float>(t.number(i, "true_foot_v_px")));
-    b.box = cv::Rect2f(static_cast<float>(t.number(i, "box_x_px")),
-                       static_cast<float>(t.number(i, "box_y_px")),
-                       static_cast<float>(t.number(i, "box_w_px")),
-                       static_cast<float>(t.number(i, "box_h_px")));
+    b.box = cv::Rect2f(
+        static_cast<float>(t.number(i, "box_x_px")), static_cast<float>(t.number(i, "box_y_px")),
+        static_cast<float>(t.number(i, "box_w_px")), static_cast<float>(t.number(i, "box_h_px")));
     b.counted = !has_counted || t.integer(i, "counted") != 0;
     out.push_back(b);
   }
@@ -55,7 +54,8 @@ FootReplay replay_foot(const dataset::Sequence& seq, const std::vector<FootBox>&
       row.in = *b;
       row.status = det.refine(img, obs, others);
       row.foot_px = obs.foot_px;
-      row.error_px = std::hypot(obs.foot_px.x - b->true_foot_px.x, obs.foot_px.y - b->true_foot_px.y);
+      row.error_px =
+          std::hypot(obs.foot_px.x - b->true_foot_px.x, obs.foot_px.y - b->true_foot_px.y);
       if (b->counted) {
         ++r.counted;
         if (row.error_px <= tolerance_px) ++r.ok;
@@ -72,10 +72,9 @@ void write_foot_replay_csv(const FootReplay& r, std::ostream& os) {
   for (const FootReplayRow& x : r.rows) {
     os << x.in.frame << ',' << x.in.robot_id << ',' << x.in.visible_fraction << ','
        << x.in.true_foot_px.x << ',' << x.in.true_foot_px.y << ',' << x.in.box.x << ','
-       << x.in.box.y << ',' << x.in.box.width << ',' << x.in.box.height << ',' << x.foot_px.x
-       << ',' << x.foot_px.y << ','
-       << (x.status == FootStatus::kSegmented ? "segmented" : "box_bottom") << ',' << x.error_px
-       << ',' << (x.in.counted ? 1 : 0) << '\n';
+       << x.in.box.y << ',' << x.in.box.width << ',' << x.in.box.height << ',' << x.foot_px.x << ','
+       << x.foot_px.y << ',' << (x.status == FootStatus::kSegmented ? "segmented" : "box_bottom")
+       << ',' << x.error_px << ',' << (x.in.counted ? 1 : 0) << '\n';
   }
 }
 

@@ -17,14 +17,14 @@ namespace {
 
 void foot_replay_usage(std::FILE* out) {
   std::fprintf(out,
-      "usage: twinsight foot-replay --seq DIR --boxes ROBOT_FRAMES_CSV [--config FILE]\n"
-      "                             [--out CSV] [--tolerance-px PX]\n"
-      "Runs the foot stage of FILE's 'foot:' section on the detector boxes of a\n"
-      "`twinsight eval --out` run (DIR_OUT/<seq>/robot_frames.csv) over the frames of\n"
-      "sequence DIR, and prints the foot success rate.\n"
-      "  --config FILE      default <source>/config/twinsight.yaml\n"
-      "  --out CSV          one row per box: truth, box, foot, status, error\n"
-      "  --tolerance-px PX  foot success radius (default 8)\n");
+               "usage: twinsight foot-replay --seq DIR --boxes ROBOT_FRAMES_CSV [--config FILE]\n"
+               "                             [--out CSV] [--tolerance-px PX]\n"
+               "Runs the foot stage of FILE's 'foot:' section on the detector boxes of a\n"
+               "`twinsight eval --out` run (DIR_OUT/<seq>/robot_frames.csv) over the frames of\n"
+               "sequence DIR, and prints the foot success rate.\n"
+               "  --config FILE      default <source>/config/twinsight.yaml\n"
+               "  --out CSV          one row per box: truth, box, foot, status, error\n"
+               "  --tolerance-px PX  foot success radius (default 8)\n");
 }
 
 }  // namespace
@@ -52,7 +52,8 @@ int cmd_foot_replay(int argc, char** argv) {
       });
   if (read != ArgsRead::kRun) return exit_code(read);
   if (seq_dir.empty() || boxes_path.empty()) {
-    return usage_error({"twinsight foot-replay", foot_replay_usage}, "--seq and --boxes are required");
+    return usage_error({"twinsight foot-replay", foot_replay_usage},
+                       "--seq and --boxes are required");
   }
   try {
     const config::Map root = config::Map::load_file(config_path);

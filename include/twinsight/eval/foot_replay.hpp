@@ -4,14 +4,13 @@
 // (so the field-colour estimate sees what the pipeline saw) and every box of a
 // frame is refined with the frame's other boxes as `others`, as the pipeline
 // does (the pipeline also has its false positives' boxes there, which
-// robot_frames.csv does not list; with none, the rates are the eval's). Offline tool code; throws std::runtime_error naming the file (and
-// line, column) on bad input. Thread-compatible.
+// robot_frames.csv does not list; with none, the rates are the eval's). Offline tool code; throws
+// std::runtime_error naming the file (and line, column) on bad input. Thread-compatible.
 #pragma once
+#include <opencv2/core.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "twinsight/core/observation.hpp"
 #include "twinsight/dataset/sequence.hpp"
