@@ -31,19 +31,19 @@ RowSpan row_span(const cv::Mat& mask, int r, int lo, int hi, int overhang = -1) 
   const int a = std::max(0, lo - 1), b = std::min(mask.cols - 1, hi + 1);
   for (int c = a; c <= b; ++c) {
     if (q[c] == 0) continue;
-    if (overhang >= 0) {
-      int start = c, end = c;
-      while (start > 0 && q[start - 1] != 0) --start;
-      while (end + 1 < mask.cols && q[end + 1] != 0) ++end;
-      if (start < a - overhang || end > b + overhang) {
-        c = end;  // The whole run is skipped.
-        continue;
-      }
+    // One run of non-zero pixels, [start, end]; its part inside [a, b] counts.
+    int start = c, end = c;
+    while (start > 0 && q[start - 1] != 0) --start;
+    while (end + 1 < mask.cols && q[end + 1] != 0) ++end;
+    const int in_end = std::min(end, b);
+    if (overhang < 0 || (start >= a - overhang && end <= b + overhang)) {
+      const int n = in_end - c + 1;
+      s.count += n;
+      s.sum_u += 0.5 * (c + in_end) * n;
+      s.lo = std::min(s.lo, c);
+      s.hi = std::max(s.hi, in_end);
     }
-    ++s.count;
-    s.sum_u += c;
-    s.lo = std::min(s.lo, c);
-    s.hi = std::max(s.hi, c);
+    c = end;
   }
   return s;
 }

@@ -6,11 +6,10 @@
 #include <fstream>
 #include <string>
 
-#include "twinsight/config/reader.hpp"
 #include "twinsight/dataset/sequence.hpp"
 #include "twinsight/eval/foot_replay.hpp"
-#include "twinsight/foot/foot.hpp"
 #include "twinsight/tools/args.hpp"
+#include "twinsight/tools/chain_config.hpp"
 
 namespace twinsight::tools {
 namespace {
@@ -22,7 +21,7 @@ void foot_replay_usage(std::FILE* out) {
                "Runs the foot stage of FILE's 'foot:' section on the detector boxes of a\n"
                "`twinsight eval --out` run (DIR_OUT/<seq>/robot_frames.csv) over the frames of\n"
                "sequence DIR, and prints the foot success rate.\n"
-               "  --config FILE      default <source>/config/twinsight.yaml\n"
+               "  --config FILE      as for `twinsight eval` (default: built-in defaults)\n"
                "  --out CSV          one row per box: truth, box, foot, status, error\n"
                "  --tolerance-px PX  foot success radius (default 8)\n");
 }
@@ -30,8 +29,7 @@ void foot_replay_usage(std::FILE* out) {
 }  // namespace
 
 int cmd_foot_replay(int argc, char** argv) {
-  std::string seq_dir, boxes_path, out_path;
-  std::string config_path = std::string(TWINSIGHT_SOURCE_DIR) + "/config/twinsight.yaml";
+  std::string seq_dir, boxes_path, out_path, config_path;
   double tolerance_px = 8.0;
   const ArgsRead read =
       read_args(argc, argv, {"twinsight foot-replay", foot_replay_usage}, [&](ArgReader& a) {
@@ -56,11 +54,10 @@ int cmd_foot_replay(int argc, char** argv) {
                        "--seq and --boxes are required");
   }
   try {
-    const config::Map root = config::Map::load_file(config_path);
-    const foot::FootConfig cfg = foot::parse_foot_config(root.map("foot"));
+    const ChainConfig chain = load_chain_config(config_path);
     const dataset::Sequence seq = dataset::load_sequence(seq_dir);
-    const eval::FootReplay r =
-        eval::replay_foot(seq, eval::read_foot_boxes(boxes_path), cfg, tolerance_px);
+    const eval::FootReplay r = eval::replay_foot(seq, eval::read_foot_boxes(boxes_path),
+                                                 chain.processor.foot, tolerance_px);
     if (!out_path.empty()) {
       std::ofstream os(out_path);
       if (!os) throw std::runtime_error(out_path + ": cannot write");

@@ -30,6 +30,15 @@ void draw_robot(cv::Mat& img, int cx, int top_v, int bottom_v) {
                 cv::Scalar(220, 220, 220), cv::FILLED);
 }
 
+// The robot of draw_robot on both soles as one dark bar, rows 325-330
+// (columns 298-342): its foot is (320, 330).
+cv::Mat robot_on_soles() {
+  cv::Mat img = field();
+  draw_robot(img, 320, 200, 324);
+  cv::rectangle(img, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
+  return img;
+}
+
 // A fresh detector with `cfg` that observes `img` once, then refines `obs`
 // (with the frame's other boxes): for the "what the old rule did" checks.
 FootStatus refine_fresh(const FootConfig& cfg, const cv::Mat& img, Observation& obs,
@@ -165,9 +174,7 @@ TEST(Foot, ShinsBelowAGreenKneeGapStillCount) {
 // Two soles side by side (a dark bar) and a white field mark, narrower than a
 // robot row, touching the left sole from below and going on 20 rows down.
 TEST(Foot, FieldMarkUnderTheSoleIsNotTheFoot) {
-  cv::Mat img = field();
-  draw_robot(img, 320, 200, 324);
-  cv::rectangle(img, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
+  cv::Mat img = robot_on_soles();
   cv::rectangle(img, cv::Point(302, 331), cv::Point(307, 350), cv::Scalar(235, 235, 235),
                 cv::FILLED);
   Observation obs;
@@ -183,9 +190,7 @@ TEST(Foot, FieldMarkUnderTheSoleIsNotTheFoot) {
   EXPECT_GT(obs.foot_px.y, 332.0F);
   EXPECT_LT(obs.foot_px.x, 310.0F);
   // A short tip (3 rows) below the sole is still followed.
-  cv::Mat tip = field();
-  draw_robot(tip, 320, 200, 324);
-  cv::rectangle(tip, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
+  cv::Mat tip = robot_on_soles();
   cv::rectangle(tip, cv::Point(330, 331), cv::Point(341, 333), cv::Scalar(35, 35, 35), cv::FILLED);
   det.observe_frame(tip);
   ASSERT_EQ(det.refine(tip, obs), FootStatus::kSegmented);
@@ -261,15 +266,11 @@ TEST(Foot, BlendedLowerEdgeOfADarkSoleIsRobot) {
 // coming in from the left that touches the soles' corner from below (2 rows:
 // the opening erases it, the rows followed in the raw mask do not).
 TEST(Foot, FieldLineRunningOnBeyondTheSoleIsNotFollowed) {
-  cv::Mat img = field();
-  draw_robot(img, 320, 200, 324);
-  cv::rectangle(img, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
+  cv::Mat img = robot_on_soles();
   cv::rectangle(img, cv::Point(0, 331), cv::Point(297, 332), cv::Scalar(235, 235, 235), cv::FILLED);
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 140);
-  FootDetector det;
-  det.observe_frame(img);
-  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  ASSERT_EQ(refine_fresh(FootConfig{}, img, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.0F);
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
   FootConfig off;
@@ -282,9 +283,7 @@ TEST(Foot, FieldLineRunningOnBeyondTheSoleIsNotFollowed) {
 // The same line, 4 rows thick (it survives the opening and joins the soles'
 // component), reaching the ROI's left border: its pixels are not the robot's.
 TEST(Foot, FieldLineFromTheRoiBorderIsNotTheRobotRow) {
-  cv::Mat img = field();
-  draw_robot(img, 320, 200, 324);
-  cv::rectangle(img, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
+  cv::Mat img = robot_on_soles();
   cv::rectangle(img, cv::Point(0, 328), cv::Point(320, 331), cv::Scalar(235, 235, 235), cv::FILLED);
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 140);
