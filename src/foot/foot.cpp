@@ -124,28 +124,40 @@ FieldColourState FootDetector::observe_frame(const cv::Mat& bgr) {
   cv::resize(region, small, cv::Size(std::max(1, region.cols / 4), std::max(1, region.rows / 4)),
              0, 0, cv::INTER_NEAREST);
   cv::cvtColor(small, hsv, cv::COLOR_BGR2HSV);
-  std::array<int, 180> hist{};
-  int total = 0;
+  // One pass: a hue x saturation histogram of the pixels above the
+  // saturation floor and inside the value window. Everything below (the
+  // green window, its mean hue, its median saturation) is read from it.
+  constexpr int kHues = 180, kSats = 256;
+  hue_sat_hist_.assign(static_cast<std::size_t>(kHues) * kSats, 0);
+  const auto bin = [&](int h, int s) -> int& {
+    return hue_sat_hist_[static_cast<std::size_t>(h) * kSats + static_cast<std::size_t>(s)];
+  };
+  const int total = hsv.rows * hsv.cols;
   for (int r = 0; r < hsv.rows; ++r) {
     const auto* p = hsv.ptr<cv::Vec3b>(r);
-    for (int c = 0; c < hsv.cols; ++c, ++total) {
+    for (int c = 0; c < hsv.cols; ++c) {
       if (p[c][1] >= cfg_.sat_min && p[c][2] >= cfg_.val_min && p[c][2] <= cfg_.val_max &&
-          p[c][0] >= cfg_.hue_min && p[c][0] <= cfg_.hue_max) {
-        ++hist[p[c][0]];
+          p[c][0] < kHues) {
+        ++bin(p[c][0], p[c][1]);
       }
     }
   }
-  // Peak of the histogram summed over the green window width.
+  std::array<int, kHues> hue_count{};
+  for (int h = 0; h < kHues; ++h) {
+    for (int sv = cfg_.sat_min; sv < kSats; ++sv) hue_count[static_cast<std::size_t>(h)] += bin(h, sv);
+  }
+  // Peak of the histogram (hues inside [hue_min, hue_max]) summed over the
+  // green window width.
   const int hw = cfg_.auto_hue_halfwidth;
   int best = -1, best_count = -1;
   for (int h = cfg_.hue_min; h <= cfg_.hue_max; ++h) {
-    int s = 0;
+    int sum = 0;
     for (int d = -hw; d <= hw; ++d) {
       const int k = h + d;
-      if (k >= 0 && k < 180) s += hist[k];
+      if (k >= cfg_.hue_min && k <= cfg_.hue_max) sum += hue_count[static_cast<std::size_t>(k)];
     }
-    if (s > best_count) {
-      best_count = s;
+    if (sum > best_count) {
+      best_count = sum;
       best = h;
     }
   }
@@ -154,27 +166,28 @@ FieldColourState FootDetector::observe_frame(const cv::Mat& bgr) {
     field_.state = FieldColourState::kUnreliable;
     return field_.state;
   }
-  // Weighted mean hue and median saturation of the pixels in the window.
+  // Mean hue and median saturation of the pixels within hw of the peak (any
+  // hue, not only those inside [hue_min, hue_max]).
   double sum_h = 0.0;
-  std::vector<int> sats;
-  sats.reserve(static_cast<std::size_t>(best_count));
-  for (int r = 0; r < hsv.rows; ++r) {
-    const auto* p = hsv.ptr<cv::Vec3b>(r);
-    for (int c = 0; c < hsv.cols; ++c) {
-      if (p[c][1] >= cfg_.sat_min && p[c][2] >= cfg_.val_min && p[c][2] <= cfg_.val_max &&
-          std::abs(p[c][0] - best) <= hw) {
-        sum_h += p[c][0];
-        sats.push_back(p[c][1]);
-      }
-    }
+  long count = 0;
+  std::array<long, kSats> sat_count{};
+  for (int h = std::max(0, best - hw); h <= std::min(kHues - 1, best + hw); ++h) {
+    sum_h += static_cast<double>(h) * hue_count[static_cast<std::size_t>(h)];
+    count += hue_count[static_cast<std::size_t>(h)];
+    for (int sv = cfg_.sat_min; sv < kSats; ++sv) sat_count[static_cast<std::size_t>(sv)] += bin(h, sv);
   }
-  if (sats.empty()) {
+  if (count == 0) {
     field_.state = FieldColourState::kUnreliable;
     return field_.state;
   }
-  const double hue = sum_h / static_cast<double>(sats.size());
-  std::nth_element(sats.begin(), sats.begin() + sats.size() / 2, sats.end());
-  const double sat = std::max<double>(cfg_.sat_min, cfg_.auto_sat_fraction * sats[sats.size() / 2]);
+  const double hue = sum_h / static_cast<double>(count);
+  // The (count / 2)-th smallest saturation (0-based), as nth_element gives.
+  int median_sat = cfg_.sat_min;
+  for (long seen = 0; median_sat < kSats; ++median_sat) {
+    seen += sat_count[static_cast<std::size_t>(median_sat)];
+    if (seen > count / 2) break;
+  }
+  const double sat = std::max<double>(cfg_.sat_min, cfg_.auto_sat_fraction * median_sat);
   if (field_.state == FieldColourState::kReliable || field_.state == FieldColourState::kUnreliable) {
     const double a = cfg_.auto_update_rate;
     field_.hue_centre += a * (hue - field_.hue_centre);

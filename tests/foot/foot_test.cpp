@@ -1,5 +1,6 @@
 #include "twinsight/foot/foot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -356,6 +357,86 @@ TEST(Foot, AutomaticGreenFollowsTheLightSlowly) {
   obs.box = cv::Rect2f(176, 96, 48, 150);
   ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 260.0F, 1.5F);
+}
+
+// The field-green statistics computed pixel by pixel (a vector of
+// saturations and nth_element), as observe_frame() did before it read them
+// from one hue x saturation histogram: hue peak, mean hue and median
+// saturation of one frame. -1 hue: unreliable.
+struct DirectField {
+  double hue = -1.0, sat = 0.0, fraction = 0.0;
+};
+DirectField direct_field(const FootConfig& cfg, const cv::Mat& bgr) {
+  const int y0 = static_cast<int>(bgr.rows * (1.0 - cfg.auto_region_fraction));
+  const cv::Mat region = bgr.rowRange(std::clamp(y0, 0, bgr.rows - 1), bgr.rows);
+  cv::Mat small, hsv;
+  cv::resize(region, small, cv::Size(std::max(1, region.cols / 4), std::max(1, region.rows / 4)), 0,
+             0, cv::INTER_NEAREST);
+  cv::cvtColor(small, hsv, cv::COLOR_BGR2HSV);
+  const auto passes = [&](const cv::Vec3b& p) {
+    return p[1] >= cfg.sat_min && p[2] >= cfg.val_min && p[2] <= cfg.val_max;
+  };
+  std::vector<int> hist(180, 0);
+  for (auto it = hsv.begin<cv::Vec3b>(); it != hsv.end<cv::Vec3b>(); ++it) {
+    if (passes(*it) && (*it)[0] >= cfg.hue_min && (*it)[0] <= cfg.hue_max) ++hist[(*it)[0]];
+  }
+  const int hw = cfg.auto_hue_halfwidth;
+  int best = -1, best_count = -1;
+  for (int h = cfg.hue_min; h <= cfg.hue_max; ++h) {
+    int n = 0;
+    for (int k = std::max(0, h - hw); k <= std::min(179, h + hw); ++k) n += hist[k];
+    if (n > best_count) {
+      best_count = n;
+      best = h;
+    }
+  }
+  DirectField d;
+  d.fraction = static_cast<double>(best_count) / static_cast<double>(hsv.total());
+  if (d.fraction < cfg.min_field_fraction) return d;
+  std::vector<int> sats;
+  double sum_h = 0.0;
+  for (auto it = hsv.begin<cv::Vec3b>(); it != hsv.end<cv::Vec3b>(); ++it) {
+    if (passes(*it) && std::abs((*it)[0] - best) <= hw) {
+      sum_h += (*it)[0];
+      sats.push_back((*it)[1]);
+    }
+  }
+  if (sats.empty()) return d;
+  std::nth_element(sats.begin(), sats.begin() + static_cast<long>(sats.size() / 2), sats.end());
+  d.hue = sum_h / static_cast<double>(sats.size());
+  d.sat = std::max<double>(cfg.sat_min, cfg.auto_sat_fraction * sats[sats.size() / 2]);
+  return d;
+}
+
+TEST(Foot, FieldEstimateEqualsThePixelByPixelStatistics) {
+  // Greens across the window (and one near its edge, so the +-hw band of the
+  // peak takes hues outside [hue_min, hue_max]), with robots and lines on it.
+  const std::vector<cv::Scalar> greens = {{40, 150, 45}, {30, 160, 95}, {95, 160, 30},
+                                          {20, 120, 110}, {70, 90, 60}};
+  std::uint32_t seed = 7;
+  for (const cv::Scalar& g : greens) {
+    for (const int sat_min : {0, 50}) {
+      FootConfig cfg;
+      cfg.auto_update_rate = 1.0;  // Each frame's estimate as it is.
+      cfg.sat_min = sat_min;
+      cfg.hue_min = 34;            // Cuts into the yellowish greens' band.
+      FootDetector det(cfg);
+      cv::Mat img = field(g, ++seed);
+      draw_robot(img, 200, 250, 470);
+      cv::line(img, cv::Point(0, 400), cv::Point(639, 380), cv::Scalar(230, 230, 230), 5);
+      const DirectField want = direct_field(cfg, img);
+      const FieldColourState state = det.observe_frame(img);
+      SCOPED_TRACE(::testing::Message() << "green " << g << " sat_min " << sat_min);
+      EXPECT_DOUBLE_EQ(det.field().green_fraction, want.fraction);
+      if (want.hue < 0.0) {
+        EXPECT_EQ(state, FieldColourState::kUnreliable);
+        continue;
+      }
+      ASSERT_EQ(state, FieldColourState::kReliable);
+      EXPECT_DOUBLE_EQ(det.field().hue_centre, want.hue);
+      EXPECT_DOUBLE_EQ(det.field().sat_min, want.sat);
+    }
+  }
 }
 
 TEST(Foot, BoxesOutsideTheImageNeverCrash) {

@@ -141,6 +141,7 @@ class FootDetector {
   FootConfig cfg_;
   FieldColour field_;
   cv::Mat kernel_;
+  std::vector<int> hue_sat_hist_;  ///< observe_frame()'s scratch: 180 x 256 counts.
 };
 
 }  // namespace twinsight::foot
