@@ -99,6 +99,12 @@ foot:                         # field-green segmentation and foot scan
   border_run_is_line: true    # a run of the foot rows reaching the ROI's side border = a field line
   nearer_margin_fraction: 0.1  # another box hides this robot's pixels if its bottom is this much lower, of box height, [0, 1]
   max_rise_fraction: 0.2      # a foot row this far above the box bottom is no foot: box bottom, of box height, [0, 1]
+  exg_lowest_row: true        # lowest row and u by excess green (2G-R-B) around the mask's row: shadowed grass is not sole, a blurred last sole row is
+  exg_sole_fraction: 0.65     # ... a sole pixel is this far from the grass level (just below) to the sole level, [0, 1]
+  exg_rows_up: 2              # ... rows above the mask's row looked at, [0, 20]
+  exg_rows_down: 1            # ... rows below it, [0, 20]
+  exg_grass_below_rows: 3     # ... grass level of a row from the 2 rows this far below, [1, 20]
+  exg_line_margin: 10         # ... brighter (max of B,G,R) than that grass by this: a field line (the soles are dark), [0, 255]
 
 camera:                       # the observer's camera (here: the sim scenario's camera)
   calibration_file: data/camera/sim_1280x720.yaml  # [restart] OpenCV FileStorage calibration

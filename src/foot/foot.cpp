@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "twinsight/foot/lowest_row.hpp"
+
 namespace twinsight::foot {
 namespace {
 
@@ -94,6 +96,12 @@ FootConfig parse_foot_config(const config::Map& m) {
   m.read("border_run_is_line", c.border_run_is_line);
   m.read("nearer_margin_fraction", c.nearer_margin_fraction, 0.0, 1.0);
   m.read("max_rise_fraction", c.max_rise_fraction, 0.0, 1.0);
+  m.read("exg_lowest_row", c.exg_lowest_row);
+  m.read("exg_sole_fraction", c.exg_sole_fraction, 0.0, 1.0);
+  m.read("exg_rows_up", c.exg_rows_up, 0, 20);
+  m.read("exg_rows_down", c.exg_rows_down, 0, 20);
+  m.read("exg_grass_below_rows", c.exg_grass_below_rows, 1, 20);
+  m.read("exg_line_margin", c.exg_line_margin, 0.0, 255.0);
   m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
   m.read("min_roi_green_fraction", c.min_roi_green_fraction, 0.0, 1.0);
   if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
@@ -388,6 +396,7 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
     int best_r = r;
     double best_u = sum_u / count;
     const double opened_span_u = 0.5 * (lo + hi);
+    const int opened_lo = lo, opened_hi = hi;
     for (int rr = r + 1; rr < roi.height && rr <= r + cfg_.morph_kernel_px; ++rr) {
       const RowSpan span = row_span(raw, rr, lo, hi, overhang);
       if (span.count == 0) break;
@@ -403,6 +412,7 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
     // sole's tip); raw pixels that go on `mark_tail_fraction` of the box
     // height below them are a field mark touching the sole (a white line under
     // the foot): the foot stays at the opened row.
+    bool mark = false;
     if (cfg_.mark_tail_fraction > 0.0 && best_r == r + cfg_.morph_kernel_px) {
       // Follow the tail on down; a sole's slanted tip ends within a few more
       // rows, a field mark goes on.
@@ -420,6 +430,22 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
         // pixel mean.
         best_r = r;
         best_u = opened_span_u;
+        mark = true;
+      }
+    }
+    // Which pixels of the lowest rows are sole: by excess green rather than
+    // by the HSV mask (lowest_row.hpp). Not where a field mark was found.
+    if (cfg_.exg_lowest_row && !mark) {
+      LowestRowParams lp;
+      lp.sole_fraction = cfg_.exg_sole_fraction;
+      lp.rows_up = cfg_.exg_rows_up;
+      lp.rows_down = cfg_.exg_rows_down;
+      lp.grass_below_rows = cfg_.exg_grass_below_rows;
+      lp.line_margin = cfg_.exg_line_margin;
+      const LowestRow low = find_lowest_row(bgr(roi), raw, hidden, best_r, opened_lo, opened_hi, lp);
+      if (low.status == LowestRowStatus::kFound) {
+        best_r = low.row;
+        best_u = low.u;
       }
     }
     if (bottom - static_cast<float>(roi.y + best_r) > cfg_.max_rise_fraction * box.height) {

@@ -29,6 +29,9 @@ void draw_robot(cv::Mat& img, int cx, int top_v, int bottom_v) {
                 cv::Scalar(30, 30, 30), cv::FILLED);
   cv::rectangle(img, cv::Point(cx + 6, top_v + h / 2), cv::Point(cx + 16, bottom_v),
                 cv::Scalar(220, 220, 220), cv::FILLED);
+  // Both legs end in dark soles, as the real robot's do.
+  cv::rectangle(img, cv::Point(cx + 6, bottom_v - 3), cv::Point(cx + 16, bottom_v),
+                cv::Scalar(30, 30, 30), cv::FILLED);
 }
 
 // The robot of draw_robot on both soles as one dark bar, rows 325-330
@@ -276,6 +279,7 @@ TEST(Foot, FieldLineRunningOnBeyondTheSoleIsNotFollowed) {
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
   FootConfig off;
   off.follow_overhang_fraction = -1.0;  // Followed into the line: lower, and to the left.
+  off.exg_lowest_row = false;           // (Which excess green would undo: the line is bright.)
   ASSERT_EQ(refine_fresh(off, img, obs), FootStatus::kSegmented);
   EXPECT_GT(obs.foot_px.y, 331.5F);
   EXPECT_LT(obs.foot_px.x, 300.0F);
@@ -283,9 +287,12 @@ TEST(Foot, FieldLineRunningOnBeyondTheSoleIsNotFollowed) {
 
 // The same line, 4 rows thick (it survives the opening and joins the soles'
 // component), reaching the ROI's left border: its pixels are not the robot's.
+// The robot stands on it (drawn over it).
 TEST(Foot, FieldLineFromTheRoiBorderIsNotTheRobotRow) {
-  cv::Mat img = robot_on_soles();
+  cv::Mat img = field();
   cv::rectangle(img, cv::Point(0, 328), cv::Point(320, 331), cv::Scalar(235, 235, 235), cv::FILLED);
+  draw_robot(img, 320, 200, 324);
+  cv::rectangle(img, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 140);
   FootDetector det;
@@ -297,6 +304,7 @@ TEST(Foot, FieldLineFromTheRoiBorderIsNotTheRobotRow) {
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
   FootConfig off;
   off.border_run_is_line = false;  // The line's lowest row, inside the box, taken for the feet.
+  off.exg_lowest_row = false;      // (Which excess green would undo: the line is bright.)
   ASSERT_EQ(refine_fresh(off, img, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 331.0F, 1.0F);
   EXPECT_LT(obs.foot_px.x, 312.0F);
@@ -307,6 +315,35 @@ TEST(Foot, FieldLineFromTheRoiBorderIsNotTheRobotRow) {
   det.observe_frame(edge);
   ASSERT_EQ(det.refine(edge, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 331.0F, 1.0F);
+}
+
+// Two soles in a contact shadow; the right one reaches a row lower (331).
+// Under the left sole, row 331 is shadowed grass so desaturated that the
+// HSV mask takes it for robot: the mask's lowest row mixes both, and only
+// excess green (lowest_row.hpp) tells the right sole's row from the grass.
+TEST(Foot, ShadowedGrassUnderOneSoleIsNotTheFoot) {
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(40, 150, 45));
+  cv::rectangle(img, cv::Point(280, 331), cv::Point(360, 350), cv::Scalar(20, 75, 22), cv::FILLED);
+  draw_robot(img, 320, 200, 324);
+  cv::rectangle(img, cv::Point(298, 325), cv::Point(316, 330), cv::Scalar(35, 35, 35), cv::FILLED);
+  cv::rectangle(img, cv::Point(324, 325), cv::Point(342, 331), cv::Scalar(35, 35, 35), cv::FILLED);
+  cv::rectangle(img, cv::Point(298, 331), cv::Point(316, 331), cv::Scalar(50, 75, 50), cv::FILLED);
+  cv::Mat noise(img.size(), CV_8UC3);
+  cv::theRNG().state = 5;
+  cv::randn(noise, 0, 2);
+  img += noise;
+  Observation obs;
+  obs.box = cv::Rect2f(296, 196, 48, 134);
+  FootConfig cfg;
+  cfg.exg_lowest_row = true;
+  ASSERT_EQ(refine_fresh(cfg, img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 331.0F, 0.5F);
+  EXPECT_NEAR(obs.foot_px.x, 333.0F, 1.0F);
+  // The mask alone: the same row, u between the soles.
+  cfg.exg_lowest_row = false;
+  ASSERT_EQ(refine_fresh(cfg, img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 331.0F, 0.5F);
+  EXPECT_LT(obs.foot_px.x, 325.0F);
 }
 
 TEST(Foot, UnreliableFieldFallsBackToBoxBottom) {
@@ -484,6 +521,21 @@ TEST(FootConfig, ParsesAndRejects) {
                    .knee_link_below);
   EXPECT_THROW(parse_foot_config(config::Map::load_string("knee_link_below: 2\n", "t.yaml")),
                config::ConfigError);
+  const FootConfig e = parse_foot_config(config::Map::load_string(
+      "exg_lowest_row: true\nexg_sole_fraction: 0.5\nexg_rows_up: 1\nexg_rows_down: 2\n"
+      "exg_grass_below_rows: 4\nexg_line_margin: 20\n",
+      "t.yaml"));
+  EXPECT_TRUE(e.exg_lowest_row);
+  EXPECT_DOUBLE_EQ(e.exg_sole_fraction, 0.5);
+  EXPECT_EQ(e.exg_rows_up, 1);
+  EXPECT_EQ(e.exg_rows_down, 2);
+  EXPECT_EQ(e.exg_grass_below_rows, 4);
+  EXPECT_DOUBLE_EQ(e.exg_line_margin, 20.0);
+  for (const char* bad : {"exg_sole_fraction: 1.5\n", "exg_grass_below_rows: 0\n",
+                          "exg_rows_up: -1\n", "exg_line_margin: 300\n", "exg_lowest_row: 3\n"}) {
+    EXPECT_THROW(parse_foot_config(config::Map::load_string(bad, "t.yaml")), config::ConfigError)
+        << bad;
+  }
   const FootConfig l = parse_foot_config(config::Map::load_string(
       "follow_overhang_fraction: -1\nborder_run_is_line: false\n", "t.yaml"));
   EXPECT_DOUBLE_EQ(l.follow_overhang_fraction, -1.0);

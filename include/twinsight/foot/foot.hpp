@@ -95,6 +95,18 @@ struct FootConfig {
   /// one hides, once its box is masked: an arm, a cut-off leg): box bottom,
   /// kBoxBottom. >= 1: off.
   double max_rise_fraction = 0.2;
+  // The lowest row by excess green (lowest_row.hpp): in the rows around the
+  // row the mask found, a pixel is sole where its excess green (2G - R - B)
+  // is far enough from the grass just below it towards the sole above; the
+  // lowest such row and its mean column are the foot. The mask alone takes
+  // shadowed grass under a sole for robot and a sole's blurred last row for
+  // green. false: the mask's row and u.
+  bool exg_lowest_row = true;
+  double exg_sole_fraction = 0.65;  ///< Of the way from grass to sole level, [0, 1].
+  int exg_rows_up = 2;              ///< Rows above the mask's row looked at.
+  int exg_rows_down = 1;            ///< Rows below it looked at.
+  int exg_grass_below_rows = 3;     ///< Grass level of a row from the 2 rows this far below.
+  double exg_line_margin = 10.0;    ///< Brighter (max of B, G, R) than that grass by this: a line, [0, 255].
 };
 
 /// Keys: the member names above, range-checked. Calls m.finish().
