@@ -128,7 +128,8 @@ target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
 if(TWINSIGHT_SANITIZE STREQUAL "thread")
   set_source_files_properties(
     src/detect/hog.cpp src/detect/cascade.cpp src/detect/detector.cpp
-    src/heading/features.cpp src/foot/foot.cpp src/sim/raster.cpp src/sim/world.cpp
+    src/heading/features.cpp src/foot/foot.cpp src/foot/lowest_row.cpp src/sim/raster.cpp
+    src/sim/world.cpp
     PROPERTIES COMPILE_OPTIONS "-fno-sanitize=thread")
 endif()
 
