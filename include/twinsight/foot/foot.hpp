@@ -6,8 +6,10 @@
 // (a hue window and saturation/value floors) and, when enabled, from the
 // image itself: a hue histogram of the lower image region, followed slowly
 // (exponential average per frame) since the light changes during a game.
-// When the field colour is unreliable, the foot is the box bottom, flagged
-// FootStatus::kBoxBottom.
+// The pixels of the lowest rows are then decided by excess green against the
+// grass just below (lowest_row.hpp; exg_lowest_row), which the HSV mask gets
+// wrong at a sole's shadowed, blurred lower edge. When the field colour is
+// unreliable, the foot is the box bottom, flagged FootStatus::kBoxBottom.
 //
 // Threading: FootDetector is owned by the pipeline thread; observe_frame()
 // mutates the field-colour estimate, refine() is const (concurrent refine()
