@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "twinsight/dataset/csv.hpp"
+#include "twinsight/eval/robot_frames_csv.hpp"
 
 namespace twinsight::eval {
 
@@ -73,7 +74,7 @@ void write_foot_replay_csv(const FootReplay& r, std::ostream& os) {
     os << x.in.frame << ',' << x.in.robot_id << ',' << x.in.visible_fraction << ','
        << x.in.true_foot_px.x << ',' << x.in.true_foot_px.y << ',' << x.in.box.x << ','
        << x.in.box.y << ',' << x.in.box.width << ',' << x.in.box.height << ',' << x.foot_px.x << ','
-       << x.foot_px.y << ',' << (x.status == FootStatus::kSegmented ? "segmented" : "box_bottom")
+       << x.foot_px.y << ',' << to_string(x.status)
        << ',' << x.error_px << ',' << (x.in.counted ? 1 : 0) << '\n';
   }
 }

@@ -8,7 +8,15 @@
 namespace twinsight::eval {
 namespace {
 
-const char* foot_name(FootStatus s) {
+// A finite value, or nothing (an empty CSV field).
+void field(std::ostream& os, double v) {
+  os << ',';
+  if (std::isfinite(v)) os << v;
+}
+
+}  // namespace
+
+const char* to_string(FootStatus s) {
   switch (s) {
     case FootStatus::kSegmented:
       return "segmented";
@@ -19,14 +27,6 @@ const char* foot_name(FootStatus s) {
   }
   return "not_computed";
 }
-
-// A finite value, or nothing (an empty CSV field).
-void field(std::ostream& os, double v) {
-  os << ',';
-  if (std::isfinite(v)) os << v;
-}
-
-}  // namespace
 
 const char* to_string(RobotFrameState s) {
   switch (s) {
@@ -66,7 +66,7 @@ void write_robot_frames_csv(const Table1& t, std::ostream& os) {
     field(os, matched ? r.box.height : nan);
     field(os, r.foot_px.x);
     field(os, r.foot_px.y);
-    os << ',' << foot_name(r.foot_status);
+    os << ',' << to_string(r.foot_status);
     field(os, r.foot_error_px);
     field(os, rad_to_deg(r.true_rel_heading_rad));
     field(os, rad_to_deg(r.rel_heading_rad));

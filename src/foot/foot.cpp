@@ -141,18 +141,16 @@ FieldColourState FootDetector::observe_frame(const cv::Mat& bgr) {
     return hue_sat_hist_[static_cast<std::size_t>(h) * kSats + static_cast<std::size_t>(s)];
   };
   const int total = hsv.rows * hsv.cols;
+  std::array<int, kHues> hue_count{};  // The histogram summed over saturation.
   for (int r = 0; r < hsv.rows; ++r) {
     const auto* p = hsv.ptr<cv::Vec3b>(r);
     for (int c = 0; c < hsv.cols; ++c) {
       if (p[c][1] >= cfg_.sat_min && p[c][2] >= cfg_.val_min && p[c][2] <= cfg_.val_max &&
           p[c][0] < kHues) {
         ++bin(p[c][0], p[c][1]);
+        ++hue_count[p[c][0]];
       }
     }
-  }
-  std::array<int, kHues> hue_count{};
-  for (int h = 0; h < kHues; ++h) {
-    for (int sv = cfg_.sat_min; sv < kSats; ++sv) hue_count[static_cast<std::size_t>(h)] += bin(h, sv);
   }
   // Peak of the histogram (hues inside [hue_min, hue_max]) summed over the
   // green window width.

@@ -10,14 +10,19 @@
 namespace twinsight::foot {
 namespace {
 
+// Seeded camera noise: randn into 8 bits (negative draws clip to 0), added.
+void add_noise(cv::Mat& img, std::uint32_t seed, double sigma) {
+  cv::Mat noise(img.size(), CV_8UC3);
+  cv::theRNG().state = seed;
+  cv::randn(noise, 0, sigma);
+  img += noise;
+}
+
 // Field green with noise; a dark robot-like blob (body + two legs) whose
 // lowest pixel row is `bottom_v`.
 cv::Mat field(cv::Scalar green = cv::Scalar(40, 150, 45), std::uint32_t seed = 1) {
   cv::Mat img(480, 640, CV_8UC3, green);
-  cv::Mat noise(img.size(), CV_8UC3);
-  cv::theRNG().state = seed;
-  cv::randn(noise, 0, 8);
-  img += noise;
+  add_noise(img, seed, 8);
   return img;
 }
 
@@ -241,10 +246,7 @@ TEST(Foot, BlendedLowerEdgeOfADarkSoleIsRobot) {
   const cv::Vec3d blend = 0.85 * sole + 0.15 * grass;
   cv::rectangle(img, cv::Point(322, 327), cv::Point(342, 327),
                 cv::Scalar(blend[0], blend[1], blend[2]), cv::FILLED);
-  cv::Mat noise(img.size(), CV_8UC3);
-  cv::theRNG().state = 7;
-  cv::randn(noise, 0, 3);
-  img += noise;
+  add_noise(img, 7, 3);
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 132);
   FootDetector det;
@@ -328,10 +330,7 @@ TEST(Foot, ShadowedGrassUnderOneSoleIsNotTheFoot) {
   cv::rectangle(img, cv::Point(298, 325), cv::Point(316, 330), cv::Scalar(35, 35, 35), cv::FILLED);
   cv::rectangle(img, cv::Point(324, 325), cv::Point(342, 331), cv::Scalar(35, 35, 35), cv::FILLED);
   cv::rectangle(img, cv::Point(298, 331), cv::Point(316, 331), cv::Scalar(50, 75, 50), cv::FILLED);
-  cv::Mat noise(img.size(), CV_8UC3);
-  cv::theRNG().state = 5;
-  cv::randn(noise, 0, 2);
-  img += noise;
+  add_noise(img, 5, 2);
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 134);
   FootConfig cfg;

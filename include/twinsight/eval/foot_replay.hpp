@@ -56,7 +56,7 @@ FootReplay replay_foot(const dataset::Sequence& seq, const std::vector<FootBox>&
 
 /// The rows as CSV: frame, robot_id, visible_fraction, true_foot_u_px,
 /// true_foot_v_px, box_x_px, box_y_px, box_w_px, box_h_px, foot_u_px,
-/// foot_v_px, foot_status (segmented|box_bottom), foot_error_px, counted.
+/// foot_v_px, foot_status (as robot_frames.csv), foot_error_px, counted.
 void write_foot_replay_csv(const FootReplay& r, std::ostream& os);
 
 }  // namespace twinsight::eval

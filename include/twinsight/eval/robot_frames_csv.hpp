@@ -24,5 +24,7 @@ void write_robot_frames_csv(const Table1& t, std::ostream& os);
 Status write_robot_frames_csv(const Table1& t, const std::string& path);
 
 [[nodiscard]] const char* to_string(RobotFrameState s);
+/// The foot_status column's words: not_computed | segmented | box_bottom.
+[[nodiscard]] const char* to_string(FootStatus s);
 
 }  // namespace twinsight::eval
