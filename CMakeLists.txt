@@ -45,6 +45,7 @@ pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
 find_library(LIBSVM_LIBRARY svm REQUIRED)
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # ---- components: one folder each, mirrored in include/, src/, tests/ -----------
 # twinsight_component(NAME DEPS other components...)
@@ -113,7 +114,7 @@ twinsight_component(daemon   DEPS core config geometry net pose track ident dete
 target_link_libraries(twinsight_daemon PUBLIC twinsight_liveview)  # live view (docs/live_view.md)
 twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon)
 # eval writes its PNG plots with the plot component (kept as a separate line for easy merges).
-target_link_libraries(twinsight_eval PUBLIC twinsight_plot)
+target_link_libraries(twinsight_eval PUBLIC twinsight_plot nlohmann_json::nlohmann_json)
 twinsight_component(replay   DEPS core config dataset geometry net track metrics ident detect heading foot pipeline sim eval record)
 # Recording (issue 8): the daemon records, the tools replay, export labels, convert sequences.
 target_link_libraries(twinsight_daemon PUBLIC twinsight_record)

@@ -1,10 +1,12 @@
 #include "twinsight/dataset/sequence.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "twinsight/dataset/csv.hpp"
 
@@ -17,6 +19,26 @@ std::string Sequence::frame_path(int frame) const {
 }
 
 cv::Mat Sequence::load_frame(int frame) const { return cv::imread(frame_path(frame), cv::IMREAD_COLOR); }
+
+namespace {
+
+/// meta.yaml's opponent_ids (absent file or key: none); throws naming the file when malformed.
+std::vector<int> read_opponent_ids(const std::string& meta_path) {
+  if (!std::filesystem::exists(meta_path)) return {};
+  try {
+    const YAML::Node meta = YAML::LoadFile(meta_path);
+    if (!meta["opponent_ids"]) return {};
+    return meta["opponent_ids"].as<std::vector<int>>();
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(meta_path + ": opponent_ids: " + e.what());
+  }
+}
+
+}  // namespace
+
+bool Sequence::is_opponent(int robot_id) const {
+  return std::find(opponent_ids.begin(), opponent_ids.end(), robot_id) != opponent_ids.end();
+}
 
 Sequence load_sequence(const std::string& dir) {
   Sequence seq;
@@ -39,6 +61,7 @@ Sequence load_sequence(const std::string& dir) {
     seq.frames.push_back(f);
   }
   seq.truth.resize(seq.frames.size());
+  seq.opponent_ids = read_opponent_ids(dir + "/meta.yaml");
   // A recording (docs/recording.md) has no gt.csv until it is labelled.
   const CsvTable gt = std::filesystem::exists(dir + "/gt.csv") ? CsvTable::load(dir + "/gt.csv")
                                                                : CsvTable::parse("frame\n", dir + "/gt.csv");

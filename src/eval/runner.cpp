@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 namespace twinsight::eval {
 
@@ -22,9 +23,36 @@ double percentile(std::vector<double> v, double q) {
 std::vector<int> team_of(const dataset::Sequence& seq) {
   std::set<int> ids;
   for (const auto& f : seq.truth) {
-    for (const auto& r : f) ids.insert(r.robot_id);
+    for (const auto& r : f) {
+      if (!seq.is_opponent(r.robot_id)) ids.insert(r.robot_id);
+    }
   }
   return {ids.begin(), ids.end()};
+}
+
+std::string team_mismatch(const std::vector<int>& team, const std::vector<int>& configured) {
+  if (configured.empty()) return "";
+  auto list = [](const std::vector<int>& ids) {
+    std::string out;
+    for (const int id : ids) out += (out.empty() ? "" : ", ") + std::to_string(id);
+    return "[" + out + "]";
+  };
+  std::vector<int> unidentifiable, absent;
+  for (const int id : team) {
+    if (std::find(configured.begin(), configured.end(), id) == configured.end()) {
+      unidentifiable.push_back(id);
+    }
+  }
+  for (const int id : configured) {
+    if (std::find(team.begin(), team.end(), id) == team.end()) absent.push_back(id);
+  }
+  if (unidentifiable.empty() && absent.empty()) return "";
+  std::string msg = "the sequence's team is " + list(team) + ", identifier.robot_ids is " +
+                    list(configured);
+  if (!unidentifiable.empty()) msg += ": robots " + list(unidentifiable) + " cannot be identified";
+  if (!absent.empty()) msg += (unidentifiable.empty() ? ": " : "; ") + std::string("robots ") +
+                              list(absent) + " are not in the sequence";
+  return msg;
 }
 
 geometry::CameraPose camera_pose_of(const dataset::FrameInfo& f) {
@@ -64,7 +92,9 @@ RunResult run_sequence(const dataset::Sequence& seq, pipeline::ProcessorConfig c
   HeadingFeed feed(seq);
 
   RunResult result;
-  Scorer scorer(score);
+  ScoreOptions scoring = score;
+  scoring.opponent_ids = seq.opponent_ids;
+  Scorer scorer(scoring);
   pipeline::FrameOutput out;
   const int n = run.max_frames < 0 ? static_cast<int>(seq.frames.size())
                                    : std::min<int>(run.max_frames, static_cast<int>(seq.frames.size()));

@@ -33,6 +33,11 @@ int Table1::total_id_switches() const {
   return n;
 }
 
+bool Scorer::is_opponent(int robot_id) const {
+  const auto& o = opt_.opponent_ids;
+  return std::find(o.begin(), o.end(), robot_id) != o.end();
+}
+
 void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
                        const pipeline::FrameOutput& out,
                        const std::map<int, int>& robot_of_tracklet) {
@@ -97,6 +102,14 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
     }
     const auto it = robot_of_tracklet.find(tr->id);
     const int label = it == robot_of_tracklet.end() ? -1 : it->second;
+    if (is_opponent(g.robot_id)) {
+      ++t_.opponent_frames;
+      if (label < 0) continue;
+      ++t_.opponent_labelled_frames;  // any label is a teammate's: wrong
+      id_counted = true;
+      id_right = false;
+      continue;
+    }
     if (label < 0) continue;
     id_counted = true;
     if (label != g.robot_id) id_right = false;
@@ -185,7 +198,14 @@ std::string format_markdown(const Table1& t, const metrics::SequenceReport& mot)
       100 * t.ground_median_rel_error(), t.ground_rel_errors.size(), 100 * t.id_rate(),
       t.id_frames, t.total_id_switches(), 100 * mot.mot.mota, mot.mot.motp, 100 * mot.mot.idf1,
       100 * mot.hota.hota);
-  return buf;
+  std::string md = buf;
+  if (t.opponent_frames > 0) {
+    std::snprintf(buf, sizeof(buf),
+                  "| opponents carrying a teammate's label | %.1f %% of their frames | - | %d |\n",
+                  100 * t.opponent_mislabel_rate(), t.opponent_frames);
+    md += buf;
+  }
+  return md;
 }
 
 std::string format_json(const Table1& t, const metrics::SequenceReport& mot) {
@@ -204,7 +224,12 @@ std::string format_json(const Table1& t, const metrics::SequenceReport& mot) {
     << ", \"id_rate\": " << t.id_rate() << ", \"id_frames\": " << t.id_frames
     << ", \"id_switches\": " << t.total_id_switches() << ", \"mota\": " << mot.mot.mota
     << ", \"motp\": " << mot.mot.motp << ", \"idf1\": " << mot.mot.idf1
-    << ", \"hota\": " << mot.hota.hota << "}";
+    << ", \"hota\": " << mot.hota.hota;
+  if (t.opponent_frames > 0) {
+    s << ", \"opponent_frames\": " << t.opponent_frames
+      << ", \"opponent_mislabel_rate\": " << t.opponent_mislabel_rate();
+  }
+  s << "}";
   return s.str();
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 
 #include <libsvm/svm.h>
 #include <opencv2/core/persistence.hpp>
@@ -9,6 +10,28 @@
 #include "twinsight/core/angle.hpp"
 
 namespace twinsight::heading {
+namespace {
+
+/// libsvm's load and save switch the process locale (setlocale) around their
+/// number parsing; two threads doing it at once corrupt the heap. Every load
+/// and save of this process goes through this lock.
+std::mutex& libsvm_locale_mutex() {
+  static std::mutex mu;
+  return mu;
+}
+
+svm_model* locked_svm_load(const std::string& path) {
+  const std::lock_guard<std::mutex> lock(libsvm_locale_mutex());
+  return svm_load_model(path.c_str());
+}
+
+int locked_svm_save(const std::string& path, const svm_model* model) {
+  const std::lock_guard<std::mutex> lock(libsvm_locale_mutex());
+  return svm_save_model(path.c_str(), model);
+}
+
+}  // namespace
+
 namespace {
 
 std::string strip_suffix(const std::string& path) {
@@ -209,7 +232,7 @@ HeadingModel HeadingModel::load(const std::string& path) {
     m.meta_.seed = static_cast<int>(md["seed"]);
     m.meta_.trained_from = static_cast<std::string>(md["trained_from"]);
   }
-  m.model_ = svm_load_model(svm.c_str());
+  m.model_ = locked_svm_load(svm);
   if (m.model_ == nullptr) throw HeadingModelError(svm + ": not a valid libsvm model");
   try {
     m.check();
@@ -221,7 +244,7 @@ HeadingModel HeadingModel::load(const std::string& path) {
 
 void HeadingModel::save(const std::string& prefix) const {
   const std::string yaml = prefix + ".yaml", svm = prefix + ".svm";
-  if (svm_save_model(svm.c_str(), model_) != 0) throw HeadingModelError(svm + ": cannot write");
+  if (locked_svm_save(svm, model_) != 0) throw HeadingModelError(svm + ": cannot write");
   cv::FileStorage fs(yaml, cv::FileStorage::WRITE);
   if (!fs.isOpened()) throw HeadingModelError(yaml + ": cannot write");
   fs.writeComment("twinsight heading model; the SVM is in the .svm file beside this one.");

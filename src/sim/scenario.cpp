@@ -50,6 +50,9 @@ RobotConfig parse_robot(const config::Map& m) {
   m.read("y_m", r.y_m, -20.0, 20.0);
   read_deg(m, "heading_deg", r.heading_rad, -360.0, 360.0);
   m.read("loop", r.loop);
+  std::string team = r.team == RobotTeam::kOpponent ? "opponent" : "own";
+  m.read_choice("team", team, {"own", "opponent"});
+  r.team = team == "opponent" ? RobotTeam::kOpponent : RobotTeam::kOwn;
   std::vector<double> area{r.area_x_min_m, r.area_x_max_m, r.area_y_min_m, r.area_y_max_m};
   m.read("area_m", area, 4, -20.0, 20.0);
   if (area[0] >= area[1] || area[2] >= area[3])
@@ -136,6 +139,11 @@ Scenario parse_scenario(const config::Map& m) {
     c.read("field_width_m", S.field_width_m, 2.0, 20.0);
     c.read("border_m", S.border_m, 0.0, 5.0);
     c.read("grass_hue_shift", S.grass_hue_shift, -1.0, 1.0);
+    c.read("grass_saturation", S.grass_saturation, 0.0, 2.0);
+    c.read("carpet_texture", S.carpet_texture, 0.0, 3.0);
+    c.read("carpet_wear", S.carpet_wear, 0.0, 3.0);
+    c.read("line_width_m", S.line_width_m, 0.01, 0.2);
+    c.read("opponent_marker_rgb", S.opponent_marker_rgb, 3, 0.0, 1.0);
     c.read("goals", S.goals);
     c.read("ball", S.ball);
     c.read("ball_x_m", S.ball_x_m, -20.0, 20.0);

@@ -47,6 +47,18 @@ SequenceWriter::SequenceWriter(const std::string& dir, const World& world, std::
   meta << "robot_ids: [";
   for (std::size_t i = 0; i < s.robots.size(); ++i) meta << (i ? ", " : "") << s.robots[i].id;
   meta << "]\n";
+  meta << "opponent_ids: [";
+  bool first = true;
+  for (const RobotConfig& r : s.robots) {
+    if (r.team != RobotTeam::kOpponent) continue;
+    meta << (first ? "" : ", ") << r.id;
+    first = false;
+  }
+  meta << "]\n";
+  if (!options.scenario_yaml.empty()) {
+    std::ofstream yaml(dir + "/scenario.yaml");
+    if (!(yaml << options.scenario_yaml)) throw std::runtime_error(dir + "/scenario.yaml: cannot write");
+  }
   frames_ = open_csv(dir + "/frames.csv",
                      "frame,stamp_ns,observer_x_m,observer_y_m,observer_heading_rad,cam_height_m,"
                      "cam_pitch_rad,cam_roll_rad");

@@ -67,6 +67,19 @@ float value_noise(double x, double y, std::uint32_t s) {
   return (a + (b - a) * tx) + ((c + (d - c) * tx) - (a + (b - a) * tx)) * ty;
 }
 
+/// The links that carry a team's colour marker (upper arms and shoulders).
+bool is_marker_link(const std::string& link) {
+  return link.find("upper_arm") != std::string::npos ||
+         link.find("shoulder") != std::string::npos;
+}
+
+/// A colour's chroma scaled by `saturation` around its mean level (1: unchanged, exactly).
+Eigen::Vector3d saturate(const Eigen::Vector3d& c, double saturation) {
+  if (saturation == 1.0) return c;
+  const Eigen::Vector3d grey = Eigen::Vector3d::Constant(c.mean());
+  return (grey + saturation * (c - grey)).cwiseMax(0.0);
+}
+
 cv::Vec3b to_bgr(const Eigen::Vector3f& rgb) {
   auto ch = [](float v) {
     v = std::clamp(v, 0.0F, 1.0F);
@@ -345,7 +358,9 @@ void World::Impl::build_background() {
   const auto s_noise = static_cast<std::uint32_t>(rng());
   // Carpet colour (BGR 0..1), with a scenario hue shift.
   const double hs = S.grass_hue_shift;
-  const Eigen::Vector3d grass(0.14 + 0.08 * hs, 0.40 + 0.06 * u(rng), 0.15 - 0.05 * hs);  // b, g, r
+  const Eigen::Vector3d grass = saturate(
+      Eigen::Vector3d(0.14 + 0.08 * hs, 0.40 + 0.06 * u(rng), 0.15 - 0.05 * hs),  // b, g, r
+      S.grass_saturation);
   std::array<Eigen::Vector3d, 4> wall_col;
   for (auto& c : wall_col)
     c = Eigen::Vector3d::Constant(0.3 + 0.35 * u(rng)) +
@@ -399,7 +414,7 @@ void World::Impl::build_background() {
     const double px = sgn * (fl - 2.1);
     segs.push_back({px - 0.05, 0, px + 0.05, 0});
   }
-  const double line_half = 0.025, circle_r = 0.75;
+  const double line_half = S.line_width_m / 2, circle_r = 0.75;
   auto line_dist = [&](double x, double y) {
     double d = std::abs(std::hypot(x, y) - circle_r);
     for (const Seg& s : segs) {
@@ -446,8 +461,9 @@ void World::Impl::build_background() {
           const double stripe =
               (static_cast<int>(std::floor((p.x() + 10.0) / 0.75)) % 2 == 0) ? 1.05 : 0.96;
           const double grain_w = std::clamp(0.02 / foot, 0.0, 1.0);  // fades where it aliases
-          const double k =
-              stripe * (0.88 + 0.16 * n2 + 0.1 * (n3 - 0.5)) * (1.0 + 0.22 * (n1 - 0.5) * grain_w);
+          const double tex = S.carpet_texture;
+          const double k = stripe * (0.88 + 0.16 * tex * n2 + 0.1 * S.carpet_wear * (n3 - 0.5)) *
+                           (1.0 + 0.22 * tex * (n1 - 0.5) * grain_w);
           col = grass * k;
           const double dl = line_dist(p.x(), p.y());
           const double cover = std::clamp((line_half - dl) / std::max(foot, 1e-4) + 0.5, 0.0, 1.0);
@@ -686,8 +702,16 @@ void World::Impl::render_robot(std::size_t slot, const RobotState& s, bool need_
   const cv::Rect canvas = canvases[slot];
   cv::Mat1b alone;
   if (need_alone && canvas.area() > 0) alone = cv::Mat1b::zeros(canvas.height, canvas.width);
+  const bool opponent = robots[slot].behaviour.config().team == RobotTeam::kOpponent;
+  const auto& marker = sc.scene.opponent_marker_rgb;
+  const Eigen::Vector3f marker_rgb(static_cast<float>(marker[0]), static_cast<float>(marker[1]),
+                                   static_cast<float>(marker[2]));
   std::size_t base = 0;
   for (const auto& part : model->parts()) {
+    const Eigen::Vector3f& rgb =
+        opponent && is_marker_link(model->link_names()[static_cast<std::size_t>(part.link)])
+            ? marker_rgb
+            : part.rgb;
     for (const auto& tri : part.mesh.triangles) {
       const std::size_t i0 = base + static_cast<std::size_t>(tri[0]),
                         i1 = base + static_cast<std::size_t>(tri[1]),
@@ -695,7 +719,7 @@ void World::Impl::render_robot(std::size_t slot, const RobotState& s, bool need_
       if (!P.ok[i0] || !P.ok[i1] || !P.ok[i2]) continue;
       if (CULL_SIGN * screen_area2(P.sv[i0], P.sv[i1], P.sv[i2]) > 0.0F) continue;  // back face
       draw_triangle(target, P.sv[i0], P.sv[i1], P.sv[i2],
-                    shade(P.world[i0], P.world[i1], P.world[i2], cp, part.rgb, light), id);
+                    shade(P.world[i0], P.world[i1], P.world[i2], cp, rgb, light), id);
       if (!alone.empty()) cover_triangle(alone, canvas.tl(), P.sv[i0], P.sv[i1], P.sv[i2]);
     }
     base += part.mesh.vertices.size();
@@ -846,6 +870,7 @@ SimFrame World::Impl::advance(bool render) {
   I.referee.update(t);
   if (!render) {
     for (auto& r : I.robots) {
+      if (r.behaviour.config().team == RobotTeam::kOpponent) continue;  // sends nothing
       r.channel.generate(prev_ns, f.stamp_ns, r.prev.yaw_rad, r.behaviour.state().yaw_rad,
                          r.prev.x_m, r.prev.y_m, r.behaviour.state().x_m, r.behaviour.state().y_m,
                          f.headings);
@@ -1009,6 +1034,7 @@ SimFrame World::Impl::advance(bool render) {
   if (I.opt.keep_id_buffer) f.id = I.target.id.clone();
   // Heading broadcasts sent during (prev, now].
   for (auto& r : I.robots) {
+    if (r.behaviour.config().team == RobotTeam::kOpponent) continue;  // sends nothing
     const RobotState& a = r.prev;
     const RobotState& b = r.behaviour.state();
     r.channel.generate(prev_ns, f.stamp_ns, a.yaw_rad, b.yaw_rad, a.x_m, a.y_m, b.x_m, b.y_m,

@@ -94,6 +94,9 @@ int cmd_eval(int argc, char** argv) {
         throw std::runtime_error(dir + ": no gt.csv (or no labelled robot): nothing to score "
                                  "(twinsight replay runs it; twinsight label-export labels it)");
       }
+      const std::string mismatch =
+          eval::team_mismatch(eval::team_of(seq), chain.processor.identifier.robot_ids);
+      if (!mismatch.empty()) std::fprintf(stderr, "twinsight eval: %s: %s\n", dir.c_str(), mismatch.c_str());
       eval::RunOptions run;
       run.max_frames = frames;
       const eval::RunResult r = eval::run_sequence(seq, chain.processor, chain.heading_store, {}, run);

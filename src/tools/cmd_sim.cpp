@@ -7,11 +7,14 @@
 #include <ctime>
 #include <exception>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
+#include "twinsight/sim/random_scenario.hpp"
 #include "twinsight/sim/scenario.hpp"
 #include "twinsight/sim/sequence_writer.hpp"
 #include "twinsight/sim/world.hpp"
@@ -25,9 +28,14 @@ void sim_usage(std::FILE* out) {
       out,
       "usage: twinsight sim --scenario FILE --out DIR [--seed N] [--frames N] [--every N]\n"
       "                     [--size WxH] [--clean]\n"
+      "       twinsight sim --random --seed N --out DIR [--use train|eval] [...]\n"
       "       twinsight sim --contact-sheet OUT.png [--seed N]\n"
       "       twinsight sim --bench FILE [--frames N] [--size WxH]\n"
-      "  --scenario FILE  scenario YAML (config/scenarios/*.yaml)\n"
+      "  --scenario FILE  scenario YAML (config/scenarios/*.yaml); a file with a random:\n"
+      "                   block is a distribution: the scenario is drawn by --seed\n"
+      "  --random         draw the whole scenario from the documented ranges by --seed\n"
+      "                   (docs/sim.md); its YAML is written as DIR/scenario.yaml\n"
+      "  --use U          the drawn scenario's use, train or eval (default eval)\n"
       "  --out DIR        sequence folder to write\n"
       "  --seed N         override the scenario's seed\n"
       "  --frames N       render at most N frames\n"
@@ -97,13 +105,39 @@ int contact_sheet(const std::string& out, long seed_override) {
   return 0;
 }
 
+/// A scenario to render and the YAML text to write beside it.
+struct ScenarioSource {
+  sim::Scenario scenario;
+  std::string yaml;
+};
+
+/// The named scenario file, a file's `random:` distribution drawn by `seed`, or
+/// the default distribution (`random`) drawn by `seed`.
+ScenarioSource scenario_source(const std::string& file, bool random, const std::string& use,
+                               long seed) {
+  sim::RandomRanges ranges;
+  sim::ScenarioUse u = use == "train" ? sim::ScenarioUse::kTrain : sim::ScenarioUse::kEval;
+  if (!random && !sim::is_random_scenario_file(file)) {
+    std::ifstream in(file);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return {sim::load_scenario(file), text.str()};
+  }
+  if (!random) ranges = sim::load_random_ranges(file, u);
+  const auto sd = static_cast<std::uint64_t>(seed);
+  ScenarioSource out{sim::draw_random_scenario(ranges, sd, u),
+                     sim::draw_random_scenario_yaml(ranges, sd, u)};
+  return out;
+}
+
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
   std::string scenario, out, sheet, bench;
   long seed = -1, frames = -1, every = 1;
   int width = 0, height = 0;
-  bool clean = false;
+  bool clean = false, random = false;
+  std::string use = "eval";
   const CommandInfo command{"twinsight sim", sim_usage};
   const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
     if (a.is("--scenario")) {
@@ -123,6 +157,11 @@ int cmd_sim(int argc, char** argv) {
       }
     } else if (a.is("--clean")) {
       clean = true;
+    } else if (a.is("--random")) {
+      random = true;
+    } else if (a.is("--use")) {
+      use = a.value();
+      if (use != "train" && use != "eval") a.bad_value(use, "train or eval");
     } else if (a.is("--contact-sheet")) {
       sheet = a.value();
     } else if (a.is("--bench")) {
@@ -138,10 +177,16 @@ int cmd_sim(int argc, char** argv) {
   try {
     if (!sheet.empty()) return contact_sheet(sheet, seed);
     const std::string file = !bench.empty() ? bench : scenario;
-    if (file.empty() || (bench.empty() && out.empty())) {
-      return usage_error(command, "give --scenario FILE --out DIR, --bench FILE or --contact-sheet");
+    if ((file.empty() && !random) || (bench.empty() && out.empty())) {
+      return usage_error(command,
+                         "give --scenario FILE --out DIR, --random --seed N --out DIR, --bench FILE "
+                         "or --contact-sheet");
     }
-    const sim::Scenario s = sim::load_scenario(file);
+    if ((random || (!file.empty() && sim::is_random_scenario_file(file))) && seed < 0) {
+      return usage_error(command, "a randomized scenario needs --seed N");
+    }
+    const ScenarioSource src = scenario_source(file, random, use, seed);
+    const sim::Scenario& s = src.scenario;
     const std::uint64_t sd = seed >= 0 ? static_cast<std::uint64_t>(seed) : s.seed;
     sim::WorldOptions opt;
     opt.width_px = width;
@@ -158,7 +203,7 @@ int cmd_sim(int argc, char** argv) {
     std::unique_ptr<sim::SequenceWriter> writer;
     if (bench.empty()) {
       writer = std::make_unique<sim::SequenceWriter>(
-          out, world, sd, sim::SequenceWriterOptions{static_cast<int>(every), true});
+          out, world, sd, sim::SequenceWriterOptions{static_cast<int>(every), true, src.yaml});
     }
     std::vector<double> ms, cpu_ms;
     auto thread_cpu_ms = [] {

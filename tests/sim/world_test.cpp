@@ -86,7 +86,7 @@ TEST(World, SameSeedSameGtFileTwice) {
     std::filesystem::remove_all(dir);
     {
       World w(s, 99, small());
-      SequenceWriter writer(dir, w, 99, SequenceWriterOptions{1, false});
+      SequenceWriter writer(dir, w, 99, SequenceWriterOptions{1, false, ""});
       for (int i = 0; i < 8; ++i) writer.write(w.step());
     }
     std::ifstream in(dir + "/gt.csv");

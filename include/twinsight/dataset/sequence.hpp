@@ -46,6 +46,10 @@ struct Sequence {
   std::vector<FrameInfo> frames;                ///< In frame order, frames[i].frame == i.
   std::vector<std::vector<RobotTruth>> truth;   ///< truth[i]: robots of frame i.
   std::vector<HeadingRecord> headings;          ///< In file order; empty if no headings.csv.
+  /// Robots of the other team (meta.yaml opponent_ids): seen, never broadcasting.
+  std::vector<int> opponent_ids;
+
+  [[nodiscard]] bool is_opponent(int robot_id) const;
 
   [[nodiscard]] std::string frame_path(int frame) const;
   [[nodiscard]] std::string camera_path() const { return dir + "/camera.yaml"; }

@@ -17,8 +17,13 @@ namespace twinsight::eval {
 double median(std::vector<double> v);
 double percentile(std::vector<double> v, double q);
 
-/// The robot ids of a sequence's ground truth, ascending.
+/// The team of a sequence: the robot ids of its ground truth less its opponents, ascending.
 std::vector<int> team_of(const dataset::Sequence& seq);
+
+/// What differs between a sequence's team and the identifier's configured
+/// robot_ids, as one sentence ("" when they agree or none are configured):
+/// teammates the config leaves unidentifiable, configured ids not in the sequence.
+std::string team_mismatch(const std::vector<int>& team, const std::vector<int>& configured);
 
 /// The camera pose a sequence recorded for one frame.
 geometry::CameraPose camera_pose_of(const dataset::FrameInfo& f);

@@ -44,6 +44,9 @@ struct ScoreOptions {
   double heading_tolerance_rad = 18.0 * 3.14159265358979323846 / 180.0;
   double ground_min_distance_m = 1.0;
   double ground_max_distance_m = 5.0;
+  /// Robots of the other team: detected and scored like any robot, but any label
+  /// they carry is wrong (opponent_labelled_frames) and they have no identity switches.
+  std::vector<int> opponent_ids;
 };
 
 /// What one ground-truth robot was in one frame, for the plots (eval/plots.hpp).
@@ -95,6 +98,8 @@ struct Table1 {
   int id_frames = 0, id_frames_right = 0;
   std::map<int, int> id_switches;         ///< Per robot.
   std::map<int, int> id_labelled_frames;  ///< Per robot: frames it carried a label.
+  int opponent_frames = 0;           ///< Detected opponents with a tracklet, robot-frames.
+  int opponent_labelled_frames = 0;  ///< Of those, carrying a teammate's label.
   std::vector<RobotFrame> robot_frames;   ///< Per robot per frame, for the plots.
 
   [[nodiscard]] double detection_rate() const { return eligible ? double(detected) / eligible : 0; }
@@ -107,6 +112,9 @@ struct Table1 {
   [[nodiscard]] double ground_median_rel_error() const;
   [[nodiscard]] double id_rate() const { return id_frames ? double(id_frames_right) / id_frames : 0; }
   [[nodiscard]] int total_id_switches() const;
+  [[nodiscard]] double opponent_mislabel_rate() const {
+    return opponent_frames ? double(opponent_labelled_frames) / opponent_frames : 0;
+  }
 };
 
 class Scorer {
@@ -123,6 +131,7 @@ class Scorer {
   [[nodiscard]] const std::vector<metrics::MotRow>& mot_result() const { return res_rows_; }
 
  private:
+  [[nodiscard]] bool is_opponent(int robot_id) const;
   ScoreOptions opt_;
   Table1 t_;
   std::map<int, int> last_label_;  ///< Per robot: label it carried last.

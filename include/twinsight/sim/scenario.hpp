@@ -35,8 +35,13 @@ struct ActionConfig {
   double lie_s = 2.0;
 };
 
+/// Whose robot it is: a teammate broadcasts its heading, an opponent (the
+/// same model with the other team's colour marker on its upper arms) does not.
+enum class RobotTeam : std::uint8_t { kOwn, kOpponent };
+
 struct RobotConfig {
   int id = 1;                        ///< Robot id as broadcast (1..99).
+  RobotTeam team = RobotTeam::kOwn;
   double x_m = 0.0, y_m = 0.0;       ///< Start position, field frame.
   double heading_rad = 0.0;          ///< Start heading, field frame.
   std::vector<ActionConfig> script;  ///< Run in order; the robot stands afterwards.
@@ -81,6 +86,12 @@ struct RefereeConfig {
 struct SceneConfig {
   double field_length_m = 9.0, field_width_m = 6.0, border_m = 1.0;
   double grass_hue_shift = 0.0;  ///< Shifts the carpet colour (-1..1).
+  double grass_saturation = 1.0;  ///< Carpet chroma around its grey level (1 = as modelled).
+  double carpet_texture = 1.0;    ///< Amplitude of grain and blotches (1 = as modelled).
+  double carpet_wear = 1.0;       ///< Amplitude of the large-scale wear pattern.
+  double line_width_m = 0.05;     ///< Field line width.
+  /// Opponents' colour marker (upper arms), linear RGB 0..1.
+  std::vector<double> opponent_marker_rgb{0.85, 0.1, 0.1};
   bool goals = true;
   bool ball = true;
   double ball_x_m = 0.5, ball_y_m = 0.3;

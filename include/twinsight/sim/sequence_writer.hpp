@@ -1,5 +1,6 @@
 // Writes a rendered sequence in the format of docs/sequence_format.md:
-// meta.yaml, camera.yaml, frames/NNNNNN.png, frames.csv, gt.csv, headings.csv.
+// meta.yaml, camera.yaml, scenario.yaml (when given), frames/NNNNNN.png,
+// frames.csv, gt.csv, headings.csv.
 // Offline only; throws std::runtime_error naming the file on I/O errors.
 // Thread-compatible.
 #pragma once
@@ -14,6 +15,9 @@ namespace twinsight::sim {
 struct SequenceWriterOptions {
   int every_frames = 1;  ///< Write the image of every n-th frame only (CSV rows: all frames).
   bool write_images = true;
+  /// The scenario file's text (a randomized draw's YAML), written as scenario.yaml so
+  /// the sequence can be read and re-rendered; empty = none written.
+  std::string scenario_yaml;
 };
 
 class SequenceWriter {

@@ -20,5 +20,7 @@ struct ChainConfig {
 /// Reads `path`; an empty path gives the defaults. Throws config::ConfigError
 /// (or what config::Map::load_file throws) naming the file and key.
 ChainConfig load_chain_config(const std::string& path);
+/// The same from YAML text; `name` stands for the file in messages.
+ChainConfig load_chain_config_string(const std::string& text, const std::string& name);
 
 }  // namespace twinsight::tools

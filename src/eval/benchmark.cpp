@@ -1,0 +1,192 @@
+#include "twinsight/eval/benchmark.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "twinsight/core/angle.hpp"
+#include "twinsight/eval/runner.hpp"
+#include "twinsight/sim/random_scenario.hpp"
+#include "twinsight/sim/sequence_writer.hpp"
+#include "twinsight/sim/world.hpp"
+
+namespace twinsight::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The scenario of an entry and the YAML text that defines it.
+struct DrawnScenario {
+  sim::Scenario scenario;
+  std::string yaml;
+  std::uint64_t seed = 0;
+};
+
+DrawnScenario scenario_of(const SuiteEntry& e) {
+  if (e.kind == SuiteKind::kNamed) {
+    return {sim::load_scenario(e.scenario_file), read_text(e.scenario_file), e.seed};
+  }
+  const sim::RandomRanges ranges;
+  return {sim::draw_random_scenario(ranges, e.seed, sim::ScenarioUse::kEval),
+          sim::draw_random_scenario_yaml(ranges, e.seed, sim::ScenarioUse::kEval), e.seed};
+}
+
+ScenarioTraits traits_of(const sim::Scenario& s) {
+  ScenarioTraits t;
+  t.camera_height_m = s.observer.cam_height_m;
+  t.light_level = s.lighting.intensity;
+  t.robots = static_cast<int>(s.robots.size());
+  for (const auto& r : s.robots) t.opponents += r.team == sim::RobotTeam::kOpponent ? 1 : 0;
+  t.horizontal_fov_deg =
+      rad_to_deg(2.0 * std::atan(s.intrinsics.width_px / 2.0 / s.intrinsics.fx_px));
+  return t;
+}
+
+/// The marker of a complete render: the frame count it holds.
+std::string complete_marker(int frames) { return "frames: " + std::to_string(frames) + "\n"; }
+
+/// Renders `d` into `dir` unless the cache holds exactly this scenario; true when rendered.
+bool render_cached(const DrawnScenario& d, const std::string& dir, int max_frames) {
+  const int all = d.scenario.frame_count();
+  const int n = max_frames < 0 ? all : std::min(max_frames, all);
+  const std::string marker = dir + "/.complete";
+  if (fs::exists(marker) && read_text(marker) == complete_marker(n) &&
+      read_text(dir + "/scenario.yaml") == d.yaml) {
+    return false;
+  }
+  fs::remove_all(dir);
+  sim::World world(d.scenario, d.seed);
+  {
+    sim::SequenceWriter writer(dir, world, d.seed, sim::SequenceWriterOptions{1, true, d.yaml});
+    for (int i = 0; i < n; ++i) writer.write(world.step());
+  }
+  std::ofstream(marker) << complete_marker(n);
+  return true;
+}
+
+ScenarioResult run_entry(const SuiteEntry& e, const pipeline::ProcessorConfig& processor,
+                         const net::HeadingStoreConfig& heading_store,
+                         const BenchmarkOptions& options) {
+  const DrawnScenario d = scenario_of(e);
+  const std::string dir = options.cache_dir + "/" + e.name;
+  ScenarioResult r;
+  r.entry = e;
+  r.traits = traits_of(d.scenario);
+  r.rendered = render_cached(d, dir, options.max_frames);
+  const dataset::Sequence seq = dataset::load_sequence(dir);
+  pipeline::ProcessorConfig cfg = processor;
+  cfg.identifier.robot_ids = team_of(seq);  // the team configures its own roster
+  RunOptions run;
+  run.max_frames = options.max_frames;
+  const RunResult res = run_sequence(seq, cfg, heading_store, {}, run);
+  r.table = res.table;
+  r.mot = res.mot;
+  r.median_frame_ms = res.median_frame_ms();
+  return r;
+}
+
+}  // namespace
+
+std::vector<SuiteEntry> benchmark_suite(int random_count, bool named) {
+  std::vector<SuiteEntry> suite;
+  for (int i = 1; i <= random_count; ++i) {
+    const std::uint64_t seed = kEvalSeedFirst + static_cast<std::uint64_t>(i);
+    suite.push_back({"random_" + std::to_string(seed), SuiteKind::kRandom, seed, ""});
+  }
+  if (!named) return suite;
+  for (const std::string& file : sim::scenario_files()) {
+    if (sim::is_random_scenario_file(file)) continue;
+    const sim::Scenario s = sim::load_scenario(file);
+    if (s.use != sim::ScenarioUse::kEval) continue;
+    suite.push_back({s.name, SuiteKind::kNamed, kEvalSeedFirst, file});
+  }
+  return suite;
+}
+
+std::vector<ScenarioResult> run_benchmark(const std::vector<SuiteEntry>& suite,
+                                          const pipeline::ProcessorConfig& processor,
+                                          const net::HeadingStoreConfig& heading_store,
+                                          const BenchmarkOptions& options) {
+  fs::create_directories(options.cache_dir);
+  std::vector<ScenarioResult> results(suite.size());
+  std::vector<std::exception_ptr> errors(suite.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex report_mutex;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < suite.size(); i = next++) {
+      try {
+        results[i] = run_entry(suite[i], processor, heading_store, options);
+        if (options.on_result) {
+          const std::lock_guard<std::mutex> lock(report_mutex);
+          options.on_result(results[i]);
+        }
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::max(1, options.jobs); ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  for (std::size_t i = 0; i < suite.size(); ++i) {
+    if (!errors[i]) continue;
+    try {
+      std::rethrow_exception(errors[i]);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(suite[i].name + ": " + e.what());
+    }
+  }
+  return results;
+}
+
+void accumulate(Table1& into, const Table1& t) {
+  into.frames += t.frames;
+  into.eligible += t.eligible;
+  into.detected += t.detected;
+  into.false_positives += t.false_positives;
+  into.false_positives_strict += t.false_positives_strict;
+  into.ignored_detections += t.ignored_detections;
+  into.fallen_frames += t.fallen_frames;
+  into.fallen_detected += t.fallen_detected;
+  into.foot_total += t.foot_total;
+  into.foot_ok += t.foot_ok;
+  into.heading_total += t.heading_total;
+  into.heading_ok += t.heading_ok;
+  into.heading_abs_error_sum_rad += t.heading_abs_error_sum_rad;
+  into.ground_total += t.ground_total;
+  into.ground_rel_errors.insert(into.ground_rel_errors.end(), t.ground_rel_errors.begin(),
+                                t.ground_rel_errors.end());
+  into.id_frames += t.id_frames;
+  into.id_frames_right += t.id_frames_right;
+  // Robots of different scenarios are different robots: keys are made unique by offset.
+  const int base = into.id_switches.empty() ? 0 : into.id_switches.rbegin()->first + 1000;
+  const int lbase =
+      into.id_labelled_frames.empty() ? 0 : into.id_labelled_frames.rbegin()->first + 1000;
+  const int offset = std::max(base, lbase);
+  for (const auto& [id, n] : t.id_switches) into.id_switches[offset + id] += n;
+  for (const auto& [id, n] : t.id_labelled_frames) into.id_labelled_frames[offset + id] += n;
+  into.opponent_frames += t.opponent_frames;
+  into.opponent_labelled_frames += t.opponent_labelled_frames;
+  into.robot_frames.insert(into.robot_frames.end(), t.robot_frames.begin(), t.robot_frames.end());
+}
+
+double switches_per_1000_robot_frames(const Table1& t) {
+  long frames = 0;
+  for (const auto& [id, n] : t.id_labelled_frames) frames += n;
+  return frames > 0 ? 1000.0 * t.total_id_switches() / static_cast<double>(frames) : 0.0;
+}
+
+}  // namespace twinsight::eval
