@@ -45,6 +45,7 @@ pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
 find_library(LIBSVM_LIBRARY svm REQUIRED)
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)  # JSON of the metrics component (mot_json)
 
 # ---- components: one folder each, mirrored in include/, src/, tests/ -----------
 # twinsight_component(NAME DEPS other components...)
@@ -98,6 +99,8 @@ twinsight_component(net      DEPS core config)
 twinsight_component(pose     DEPS core config)
 twinsight_component(track    DEPS core config)
 twinsight_component(metrics  DEPS core track)
+target_link_libraries(twinsight_metrics PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(metrics_tests PRIVATE nlohmann_json::nlohmann_json)  # parses the JSON back
 twinsight_component(ident    DEPS core config track net)
 twinsight_component(detect   DEPS core config dataset geometry)
 twinsight_component(heading  DEPS core config dataset geometry)
