@@ -1,5 +1,6 @@
 #include "twinsight/metrics/mot_metrics.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,8 +8,6 @@
 #include <map>
 #include <set>
 #include <unordered_map>
-
-#include <Eigen/Core>
 
 #include "twinsight/track/assignment.hpp"
 
@@ -63,7 +62,64 @@ std::vector<int> assign_valid(const Eigen::MatrixXd& cost, const Eigen::MatrixXi
   return out;
 }
 
+/// The last result frame not after the last ground-truth frame (0 when none).
+int last_result_frame_in_gt(const FrameIndex& gt, const FrameIndex& result) {
+  if (gt.empty()) return 0;
+  const int last_gt = gt.rbegin()->first;
+  int last = 0;
+  for (const auto& [frame, rows] : result) {
+    if (frame <= last_gt) last = frame;
+  }
+  return last;
+}
+
+/// deta / hota per alpha and the four means, from the per-alpha counts, AssA and LocA.
+void finish_hota(HotaResult& r) {
+  r.hota = r.deta = r.assa = r.loca = 0.0;
+  for (int a = 0; a < kHotaAlphas; ++a) {
+    const double tp = r.tp_alpha[a];
+    r.deta_alpha[a] = tp / std::max(1.0, tp + r.fn_alpha[a] + r.fp_alpha[a]);
+    r.hota_alpha[a] = std::sqrt(r.deta_alpha[a] * r.assa_alpha[a]);
+    r.hota += r.hota_alpha[a] / kHotaAlphas;
+    r.deta += r.deta_alpha[a] / kHotaAlphas;
+    r.assa += r.assa_alpha[a] / kHotaAlphas;
+    r.loca += r.loca_alpha[a] / kHotaAlphas;
+  }
+}
+
 }  // namespace
+
+MtConvention resolve_mt_convention(const MotEvalOptions& options, const std::vector<MotRow>& gt) {
+  if (options.mt_convention != MtConvention::kAuto) return options.mt_convention;
+  const GtFormat fmt =
+      options.gt_format == GtFormat::kAuto ? detect_gt_format(gt) : options.gt_format;
+  return fmt == GtFormat::kMot16 ? MtConvention::kDevkit : MtConvention::kMotmetrics;
+}
+
+const char* to_string(MtConvention convention) {
+  switch (convention) {
+    case MtConvention::kDevkit:
+      return "devkit";
+    case MtConvention::kMotmetrics:
+      return "motmetrics";
+    case MtConvention::kAuto:
+      break;
+  }
+  return "auto";
+}
+
+TrackCoverage classify_track(int tracked_frames, int gt_frames, int last_result_frame,
+                             MtConvention convention) {
+  const double r = static_cast<double>(tracked_frames) / static_cast<double>(gt_frames);
+  if (r < 0.2) return TrackCoverage::kMostlyLost;
+  if (convention == MtConvention::kDevkit) {
+    if (last_result_frame >= gt_frames && r <= 0.8) return TrackCoverage::kPartiallyTracked;
+    return r >= 0.8 ? TrackCoverage::kMostlyTracked : TrackCoverage::kNone;
+  }
+  return r >= 0.8 ? TrackCoverage::kMostlyTracked : TrackCoverage::kPartiallyTracked;
+}
+
+double alpha_value(int k) { return 0.05 * (k + 1); }
 
 double box_iou(const MotRow& a, const MotRow& b) {
   const double x1 = std::max(a.left_px, b.left_px);
@@ -147,10 +203,10 @@ MotCounts count_mot(const std::vector<MotRow>& gt, const std::vector<MotRow>& re
   const std::vector<int> frames = all_frames(gi, ri);
   const double max_dist = 1.0 - options.iou_threshold;
 
-  std::map<int, int> m;           // object id -> hypothesis id (last correspondence)
-  std::map<int, int> last_match;  // object id -> frame of its last match
-  std::map<int, int> present;     // object id -> frames present
-  std::map<int, int> tracked;     // object id -> frames matched
+  std::map<int, int> m;                          // object id -> hypothesis id (last correspondence)
+  std::map<int, int> last_match;                 // object id -> frame of its last match
+  std::map<int, int> present;                    // object id -> frames present
+  std::map<int, int> tracked;                    // object id -> frames matched
   std::map<int, std::vector<char>> track_flags;  // per object, per present frame: matched?
   std::map<std::pair<int, int>, int> overlap;    // (oid, hid) -> frames with valid distance
   std::map<int, int> obj_count;
@@ -237,14 +293,21 @@ MotCounts count_mot(const std::vector<MotRow>& gt, const std::vector<MotRow>& re
   }
 
   c.num_unique_objects = static_cast<int>(present.size());
+  const MtConvention convention = resolve_mt_convention(options, gt);
+  const int last_result_frame = last_result_frame_in_gt(gi, ri);
   for (const auto& [oid, n_present] : present) {
-    const double ratio = static_cast<double>(tracked[oid]) / n_present;
-    if (ratio >= 0.8) {
-      ++c.mostly_tracked;
-    } else if (ratio >= 0.2) {
-      ++c.partially_tracked;
-    } else {
-      ++c.mostly_lost;
+    switch (classify_track(tracked[oid], n_present, last_result_frame, convention)) {
+      case TrackCoverage::kMostlyTracked:
+        ++c.mostly_tracked;
+        break;
+      case TrackCoverage::kPartiallyTracked:
+        ++c.partially_tracked;
+        break;
+      case TrackCoverage::kMostlyLost:
+        ++c.mostly_lost;
+        break;
+      case TrackCoverage::kNone:
+        break;
     }
     const std::vector<char>& f = track_flags[oid];
     const auto first = std::find(f.begin(), f.end(), 1);
@@ -346,19 +409,15 @@ HotaResult compute_hota(const std::vector<MotRow>& gt, const std::vector<MotRow>
     }
   }
 
-  std::array<double, kHotaAlphas> tp{};
-  std::array<double, kHotaAlphas> fn{};
-  std::array<double, kHotaAlphas> fp{};
   std::array<double, kHotaAlphas> loc{};
   std::vector<Eigen::MatrixXd> matches(kHotaAlphas, Eigen::MatrixXd::Zero(ng, nt));
-  auto alpha_of = [](int a) { return 0.05 * (a + 1); };
   for (const FrameSim& f : fs) {
     const auto n = static_cast<Eigen::Index>(f.g.size());
     const auto k = static_cast<Eigen::Index>(f.t.size());
     if (n == 0 || k == 0) {
       for (int a = 0; a < kHotaAlphas; ++a) {
-        fp[a] += static_cast<double>(k);
-        fn[a] += static_cast<double>(n);
+        r.fp_alpha[a] += static_cast<int>(k);
+        r.fn_alpha[a] += static_cast<int>(n);
       }
       continue;
     }
@@ -372,15 +431,15 @@ HotaResult compute_hota(const std::vector<MotRow>& gt, const std::vector<MotRow>
       for (Eigen::Index i = 0; i < n; ++i) {
         if (asg[i] < 0) continue;
         const double s = f.sim(i, asg[i]);
-        if (s >= alpha_of(a) - eps) {
+        if (s >= alpha_value(a) - eps) {
           ++num;
           loc[a] += s;
           matches[a](f.g[i], f.t[asg[i]]) += 1.0;
         }
       }
-      tp[a] += num;
-      fn[a] += static_cast<double>(n - num);
-      fp[a] += static_cast<double>(k - num);
+      r.tp_alpha[a] += num;
+      r.fn_alpha[a] += static_cast<int>(n) - num;
+      r.fp_alpha[a] += static_cast<int>(k) - num;
     }
   }
   for (int a = 0; a < kHotaAlphas; ++a) {
@@ -393,16 +452,33 @@ HotaResult compute_hota(const std::vector<MotRow>& gt, const std::vector<MotRow>
         assa += mc(i, j) * ass;
       }
     }
-    assa /= std::max(1.0, tp[a]);
-    const double deta = tp[a] / std::max(1.0, tp[a] + fn[a] + fp[a]);
-    r.assa_alpha[a] = assa;
-    r.deta_alpha[a] = deta;
-    r.hota_alpha[a] = std::sqrt(deta * assa);
-    r.hota += r.hota_alpha[a] / kHotaAlphas;
-    r.deta += deta / kHotaAlphas;
-    r.assa += assa / kHotaAlphas;
-    r.loca += (std::max(1e-10, loc[a]) / std::max(1e-10, tp[a])) / kHotaAlphas;
+    const double tp = r.tp_alpha[a];
+    r.assa_alpha[a] = assa / std::max(1.0, tp);
+    r.loca_alpha[a] = std::max(1e-10, loc[a]) / std::max(1e-10, tp);
   }
+  finish_hota(r);
+  return r;
+}
+
+HotaResult combine_hota(const std::vector<HotaResult>& sequences) {
+  HotaResult r;
+  std::array<double, kHotaAlphas> assa_sum{};
+  std::array<double, kHotaAlphas> loca_sum{};
+  for (const HotaResult& s : sequences) {
+    for (int a = 0; a < kHotaAlphas; ++a) {
+      r.tp_alpha[a] += s.tp_alpha[a];
+      r.fn_alpha[a] += s.fn_alpha[a];
+      r.fp_alpha[a] += s.fp_alpha[a];
+      assa_sum[a] += s.assa_alpha[a] * s.tp_alpha[a];
+      loca_sum[a] += s.loca_alpha[a] * s.tp_alpha[a];
+    }
+  }
+  for (int a = 0; a < kHotaAlphas; ++a) {
+    const double tp = r.tp_alpha[a];
+    r.assa_alpha[a] = assa_sum[a] / std::max(1.0, tp);
+    r.loca_alpha[a] = std::max(1e-10, loca_sum[a]) / std::max(1e-10, tp);
+  }
+  finish_hota(r);
   return r;
 }
 
@@ -411,15 +487,34 @@ SequenceReport evaluate_sequence(const std::string& name, std::vector<MotRow> gt
   preprocess_mot16(gt, result, options);
   SequenceReport rep;
   rep.name = name;
-  rep.mot = summarize(count_mot(gt, result, options));
+  MotEvalOptions resolved = options;
+  resolved.mt_convention = resolve_mt_convention(options, gt);
+  rep.mt_convention = resolved.mt_convention;
+  rep.mot = summarize(count_mot(gt, result, resolved));
   rep.hota = compute_hota(gt, result);
   return rep;
+}
+
+SequenceReport combine_reports(const std::vector<SequenceReport>& reports) {
+  SequenceReport combined;
+  combined.name = "COMBINED";
+  MotCounts total;
+  std::vector<HotaResult> hota;
+  hota.reserve(reports.size());
+  for (const SequenceReport& r : reports) {
+    total += r.mot.counts;
+    hota.push_back(r.hota);
+  }
+  combined.mot = summarize(total);
+  combined.hota = combine_hota(hota);
+  if (!reports.empty()) combined.mt_convention = reports.front().mt_convention;
+  return combined;
 }
 
 std::string format_table(const std::vector<SequenceReport>& reports, int decimals) {
   std::string out;
   char buf[512];
-  std::size_t name_w = 7;
+  std::size_t name_w = 8;  // "COMBINED"
   for (const auto& r : reports) name_w = std::max(name_w, r.name.size());
   const int w = decimals + 5;
   auto pct = [&](double v) {
@@ -465,17 +560,12 @@ std::string format_table(const std::vector<SequenceReport>& reports, int decimal
     pct(h.assa);
     out += "\n";
   };
-  MotCounts total;
-  HotaResult mean_h;
-  for (const auto& r : reports) {
-    row(r.name, r.mot, r.hota);
-    total += r.mot.counts;
-    mean_h.hota += r.hota.hota / static_cast<double>(reports.size());
-    mean_h.deta += r.hota.deta / static_cast<double>(reports.size());
-    mean_h.assa += r.hota.assa / static_cast<double>(reports.size());
+  for (const auto& r : reports) row(r.name, r.mot, r.hota);
+  if (reports.size() > 1) {
+    const SequenceReport combined = combine_reports(reports);
+    row(combined.name, combined.mot, combined.hota);
   }
-  if (reports.size() > 1) row("OVERALL", summarize(total), mean_h);
-  out += "MOTP is the mean 1 - IoU of matches (py-motmetrics); HOTA of OVERALL is the mean.\n";
+  out += "MOTP is the mean 1 - IoU of matches (py-motmetrics); COMBINED as TrackEval.\n";
   return out;
 }
 

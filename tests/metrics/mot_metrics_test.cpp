@@ -1,8 +1,8 @@
 #include "twinsight/metrics/mot_metrics.hpp"
 
-#include <string>
-
 #include <gtest/gtest.h>
+
+#include <string>
 
 namespace twinsight::metrics {
 namespace {
@@ -61,12 +61,11 @@ TEST_P(MotParity, ReproducesPublishedValues) {
   EXPECT_NEAR(rep.hota.assa, e.assa, 1e-3);
 }
 
-INSTANTIATE_TEST_SUITE_P(Tud, MotParity, ::testing::ValuesIn(kExpected),
-                         [](const auto& info) {
-                           std::string n = info.param.seq;
-                           std::erase(n, '-');
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Tud, MotParity, ::testing::ValuesIn(kExpected), [](const auto& info) {
+  std::string n = info.param.seq;
+  std::erase(n, '-');
+  return n;
+});
 
 TEST(MotParityOverall, SummedCountsMatchOverallRow) {
   MotCounts total;
@@ -75,7 +74,7 @@ TEST(MotParityOverall, SummedCountsMatchOverallRow) {
                        read_mot_file(seq_path(e.seq, "tracker_result.txt")));
   }
   const Expected overall{"overall", .624296, .799176, .512211, .602640, .940268, 18, 6, 10, 2,
-                         58, 602, 14, 13, .555116, .330177, 0, 0, 0};
+                         58,        602,     14,      13,      .555116, .330177, 0,  0, 0};
   expect_summary(summarize(total), overall);
 }
 
@@ -170,14 +169,14 @@ TEST(MotIo, Mot16DistractorsAndIgnoredGtAreRemoved) {
   EXPECT_DOUBLE_EQ(rep.mot.mota, 1.0);
 }
 
-TEST(MotTable, HasHeaderRowsAndOverall) {
+TEST(MotTable, HasHeaderRowsAndCombined) {
   const auto gt = read_mot_file(seq_path("TUD-Campus", "gt.txt"));
   const auto res = read_mot_file(seq_path("TUD-Campus", "tracker_result.txt"));
   const SequenceReport rep = evaluate_sequence("TUD-Campus", gt, res);
   const std::string t = format_table({rep, rep});
   EXPECT_NE(t.find("MOTA"), std::string::npos);
   EXPECT_NE(t.find("TUD-Campus"), std::string::npos);
-  EXPECT_NE(t.find("OVERALL"), std::string::npos);
+  EXPECT_NE(t.find("COMBINED"), std::string::npos);
   EXPECT_NE(t.find("52.6"), std::string::npos);
 }
 
