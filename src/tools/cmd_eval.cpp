@@ -1,9 +1,9 @@
 // twinsight eval: the paper's Table 1 over sequences, or MOT metrics of two files.
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -11,6 +11,7 @@
 #include "twinsight/eval/robot_frames_csv.hpp"
 #include "twinsight/eval/runner.hpp"
 #include "twinsight/metrics/mot_io.hpp"
+#include "twinsight/metrics/mot_json.hpp"
 #include "twinsight/metrics/mot_metrics.hpp"
 #include "twinsight/record/datagram_log.hpp"
 #include "twinsight/tools/args.hpp"
@@ -23,7 +24,7 @@ void usage(std::FILE* out) {
   std::fprintf(out,
                "usage: twinsight eval --seq DIR [--seq DIR...] [--config FILE] [--frames N]\n"
                "                      [--out DIR] [--json]\n"
-               "       twinsight eval --mot GT_FILE RESULT_FILE\n"
+               "       twinsight eval --mot GT_FILE RESULT_FILE [--json]\n"
                "Runs the pipeline offline over each sequence (docs/sequence_format.md) and\n"
                "prints the paper's Table 1 (markdown) and MOT metrics; --out writes\n"
                "DIR/<seq>.md, DIR/<seq>.json and the PNG plots DIR/<seq>/error_vs_distance.png,\n"
@@ -32,15 +33,22 @@ void usage(std::FILE* out) {
                "(detector, heading, foot, camera, tracker, identifier, heading_store) of a\n"
                "twinsight YAML file; the sequence's own camera.yaml and poses are used.\n"
                "A recording (docs/recording.md) with gt.csv is scored too: without\n"
-               "headings.csv its datagrams.jsonl is decoded (NimbRo reassembler) instead.\n");
+               "headings.csv its datagrams.jsonl is decoded (NimbRo reassembler) instead.\n"
+               "--mot scores a MOTChallenge result file (twinsight eval-mot); with --json it\n"
+               "prints the JSON of metrics/mot_json.hpp instead of the table.\n");
 }
 
-int eval_mot(const std::string& gt_path, const std::string& res_path) {
+int eval_mot(const std::string& gt_path, const std::string& res_path, bool json) {
   try {
+    const metrics::MotEvalOptions options;
     const auto report = metrics::evaluate_sequence(
         std::filesystem::path(gt_path).parent_path().filename().string(),
-        metrics::read_mot_file(gt_path), metrics::read_mot_file(res_path));
-    std::printf("%s", metrics::format_table({report}, 1).c_str());
+        metrics::read_mot_file(gt_path), metrics::read_mot_file(res_path), options);
+    if (json) {
+      std::printf("%s\n", metrics::format_mot_json({report}, options).c_str());
+    } else {
+      std::printf("%s", metrics::format_table({report}, 1).c_str());
+    }
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twinsight eval: %s\n", e.what());
@@ -76,7 +84,7 @@ int cmd_eval(int argc, char** argv) {
     return true;
   });
   if (read != ArgsRead::kRun) return exit_code(read);
-  if (!mot.empty()) return eval_mot(mot[0], mot[1]);
+  if (!mot.empty()) return eval_mot(mot[0], mot[1], json);
   if (seqs.empty()) return usage_error(command, "give --seq DIR or --mot GT RESULT");
   try {
     const ChainConfig chain = load_chain_config(config_path);
@@ -91,12 +99,14 @@ int cmd_eval(int argc, char** argv) {
       bool labelled = false;
       for (const auto& f : seq.truth) labelled = labelled || !f.empty();
       if (!labelled) {
-        throw std::runtime_error(dir + ": no gt.csv (or no labelled robot): nothing to score "
+        throw std::runtime_error(dir +
+                                 ": no gt.csv (or no labelled robot): nothing to score "
                                  "(twinsight replay runs it; twinsight label-export labels it)");
       }
       eval::RunOptions run;
       run.max_frames = frames;
-      const eval::RunResult r = eval::run_sequence(seq, chain.processor, chain.heading_store, {}, run);
+      const eval::RunResult r =
+          eval::run_sequence(seq, chain.processor, chain.heading_store, {}, run);
       const std::string name = std::filesystem::path(dir).filename().string();
       const std::string md = eval::format_markdown(r.table, r.mot);
       const std::string js = eval::format_json(r.table, r.mot);
