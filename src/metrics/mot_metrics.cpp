@@ -62,6 +62,148 @@ std::vector<int> assign_valid(const Eigen::MatrixXd& cost, const Eigen::MatrixXi
   return out;
 }
 
+/// CLEAR MOT and identity state carried across the frames of one sequence.
+struct ClearState {
+  std::map<int, int> m;                          // object id -> hypothesis id (last correspondence)
+  std::map<int, int> last_match;                 // object id -> frame of its last match
+  std::map<int, int> obj_count;                  // object id -> frames present
+  std::map<int, int> tracked;                    // object id -> frames matched
+  std::map<int, std::vector<char>> track_flags;  // per object, per present frame: matched?
+  std::map<std::pair<int, int>, int> overlap;    // (oid, hid) -> frames with valid distance
+  std::map<int, int> hyp_count;                  // hypothesis id -> frames present
+  int last_frame = std::numeric_limits<int>::min();
+};
+
+/// Matches one frame's objects to hypotheses (dist = 1 - IoU, valid = may match):
+/// last frame's still valid correspondences first, then min-cost Hungarian on the
+/// rest. Counts matches, switches and the matched distance; returns object -> hypothesis.
+std::vector<int> match_frame(int frame, const std::vector<const MotRow*>& objs,
+                             const std::vector<const MotRow*>& hyps, const Eigen::MatrixXd& dist,
+                             const Eigen::MatrixXi& valid, ClearState& st, MotCounts& c) {
+  const auto n = static_cast<Eigen::Index>(objs.size());
+  const auto k = static_cast<Eigen::Index>(hyps.size());
+  std::vector<int> obj_match(objs.size(), -1);
+  std::vector<char> hyp_used(hyps.size(), 0);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int oid = objs[i]->id;
+    const auto it = st.m.find(oid);
+    if (it == st.m.end() || st.last_match[oid] != st.last_frame) continue;
+    for (Eigen::Index j = 0; j < k; ++j) {
+      if (hyp_used[j] != 0 || hyps[j]->id != it->second) continue;
+      if (valid(i, j) != 0) {
+        obj_match[i] = static_cast<int>(j);
+        hyp_used[j] = 1;
+        c.sum_distance += dist(i, j);
+        ++c.num_matches;
+        st.last_match[oid] = frame;
+      }
+      break;
+    }
+  }
+  Eigen::MatrixXi rest = valid;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < k; ++j) {
+      if (obj_match[i] >= 0 || hyp_used[j] != 0) rest(i, j) = 0;
+    }
+  }
+  const std::vector<int> a = assign_valid(dist, rest);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (a[i] < 0) continue;
+    const int oid = objs[i]->id;
+    const int hid = hyps[a[i]]->id;
+    const auto it = st.m.find(oid);
+    if (it != st.m.end() && it->second != hid) ++c.num_switches;
+    st.m[oid] = hid;
+    st.last_match[oid] = frame;
+    obj_match[i] = a[i];
+    c.sum_distance += dist(i, a[i]);
+    ++c.num_matches;
+  }
+  return obj_match;
+}
+
+/// One frame of count_mot: distances, matching, misses and false positives.
+void count_frame(int frame, const std::vector<const MotRow*>& objs,
+                 const std::vector<const MotRow*>& hyps, double max_dist, ClearState& st,
+                 MotCounts& c) {
+  ++c.num_frames;
+  c.num_objects += static_cast<int>(objs.size());
+  c.num_predictions += static_cast<int>(hyps.size());
+  const auto n = static_cast<Eigen::Index>(objs.size());
+  const auto k = static_cast<Eigen::Index>(hyps.size());
+  Eigen::MatrixXd dist(n, k);
+  Eigen::MatrixXi valid = Eigen::MatrixXi::Zero(n, k);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < k; ++j) {
+      dist(i, j) = 1.0 - box_iou(*objs[i], *hyps[j]);
+      if (dist(i, j) <= max_dist) {
+        valid(i, j) = 1;
+        ++st.overlap[{objs[i]->id, hyps[j]->id}];
+      }
+    }
+  }
+  for (const MotRow* h : hyps) ++st.hyp_count[h->id];
+  const std::vector<int> obj_match = match_frame(frame, objs, hyps, dist, valid, st, c);
+  int matched = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int oid = objs[i]->id;
+    ++st.obj_count[oid];
+    const bool ok = obj_match[i] >= 0;
+    matched += ok ? 1 : 0;
+    if (ok) ++st.tracked[oid];
+    st.track_flags[oid].push_back(ok ? 1 : 0);
+  }
+  c.num_misses += static_cast<int>(n) - matched;
+  c.num_false_positives += static_cast<int>(k) - matched;
+  st.last_frame = frame;
+}
+
+/// GT ids, MT / PT / ML and fragmentations from the per-object tallies.
+void count_coverage(ClearState& st, MtConvention convention, int last_result_frame, MotCounts& c) {
+  c.num_unique_objects = static_cast<int>(st.obj_count.size());
+  for (const auto& [oid, n_present] : st.obj_count) {
+    switch (classify_track(st.tracked[oid], n_present, last_result_frame, convention)) {
+      case TrackCoverage::kMostlyTracked:
+        ++c.mostly_tracked;
+        break;
+      case TrackCoverage::kPartiallyTracked:
+        ++c.partially_tracked;
+        break;
+      case TrackCoverage::kMostlyLost:
+        ++c.mostly_lost;
+        break;
+      case TrackCoverage::kNone:
+        break;
+    }
+    const std::vector<char>& f = st.track_flags[oid];
+    const auto first = std::find(f.begin(), f.end(), 1);
+    if (first == f.end()) continue;
+    const auto last = std::find(f.rbegin(), f.rend(), 1).base();  // one past the last 1
+    for (auto p = first + 1; p < last; ++p) {
+      if (*p == 0 && *(p - 1) == 1) ++c.num_fragmentations;
+    }
+  }
+}
+
+/// IDTP / IDFP / IDFN: global max-overlap one-to-one matching of ids.
+void count_identity(const ClearState& st, MotCounts& c) {
+  std::map<int, Eigen::Index> oidx;
+  std::map<int, Eigen::Index> hidx;
+  for (const auto& [id, cnt] : st.obj_count)
+    oidx.emplace(id, static_cast<Eigen::Index>(oidx.size()));
+  for (const auto& [id, cnt] : st.hyp_count)
+    hidx.emplace(id, static_cast<Eigen::Index>(hidx.size()));
+  Eigen::MatrixXd gain = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(oidx.size()),
+                                               static_cast<Eigen::Index>(hidx.size()));
+  for (const auto& [pair, cnt] : st.overlap) gain(oidx[pair.first], hidx[pair.second]) = cnt;
+  const std::vector<int> ida = track::solve_assignment(-gain);
+  for (Eigen::Index i = 0; i < gain.rows(); ++i) {
+    if (ida[i] >= 0) c.idtp += static_cast<int>(gain(i, ida[i]));
+  }
+  c.idfp = c.num_predictions - c.idtp;
+  c.idfn = c.num_objects - c.idtp;
+}
+
 /// The last result frame not after the last ground-truth frame (0 when none).
 int last_result_frame_in_gt(const FrameIndex& gt, const FrameIndex& result) {
   if (gt.empty()) return 0;
@@ -71,6 +213,69 @@ int last_result_frame_in_gt(const FrameIndex& gt, const FrameIndex& result) {
     if (frame <= last_gt) last = frame;
   }
   return last;
+}
+
+/// One frame of HOTA: ground-truth and tracker id indices, IoU matrix.
+struct FrameSim {
+  std::vector<Eigen::Index> g;
+  std::vector<Eigen::Index> t;
+  Eigen::MatrixXd sim;
+};
+
+/// Per alpha: TP / FN / FP, AssA and LocA of r, from the frames, the global
+/// alignment score and the per-id frame counts.
+void score_alphas(const std::vector<FrameSim>& fs, const Eigen::MatrixXd& global,
+                  const Eigen::VectorXd& gt_count, const Eigen::VectorXd& tr_count, HotaResult& r) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  const auto ng = global.rows();
+  const auto nt = global.cols();
+  std::array<double, kHotaAlphas> loc{};
+  std::vector<Eigen::MatrixXd> matches(kHotaAlphas, Eigen::MatrixXd::Zero(ng, nt));
+  for (const FrameSim& f : fs) {
+    const auto n = static_cast<Eigen::Index>(f.g.size());
+    const auto k = static_cast<Eigen::Index>(f.t.size());
+    if (n == 0 || k == 0) {
+      for (int a = 0; a < kHotaAlphas; ++a) {
+        r.fp_alpha[a] += static_cast<int>(k);
+        r.fn_alpha[a] += static_cast<int>(n);
+      }
+      continue;
+    }
+    Eigen::MatrixXd score(n, k);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = 0; j < k; ++j) score(i, j) = -global(f.g[i], f.t[j]) * f.sim(i, j);
+    }
+    const std::vector<int> asg = track::solve_assignment(score);
+    for (int a = 0; a < kHotaAlphas; ++a) {
+      int num = 0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (asg[i] < 0) continue;
+        const double s = f.sim(i, asg[i]);
+        if (s >= alpha_value(a) - eps) {
+          ++num;
+          loc[a] += s;
+          matches[a](f.g[i], f.t[asg[i]]) += 1.0;
+        }
+      }
+      r.tp_alpha[a] += num;
+      r.fn_alpha[a] += static_cast<int>(n) - num;
+      r.fp_alpha[a] += static_cast<int>(k) - num;
+    }
+  }
+  for (int a = 0; a < kHotaAlphas; ++a) {
+    double assa = 0.0;
+    const Eigen::MatrixXd& mc = matches[a];
+    for (Eigen::Index i = 0; i < ng; ++i) {
+      for (Eigen::Index j = 0; j < nt; ++j) {
+        if (mc(i, j) <= 0.0) continue;
+        const double ass = mc(i, j) / std::max(1.0, gt_count(i) + tr_count(j) - mc(i, j));
+        assa += mc(i, j) * ass;
+      }
+    }
+    const double tp = r.tp_alpha[a];
+    r.assa_alpha[a] = assa / std::max(1.0, tp);
+    r.loca_alpha[a] = std::max(1e-10, loc[a]) / std::max(1e-10, tp);
+  }
 }
 
 /// deta / hota per alpha and the four means, from the per-alpha counts, AssA and LocA.
@@ -200,138 +405,12 @@ MotCounts count_mot(const std::vector<MotRow>& gt, const std::vector<MotRow>& re
   MotCounts c;
   const FrameIndex gi = index_by_frame(gt);
   const FrameIndex ri = index_by_frame(result);
-  const std::vector<int> frames = all_frames(gi, ri);
-  const double max_dist = 1.0 - options.iou_threshold;
-
-  std::map<int, int> m;                          // object id -> hypothesis id (last correspondence)
-  std::map<int, int> last_match;                 // object id -> frame of its last match
-  std::map<int, int> present;                    // object id -> frames present
-  std::map<int, int> tracked;                    // object id -> frames matched
-  std::map<int, std::vector<char>> track_flags;  // per object, per present frame: matched?
-  std::map<std::pair<int, int>, int> overlap;    // (oid, hid) -> frames with valid distance
-  std::map<int, int> obj_count;
-  std::map<int, int> hyp_count;
-  int last_frame = std::numeric_limits<int>::min();
-
-  for (const int frame : frames) {
-    const auto& objs = rows_at(gi, frame);
-    const auto& hyps = rows_at(ri, frame);
-    ++c.num_frames;
-    c.num_objects += static_cast<int>(objs.size());
-    c.num_predictions += static_cast<int>(hyps.size());
-    const auto n = static_cast<Eigen::Index>(objs.size());
-    const auto k = static_cast<Eigen::Index>(hyps.size());
-    Eigen::MatrixXd dist(n, k);
-    Eigen::MatrixXi valid = Eigen::MatrixXi::Zero(n, k);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = 0; j < k; ++j) {
-        dist(i, j) = 1.0 - box_iou(*objs[i], *hyps[j]);
-        if (dist(i, j) <= max_dist) {
-          valid(i, j) = 1;
-          ++overlap[{objs[i]->id, hyps[j]->id}];
-        }
-      }
-    }
-    for (const MotRow* o : objs) ++obj_count[o->id];
-    for (const MotRow* h : hyps) ++hyp_count[h->id];
-
-    std::vector<int> obj_match(objs.size(), -1);
-    std::vector<char> hyp_used(hyps.size(), 0);
-    // 1. Keep last frame's correspondences that are still valid.
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const int oid = objs[i]->id;
-      const auto it = m.find(oid);
-      if (it == m.end() || last_match[oid] != last_frame) continue;
-      for (Eigen::Index j = 0; j < k; ++j) {
-        if (hyp_used[j] != 0 || hyps[j]->id != it->second) continue;
-        if (valid(i, j) != 0) {
-          obj_match[i] = static_cast<int>(j);
-          hyp_used[j] = 1;
-          c.sum_distance += dist(i, j);
-          ++c.num_matches;
-          last_match[oid] = frame;
-        }
-        break;
-      }
-    }
-    // 2. Assign the rest.
-    Eigen::MatrixXi rest = valid;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = 0; j < k; ++j) {
-        if (obj_match[i] >= 0 || hyp_used[j] != 0) rest(i, j) = 0;
-      }
-    }
-    const std::vector<int> a = assign_valid(dist, rest);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (a[i] < 0) continue;
-      const int oid = objs[i]->id;
-      const int hid = hyps[a[i]]->id;
-      const auto it = m.find(oid);
-      if (it != m.end() && it->second != hid) ++c.num_switches;
-      m[oid] = hid;
-      last_match[oid] = frame;
-      obj_match[i] = a[i];
-      hyp_used[a[i]] = 1;
-      c.sum_distance += dist(i, a[i]);
-      ++c.num_matches;
-    }
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const int oid = objs[i]->id;
-      ++present[oid];
-      const bool ok = obj_match[i] >= 0;
-      if (ok) {
-        ++tracked[oid];
-      } else {
-        ++c.num_misses;
-      }
-      track_flags[oid].push_back(ok ? 1 : 0);
-    }
-    for (Eigen::Index j = 0; j < k; ++j) {
-      if (hyp_used[j] == 0) ++c.num_false_positives;
-    }
-    last_frame = frame;
+  ClearState st;
+  for (const int frame : all_frames(gi, ri)) {
+    count_frame(frame, rows_at(gi, frame), rows_at(ri, frame), 1.0 - options.iou_threshold, st, c);
   }
-
-  c.num_unique_objects = static_cast<int>(present.size());
-  const MtConvention convention = resolve_mt_convention(options, gt);
-  const int last_result_frame = last_result_frame_in_gt(gi, ri);
-  for (const auto& [oid, n_present] : present) {
-    switch (classify_track(tracked[oid], n_present, last_result_frame, convention)) {
-      case TrackCoverage::kMostlyTracked:
-        ++c.mostly_tracked;
-        break;
-      case TrackCoverage::kPartiallyTracked:
-        ++c.partially_tracked;
-        break;
-      case TrackCoverage::kMostlyLost:
-        ++c.mostly_lost;
-        break;
-      case TrackCoverage::kNone:
-        break;
-    }
-    const std::vector<char>& f = track_flags[oid];
-    const auto first = std::find(f.begin(), f.end(), 1);
-    if (first == f.end()) continue;
-    const auto last = std::find(f.rbegin(), f.rend(), 1).base();  // one past the last 1
-    for (auto p = first + 1; p < last; ++p) {
-      if (*p == 0 && *(p - 1) == 1) ++c.num_fragmentations;
-    }
-  }
-
-  // Identity metrics: global max-overlap one-to-one matching of ids.
-  std::map<int, Eigen::Index> oidx;
-  std::map<int, Eigen::Index> hidx;
-  for (const auto& [id, cnt] : obj_count) oidx.emplace(id, static_cast<Eigen::Index>(oidx.size()));
-  for (const auto& [id, cnt] : hyp_count) hidx.emplace(id, static_cast<Eigen::Index>(hidx.size()));
-  Eigen::MatrixXd gain = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(oidx.size()),
-                                               static_cast<Eigen::Index>(hidx.size()));
-  for (const auto& [pair, cnt] : overlap) gain(oidx[pair.first], hidx[pair.second]) = cnt;
-  const std::vector<int> ida = track::solve_assignment(-gain);
-  for (Eigen::Index i = 0; i < gain.rows(); ++i) {
-    if (ida[i] >= 0) c.idtp += static_cast<int>(gain(i, ida[i]));
-  }
-  c.idfp = c.num_predictions - c.idtp;
-  c.idfn = c.num_objects - c.idtp;
+  count_coverage(st, resolve_mt_convention(options, gt), last_result_frame_in_gt(gi, ri), c);
+  count_identity(st, c);
   return c;
 }
 
@@ -371,11 +450,6 @@ HotaResult compute_hota(const std::vector<MotRow>& gt, const std::vector<MotRow>
   Eigen::VectorXd tr_count = Eigen::VectorXd::Zero(nt);
   const double eps = std::numeric_limits<double>::epsilon();
 
-  struct FrameSim {
-    std::vector<Eigen::Index> g;
-    std::vector<Eigen::Index> t;
-    Eigen::MatrixXd sim;
-  };
   std::vector<FrameSim> fs;
   fs.reserve(frames.size());
   for (const int frame : frames) {
@@ -409,53 +483,7 @@ HotaResult compute_hota(const std::vector<MotRow>& gt, const std::vector<MotRow>
     }
   }
 
-  std::array<double, kHotaAlphas> loc{};
-  std::vector<Eigen::MatrixXd> matches(kHotaAlphas, Eigen::MatrixXd::Zero(ng, nt));
-  for (const FrameSim& f : fs) {
-    const auto n = static_cast<Eigen::Index>(f.g.size());
-    const auto k = static_cast<Eigen::Index>(f.t.size());
-    if (n == 0 || k == 0) {
-      for (int a = 0; a < kHotaAlphas; ++a) {
-        r.fp_alpha[a] += static_cast<int>(k);
-        r.fn_alpha[a] += static_cast<int>(n);
-      }
-      continue;
-    }
-    Eigen::MatrixXd score(n, k);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = 0; j < k; ++j) score(i, j) = -global(f.g[i], f.t[j]) * f.sim(i, j);
-    }
-    const std::vector<int> asg = track::solve_assignment(score);
-    for (int a = 0; a < kHotaAlphas; ++a) {
-      int num = 0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        if (asg[i] < 0) continue;
-        const double s = f.sim(i, asg[i]);
-        if (s >= alpha_value(a) - eps) {
-          ++num;
-          loc[a] += s;
-          matches[a](f.g[i], f.t[asg[i]]) += 1.0;
-        }
-      }
-      r.tp_alpha[a] += num;
-      r.fn_alpha[a] += static_cast<int>(n) - num;
-      r.fp_alpha[a] += static_cast<int>(k) - num;
-    }
-  }
-  for (int a = 0; a < kHotaAlphas; ++a) {
-    double assa = 0.0;
-    const Eigen::MatrixXd& mc = matches[a];
-    for (Eigen::Index i = 0; i < ng; ++i) {
-      for (Eigen::Index j = 0; j < nt; ++j) {
-        if (mc(i, j) <= 0.0) continue;
-        const double ass = mc(i, j) / std::max(1.0, gt_count(i) + tr_count(j) - mc(i, j));
-        assa += mc(i, j) * ass;
-      }
-    }
-    const double tp = r.tp_alpha[a];
-    r.assa_alpha[a] = assa / std::max(1.0, tp);
-    r.loca_alpha[a] = std::max(1e-10, loc[a]) / std::max(1e-10, tp);
-  }
+  score_alphas(fs, global, gt_count, tr_count, r);
   finish_hota(r);
   return r;
 }
