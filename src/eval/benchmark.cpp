@@ -5,6 +5,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -58,22 +59,26 @@ ScenarioTraits traits_of(const sim::Scenario& s) {
 /// The marker of a complete render: the frame count it holds.
 std::string complete_marker(int frames) { return "frames: " + std::to_string(frames) + "\n"; }
 
-/// Renders `d` into `dir` unless the cache holds exactly this scenario; true when rendered.
-bool render_cached(const DrawnScenario& d, const std::string& dir, int max_frames) {
+/// Writes `d`'s sequence (truth, broadcasts, camera; images only with `keep_images`)
+/// into `dir` unless the cache holds exactly this scenario; true when written.
+bool render_cached(const DrawnScenario& d, const std::string& dir, int max_frames,
+                   bool keep_images) {
   const int all = d.scenario.frame_count();
   const int n = max_frames < 0 ? all : std::min(max_frames, all);
   const std::string marker = dir + "/.complete";
-  if (fs::exists(marker) && read_text(marker) == complete_marker(n) &&
+  const std::string expected = complete_marker(n) + (keep_images ? "images: kept\n" : "");
+  if (fs::exists(marker) && read_text(marker) == expected &&
       read_text(dir + "/scenario.yaml") == d.yaml) {
     return false;
   }
   fs::remove_all(dir);
   sim::World world(d.scenario, d.seed);
   {
-    sim::SequenceWriter writer(dir, world, d.seed, sim::SequenceWriterOptions{1, true, d.yaml});
+    sim::SequenceWriter writer(dir, world, d.seed,
+                               sim::SequenceWriterOptions{1, keep_images, d.yaml});
     for (int i = 0; i < n; ++i) writer.write(world.step());
   }
-  std::ofstream(marker) << complete_marker(n);
+  std::ofstream(marker) << expected;
   return true;
 }
 
@@ -85,12 +90,22 @@ ScenarioResult run_entry(const SuiteEntry& e, const pipeline::ProcessorConfig& p
   ScenarioResult r;
   r.entry = e;
   r.traits = traits_of(d.scenario);
-  r.rendered = render_cached(d, dir, options.max_frames);
+  r.rendered = render_cached(d, dir, options.max_frames, options.keep_images);
   const dataset::Sequence seq = dataset::load_sequence(dir);
   pipeline::ProcessorConfig cfg = processor;
   cfg.identifier.robot_ids = team_of(seq);  // the team configures its own roster
   RunOptions run;
   run.max_frames = options.max_frames;
+  // Without kept images, the world renders each frame again (deterministic: the same
+  // pixels as a written sequence; cheaper than decoding a 720p PNG).
+  std::unique_ptr<sim::World> world;
+  if (!options.keep_images) {
+    world = std::make_unique<sim::World>(d.scenario, d.seed);
+    run.frame_image = [&world](int i) {
+      if (world->frame_index() != i) throw std::runtime_error("frames asked for out of order");
+      return world->step().bgr;
+    };
+  }
   const RunResult res = run_sequence(seq, cfg, heading_store, {}, run);
   r.table = res.table;
   r.mot = res.mot;

@@ -81,7 +81,8 @@ RunResult run_sequence(const dataset::Sequence& seq, pipeline::ProcessorConfig c
                        const net::HeadingStoreConfig& heading_cfg, const ScoreOptions& score,
                        const RunOptions& run) {
   if (seq.frames.empty()) throw std::runtime_error(seq.dir + ": sequence has no frames");
-  const cv::Mat first = seq.load_frame(0);
+  auto image_of = [&](int i) { return run.frame_image ? run.frame_image(i) : seq.load_frame(i); };
+  const cv::Mat first = image_of(0);
   if (first.empty()) throw std::runtime_error(seq.frame_path(0) + ": cannot read frame");
   if (run.use_sequence_camera) cfg.camera.calibration_file = seq.camera_path();
   if (cfg.identifier.robot_ids.empty()) cfg.identifier.robot_ids = team_of(seq);
@@ -100,7 +101,7 @@ RunResult run_sequence(const dataset::Sequence& seq, pipeline::ProcessorConfig c
                                    : std::min<int>(run.max_frames, static_cast<int>(seq.frames.size()));
   for (int i = 0; i < n; ++i) {
     const dataset::FrameInfo& f = seq.frames[static_cast<std::size_t>(i)];
-    const cv::Mat img = i == 0 ? first : seq.load_frame(i);
+    const cv::Mat img = i == 0 ? first : image_of(i);
     if (img.empty()) throw std::runtime_error(seq.frame_path(i) + ": cannot read frame");
     if (run.before_frame) run.before_frame(f.stamp_ns);
     feed.feed_until(f.stamp_ns, store);

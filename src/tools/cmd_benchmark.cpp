@@ -24,7 +24,7 @@ void benchmark_usage(std::FILE* out) {
   std::fprintf(
       out,
       "usage: twinsight benchmark [--config FILE] [--cache DIR] [--out DIR] [--random N]\n"
-      "                           [--no-named] [--jobs N] [--frames N] [--json]\n"
+      "                           [--no-named] [--jobs N] [--frames N] [--keep-images] [--json]\n"
       "Renders (once; later runs read the cache) and scores the benchmark suite:\n"
       "N randomized scenarios drawn with the evaluation seeds 900001.. (docs/evaluation.md)\n"
       "and every named eval scenario of config/scenarios/ at seed 900000. Prints the pooled\n"
@@ -38,6 +38,8 @@ void benchmark_usage(std::FILE* out) {
       "  --no-named     leave out the named eval scenarios\n"
       "  --jobs N       scenarios rendered and scored at once (default 2)\n"
       "  --frames N     score the first N frames of each (a smoke test; figures not comparable)\n"
+      "  --keep-images  also keep every frame as PNG in the cache (else each frame is rendered\n"
+      "                 again while it is scored: same pixels, less time than decoding a PNG)\n"
       "  --json         print the report's JSON instead of markdown\n");
 }
 
@@ -54,7 +56,7 @@ std::string default_cache() {
 int cmd_benchmark(int argc, char** argv) {
   std::string config_path, cache, out;
   int random = 30, jobs = 2, frames = -1;
-  bool named = true, json = false;
+  bool named = true, json = false, keep_images = false;
   const CommandInfo command{"twinsight benchmark", benchmark_usage};
   const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
     if (a.is("--config")) {
@@ -71,6 +73,8 @@ int cmd_benchmark(int argc, char** argv) {
       jobs = a.integer<int>(1, 64);
     } else if (a.is("--frames")) {
       frames = a.integer<int>(1, 1000000);
+    } else if (a.is("--keep-images")) {
+      keep_images = true;
     } else if (a.is("--json")) {
       json = true;
     } else {
@@ -89,6 +93,7 @@ int cmd_benchmark(int argc, char** argv) {
     opt.cache_dir = cache.empty() ? default_cache() : cache;
     opt.jobs = jobs;
     opt.max_frames = frames;
+    opt.keep_images = keep_images;
     opt.on_result = [](const eval::ScenarioResult& r) {
       std::fprintf(stderr, "benchmark: %s %s: detection %.1f %%, identification %.1f %%\n",
                    r.entry.name.c_str(), r.rendered ? "rendered and scored" : "scored (cached)",

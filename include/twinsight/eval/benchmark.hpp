@@ -58,7 +58,12 @@ struct ScenarioResult {
 };
 
 struct BenchmarkOptions {
-  std::string cache_dir;      ///< Renders: cache_dir/<name>/ (kept between runs).
+  /// cache_dir/<name>/: each scenario's YAML, truth, broadcasts and camera (kept between
+  /// runs; a scenario whose drawn YAML changed is written again).
+  std::string cache_dir;
+  /// Also keep the frames as PNG (for looking at them); without, the world renders each
+  /// frame again while it is scored, which costs less than decoding the PNG.
+  bool keep_images = false;
   int jobs = 2;               ///< Threads rendering and scoring scenarios.
   int max_frames = -1;        ///< Per scenario; -1 all (a short run is a smoke test only).
   /// Called when a scenario is done (from the worker thread; serialized by run_benchmark).

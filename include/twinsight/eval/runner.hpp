@@ -44,6 +44,9 @@ class HeadingFeed {
 struct RunOptions {
   int max_frames = -1;  ///< -1: all.
   bool use_sequence_camera = true;  ///< Calibration and pose from the sequence.
+  /// The image of frame i, asked for in frame order 0, 1, ...; empty = the sequence's
+  /// frames/ (a renderer that makes the images again instead of reading them).
+  std::function<cv::Mat(int frame)> frame_image;
   /// Called before each frame with its stamp (replay paces real time here); may be empty.
   std::function<void(TimeNs stamp_ns)> before_frame;
   /// Called after each frame with its output (replay writes its results here); may be empty.
