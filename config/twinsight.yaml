@@ -151,6 +151,7 @@ heading_store:                # received headings per robot (docs/nimbro.md)
 heading_receiver:             # [restart] NimbRo topic transport v1 input (UDP)
   bind_address: 0.0.0.0       # local address
   port: 17001                 # UDP port, [0, 65535] (the robots' launch files use 17001)
+  rate_window_ms: 2000        # window of the per-robot heading rate in the status line, ms, [100, 600000]
   robots:                     # only these senders are accepted; none: no receiver
     - {id: 1, address: 127.0.0.1, port: 17101}
     - {id: 2, address: 127.0.0.1, port: 17102}

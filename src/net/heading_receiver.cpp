@@ -17,6 +17,9 @@ using asio::ip::udp;
 
 namespace {
 constexpr std::size_t kRecvBufferBytes = 65536;  // > any UDP datagram: oversize is detectable
+// Stamps kept per robot stream: a 30 Hz robot fills 60 in a 2 s window; a configured sender
+// flooding at 10 kHz keeps its memory bounded (window_rate_hz is told what was let go of).
+constexpr std::size_t kMaxStreamStamps = 4096;
 
 asio::ip::address normalise(const asio::ip::address& a) {
   if (a.is_v6() && a.to_v6().is_v4_mapped()) {
@@ -47,6 +50,7 @@ HeadingReceiverConfig parse_heading_receiver_config(const config::Map& m) {
   m.read("inbox_capacity", c.inbox_capacity, 1, 1 << 20);
   m.read("receive_buffer_bytes", c.receive_buffer_bytes, 0, 1 << 28);
   m.read("log_interval_ms", c.log_interval_ms, 0.0, 3.6e6);
+  m.read("rate_window_ms", c.rate_window_ms, 100.0, 600000.0);
   if (m.has("reassembly")) c.reassembly = parse_reassembler_config(m.map("reassembly"));
   std::set<int> ids;
   std::set<std::pair<std::string, int>> endpoints;
@@ -88,7 +92,9 @@ HeadingReceiver::HeadingReceiver(asio::io_context& io, HeadingReceiverConfig cfg
                                   ": bad port " + std::to_string(r.port));
     }
     senders_.push_back(
-        {r.id, normalise(a), static_cast<std::uint16_t>(r.port), Reassembler(cfg_.reassembly, topics)});
+        {r.id, normalise(a), static_cast<std::uint16_t>(r.port),
+         Reassembler(cfg_.reassembly, topics), 0,
+         StreamWindow(static_cast<TimeNs>(cfg_.rate_window_ms * 1e6), kMaxStreamStamps)});
   }
   boost::system::error_code ec;
   const auto bind_addr = asio::ip::make_address(cfg_.bind_address, ec);
@@ -168,6 +174,10 @@ void HeadingReceiver::handle_datagram(std::size_t n, TimeNs now) {
                     std::to_string(from_.port()));
     return;
   }
+  if (++s->datagrams == 1) {
+    spdlog::debug("heading receiver: robot {}: first datagram, from {}:{}", s->robot_id,
+                  from_.address().to_string(), from_.port());
+  }
   const ReassemblerCounters before = s->reassembler.counters();
   CompletedMessage msg;
   const PushResult r =
@@ -203,8 +213,17 @@ void HeadingReceiver::handle_datagram(std::size_t n, TimeNs now) {
                 "robot " + std::to_string(s->robot_id) + ": bad RobotHeading: " + to_string(hr));
     return;
   }
-  const HeadingUpdate u{s->robot_id, msg.last_recv_ns, stamp_ns(h), static_cast<double>(h.heading),
-                        msg.topic_msg_counter};
+  deliver(*s,
+          {s->robot_id, msg.last_recv_ns, stamp_ns(h), static_cast<double>(h.heading),
+           msg.topic_msg_counter},
+          now);
+}
+
+void HeadingReceiver::deliver(Sender& s, const HeadingUpdate& u, TimeNs now) {
+  {
+    const std::lock_guard<std::mutex> lock(streams_mutex_);
+    s.stream.add(u.recv_ns);
+  }
   bool overflow = false;
   {
     const std::lock_guard<std::mutex> lock(inbox_mutex_);
@@ -286,6 +305,14 @@ HeadingReceiverCounters HeadingReceiver::counters() const {
   c.dropped_incomplete_evicted = ld(c_->evicted);
   c.counter_resets = ld(c_->counter_resets);
   return c;
+}
+
+std::vector<HeadingStream> HeadingReceiver::streams(TimeNs now_ns, double stale_after_ms) const {
+  std::vector<HeadingStream> out;
+  out.reserve(senders_.size());
+  const std::lock_guard<std::mutex> lock(streams_mutex_);
+  for (const Sender& s : senders_) out.push_back(s.stream.at(s.robot_id, now_ns, stale_after_ms));
+  return out;
 }
 
 }  // namespace twinsight::net

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <boost/asio/executor_work_guard.hpp>
 #include <chrono>
 #include <thread>
@@ -142,6 +143,78 @@ TEST(HeadingReceiver, DrainsIntoTheStoreAndCountsForeignData) {
   EXPECT_EQ(rx.drain(store), 0U);  // the inbox was swapped out
   rx.stop();
   net.finish();
+}
+
+// Real UDP on loopback; arrival stamps come from an injected clock the test advances between
+// datagrams (each waited for), so rates and ages are exact.
+TEST(HeadingReceiver, StreamsGiveRateAgeAndStaleFromArrivalStamps) {
+  NetworkThread net;
+  asio::io_context sender_io;
+  NimbroSender robot1(sender_io, "127.0.0.1", 0);
+  NimbroSender robot2(sender_io, "127.0.0.1", 0);
+  NimbroSender stranger(sender_io, "127.0.0.1", 0);
+  HeadingReceiverConfig cfg;
+  cfg.bind_address = "127.0.0.1";
+  cfg.port = 0;
+  cfg.rate_window_ms = 2000.0;
+  cfg.robots = {{1, "127.0.0.1", robot1.local_endpoint().port()},
+                {2, "127.0.0.1", robot2.local_endpoint().port()},
+                {3, "127.0.0.1", 1}};  // configured, never heard
+  std::atomic<TimeNs> clock{0};
+  HeadingReceiver rx(net.io(), cfg, [&clock] { return clock.load(); });
+  rx.start();
+  net.start();
+  const auto to = rx.local_endpoint();
+  constexpr TimeNs kMs = 1'000'000;
+  std::uint64_t expected = 0;
+  auto send = [&](NimbroSender& s, std::uint16_t n, TimeNs at) {
+    clock = at;
+    RobotHeadingMsg h;
+    h.stamp_sec = 100 + n;
+    h.heading = 0.5F;
+    ASSERT_TRUE(s.send(encode_message(make_robot_heading_message(h, n, n)), to).is_ok());
+    ++expected;
+    ASSERT_TRUE(wait_for([&] { return rx.counters().headings >= expected; }));
+  };
+  send(robot2, 1, 1000 * kMs);
+  for (std::uint16_t i = 0; i <= 20; ++i) send(robot1, i + 1, 1000 * kMs + i * 50 * kMs);  // 20 Hz
+  // A stranger's datagrams are counted apart and touch no stream.
+  clock = 2000 * kMs;
+  RobotHeadingMsg h;
+  ASSERT_TRUE(stranger.send(encode_message(make_robot_heading_message(h, 1, 1)), to).is_ok());
+  ASSERT_TRUE(wait_for([&] { return rx.counters().unknown_sender >= 1; }));
+
+  const std::vector<HeadingStream> s = rx.streams(2000 * kMs, 500.0);
+  ASSERT_EQ(s.size(), 3U);
+  EXPECT_EQ(s[0].robot_id, 1);
+  EXPECT_EQ(s[0].state, StreamState::kFresh);
+  EXPECT_DOUBLE_EQ(s[0].rate_hz, 20.0);  // 20 arrivals after the first, over 1 s
+  EXPECT_DOUBLE_EQ(s[0].age_ms, 0.0);
+  EXPECT_EQ(s[0].headings, 21U);
+  EXPECT_EQ(s[1].robot_id, 2);
+  EXPECT_EQ(s[1].state, StreamState::kStale);
+  EXPECT_DOUBLE_EQ(s[1].age_ms, 1000.0);
+  EXPECT_DOUBLE_EQ(s[1].rate_hz, 0.0);
+  EXPECT_EQ(s[2].robot_id, 3);
+  EXPECT_EQ(s[2].state, StreamState::kNeverHeard);
+  // Two seconds later robot 1 is stale too, its window empty.
+  const std::vector<HeadingStream> later = rx.streams(4000 * kMs, 500.0);
+  EXPECT_EQ(later[0].state, StreamState::kStale);
+  EXPECT_DOUBLE_EQ(later[0].rate_hz, 0.0);
+  EXPECT_DOUBLE_EQ(later[0].age_ms, 2000.0);
+  EXPECT_EQ(rx.counters().unknown_sender, 1U);
+  rx.stop();
+  net.finish();
+}
+
+TEST(HeadingReceiver, RateWindowKeyIsReadAndRangeChecked) {
+  EXPECT_DOUBLE_EQ(
+      parse_heading_receiver_config(config::Map::load_string("rate_window_ms: 5000\n", "t.yaml"))
+          .rate_window_ms,
+      5000.0);
+  EXPECT_THROW(
+      parse_heading_receiver_config(config::Map::load_string("rate_window_ms: 50\n", "t.yaml")),
+      config::ConfigError);
 }
 
 TEST(HeadingReceiver, ConfigParse) {

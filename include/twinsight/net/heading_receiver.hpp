@@ -4,7 +4,9 @@
 // network thread); reassembly state is owned by that thread. Completed, validated headings go
 // into an inbox: a mutex-protected vector, swapped out whole by drain(), which the pipeline
 // thread calls once per frame to move them into its HeadingStore. drain() and counters() are
-// thread-safe; start()/stop() may be called from any thread. Handlers never throw; errors
+// thread-safe; start()/stop() may be called from any thread. Each configured robot's heading
+// stream (arrival stamps of its valid headings over rate_window_ms) is kept under its own
+// mutex; streams() is thread-safe. Handlers never throw; errors
 // are counted (atomics) and logged through spdlog at most once per log_interval_ms per kind.
 // The sender of a datagram is identified only by its source address and port, matched
 // against the configured robots (an exact port beats port 0 = any port from that address);
@@ -26,6 +28,7 @@
 #include "twinsight/core/time.hpp"
 #include "twinsight/net/heading_store.hpp"
 #include "twinsight/net/reassembler.hpp"
+#include "twinsight/net/stream_rate.hpp"
 
 namespace twinsight::net {
 
@@ -42,12 +45,14 @@ struct HeadingReceiverConfig {
   int inbox_capacity = 4096;          ///< Headings held between two drains; newer ones dropped.
   int receive_buffer_bytes = 0;       ///< SO_RCVBUF; 0 = system default.
   double log_interval_ms = 5000.0;    ///< Rate limit of warnings, per kind.
+  double rate_window_ms = 2000.0;     ///< Window of the per-robot heading rate (streams()).
   ReassemblerConfig reassembly;
 };
 
 /// Keys: bind_address, port, robots (list of {id, address, port}), inbox_capacity,
-/// receive_buffer_bytes, log_interval_ms, reassembly (map, parse_reassembler_config). Throws
-/// config::ConfigError on a bad address, a duplicate robot id or duplicate address/port pair.
+/// receive_buffer_bytes, log_interval_ms, rate_window_ms, reassembly (map,
+/// parse_reassembler_config). Throws config::ConfigError on a bad address, a duplicate robot id or
+/// duplicate address/port pair.
 HeadingReceiverConfig parse_heading_receiver_config(const config::Map& m);
 
 /// One validated heading, as handed to the pipeline thread.
@@ -123,18 +128,27 @@ class HeadingReceiver {
   /// Thread-safe.
   [[nodiscard]] HeadingReceiverCounters counters() const;
 
+  /// Each configured robot's heading stream at now_ns, in configuration order: the rate of its
+  /// valid headings over rate_window_ms (arrival stamps from the receiver's clock), the age of
+  /// the newest, stale when that is older than stale_after_ms. Thread-safe.
+  [[nodiscard]] std::vector<HeadingStream> streams(TimeNs now_ns, double stale_after_ms) const;
+
  private:
   struct Sender {
     int robot_id;
     boost::asio::ip::address address;
     std::uint16_t port;  // 0 = any
     Reassembler reassembler;
+    std::uint64_t datagrams = 0;  // network thread only
+    StreamWindow stream;          // guarded by streams_mutex_
   };
   enum LogKind : std::size_t { kLogSocket, kLogUnknownSender, kLogBadData, kLogOverflow, kLogKinds };
 
   void arm();
   void on_receive(const boost::system::error_code& ec, std::size_t n);
   void handle_datagram(std::size_t n, TimeNs now);
+  /// A valid heading: into its robot's stream and the inbox (network thread).
+  void deliver(Sender& s, const HeadingUpdate& u, TimeNs now);
   Sender* find_sender(const boost::asio::ip::udp::endpoint& from);
   void log_limited(LogKind kind, TimeNs now, const std::string& what);
 
@@ -149,6 +163,7 @@ class HeadingReceiver {
   std::vector<Sender> senders_;
   std::array<TimeNs, kLogKinds> last_log_ns_{};
   std::array<std::uint64_t, kLogKinds> suppressed_{};
+  mutable std::mutex streams_mutex_;  // guards each Sender::stream
   // Inbox (guarded by inbox_mutex_):
   std::mutex inbox_mutex_;
   std::vector<HeadingUpdate> inbox_;
