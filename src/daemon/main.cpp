@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <opencv2/core/utility.hpp>
 #include <string>
@@ -144,7 +145,7 @@ struct Totals {
   TimeNs at_ns = 0;
   std::uint64_t frames_in = 0, frames_out = 0, drops = 0, total_ns = 0;
   std::vector<std::uint64_t> stage_runs, stage_ns;
-  std::uint64_t packets_in = 0, packets_out = 0, packets_bad = 0;
+  std::uint64_t packets_in = 0, packets_out = 0, packets_bad = 0, packets_unknown = 0;
 };
 
 class Daemon {
@@ -232,7 +233,7 @@ class Daemon {
       observer.heading_rad = observer_heading;
       if (out->send(pipeline::build_pose_packet(result.out, observer)) ==
           pose::SendResult::kQueued) {
-        packets_.out.fetch_add(1, std::memory_order_relaxed);
+        packets_out_.fetch_add(1, std::memory_order_relaxed);
         record_latency(result.captured_ns, 0);  // stamped once the datagram is on the socket
       }
     });
@@ -241,7 +242,7 @@ class Daemon {
     capture.start();
     std::thread pipeline_thread([&] { pipeline_loop(pipeline, queue); });
 
-    last_ = sample_totals();
+    start_ = last_ = sample_totals();
     schedule_status();
     if (opt_.run_for_s > 0.0) {
       run_for_timer_.expires_after(std::chrono::duration_cast<asio::steady_timer::duration>(
@@ -262,6 +263,7 @@ class Daemon {
     notify("STOPPING=1");
     capture.stop();  // closes the queue: the pipeline thread drains and ends
     pipeline_thread.join();
+    log_final_status();
     if (receiver) receiver->stop();
     if (recorder) recorder->stop();  // the network thread has stopped: no more datagrams
     recorder_ = nullptr;
@@ -343,7 +345,11 @@ class Daemon {
       return;
     }
     notify("RELOADING=1");
+    spdlog::debug("reload: re-reading {} (running generation {})", running->file,
+                  handover_.generation());
     const ReloadPlan plan = plan_reload_file(*running, running->file);
+    spdlog::debug("reload: {} tunable changes, {} needing a restart", plan.changed.size(),
+                  plan.needs_restart.size());
     switch (plan.outcome) {
       case ReloadPlan::Outcome::kRejected:
         spdlog::error("reload rejected, keeping the running config (generation {}): {}",
@@ -370,6 +376,8 @@ class Daemon {
   void apply_logging(const AppConfig& cfg) {
     const std::string& level = opt_.log_level.empty() ? cfg.logging.level : opt_.log_level;
     spdlog::set_level(spdlog::level::from_str(level));
+    spdlog::debug("reload: log level {}{}, status every {} s", level,
+                  opt_.log_level.empty() ? "" : " (--log-level)", cfg.logging.status_period_s);
   }
 
   Totals sample_totals() const {
@@ -384,14 +392,13 @@ class Daemon {
       t.stage_runs.push_back(c.runs.load());
       t.stage_ns.push_back(c.total_ns.load());
     }
-    t.packets_in = packets_.in.load();
-    t.packets_out = packets_.out.load();
-    t.packets_bad = packets_.bad.load();
+    t.packets_out = packets_out_.load(std::memory_order_relaxed);
     if (receiver_ != nullptr) {
       const net::HeadingReceiverCounters c = receiver_->counters();
-      t.packets_in += c.datagrams;
-      t.packets_bad += c.unknown_sender + c.bad_header + c.bad_message + c.unknown_topic +
-                       c.bad_type + c.bad_fragment + c.inbox_overflow;
+      t.packets_in = c.datagrams;
+      t.packets_unknown = c.unknown_sender;
+      t.packets_bad = c.bad_header + c.unknown_topic + c.bad_type + c.bad_fragment + c.too_large +
+                      c.bad_payload + c.bad_message + c.inbox_overflow;
     }
     if (sender_ != nullptr) t.packets_bad += sender_->counters().send_errors;
     return t;
@@ -408,53 +415,109 @@ class Daemon {
     });
   }
 
-  void log_status() {
-    const Totals now = sample_totals();
+  /// The figures between two samples of the counters (Asio thread).
+  StatusSample make_sample(const Totals& from, const Totals& now, StatusKind kind) const {
     StatusSample s;
+    s.kind = kind;
     s.source = capture_->describe();
     if (s.source.size() > 40) s.source = s.source.substr(0, 37) + "...";  // one line
     s.capture_state = io::to_string(capture_->state());
-    s.period_s = to_seconds(now.at_ns - last_.at_ns);
-    s.frames_in = now.frames_in - last_.frames_in;
-    s.frames_out = now.frames_out - last_.frames_out;
-    s.drops = now.drops - last_.drops;
+    s.period_s = to_seconds(now.at_ns - from.at_ns);
+    s.frames_in = now.frames_in - from.frames_in;
+    s.frames_out = now.frames_out - from.frames_out;
+    s.drops = now.drops - from.drops;
     s.drops_total = now.drops;
     s.src_gaps_total = capture_->seq_gaps();
     s.source_failures_total = capture_->read_failures() + capture_->open_failures();
     const double frames = static_cast<double>(s.frames_out);
     s.total_ms =
-        frames > 0 ? static_cast<double>(now.total_ns - last_.total_ns) * 1e-6 / frames : 0.0;
+        frames > 0 ? static_cast<double>(now.total_ns - from.total_ns) * 1e-6 / frames : 0.0;
     const PipelineStats& ps = pipeline_->stats();
     for (std::size_t i = 0; i < now.stage_runs.size(); ++i) {
       const std::uint64_t runs =
-          now.stage_runs[i] - (i < last_.stage_runs.size() ? last_.stage_runs[i] : 0);
-      const std::uint64_t ns =
-          now.stage_ns[i] - (i < last_.stage_ns.size() ? last_.stage_ns[i] : 0);
+          now.stage_runs[i] - (i < from.stage_runs.size() ? from.stage_runs[i] : 0);
+      const std::uint64_t ns = now.stage_ns[i] - (i < from.stage_ns.size() ? from.stage_ns[i] : 0);
       s.stage_ms.emplace_back(
           ps.stages[i].name,
           runs ? static_cast<double>(ns) * 1e-6 / static_cast<double>(runs) : 0.0);
     }
-    s.packets_in = now.packets_in - last_.packets_in;
-    s.packets_out = now.packets_out - last_.packets_out;
-    s.packets_bad = now.packets_bad - last_.packets_bad;
+    s.packets_in = now.packets_in - from.packets_in;
+    s.packets_out = now.packets_out - from.packets_out;
+    s.packets_bad = now.packets_bad - from.packets_bad;
+    s.packets_unknown = now.packets_unknown - from.packets_unknown;
     s.config_generation = handover_.generation();
     s.source_reopens_total = capture_->reopens();
-    if (receiver_ != nullptr) s.unknown_senders_total = receiver_->counters().unknown_sender;
+    if (receiver_ != nullptr) {
+      s.unknown_senders_total = receiver_->counters().unknown_sender;
+      s.heading_streams =
+          receiver_->streams(now.at_ns, handover_.current()->heading_store.stale_after_ms);
+    }
     if (sender_ != nullptr) s.send_errors_total = sender_->counters().send_errors;
-    s.latency = summarize(latency_period_);
     s.latency_total = summarize(latency_total_);
+    s.latency = kind == StatusKind::kFinal ? s.latency_total : summarize(latency_period_);
+    return s;
+  }
+
+  void log_status() {
+    const Totals now = sample_totals();
+    const StatusSample s = make_sample(last_, now, StatusKind::kPeriodic);
     latency_period_.reset();
     last_ = now;
     const std::string status_line = format_status(s) + recording_status(recorder_);
     spdlog::info("{}", status_line);
+    log_stream_changes(s.heading_streams);
+    if (receiver_ != nullptr && spdlog::should_log(spdlog::level::debug)) {
+      log_receiver_counters(receiver_->counters());
+    }
     if (live_view_ != nullptr) {
-      live_view_->set_status_line(status_line);
+      live_view_->set_status_line(status_line, format_status_json(s));
       spdlog::info("{}", live_view_->summary());
     }
     if (capture_->state() == io::CaptureState::kReopening) {
       spdlog::warn("source {} is being reopened: {}", capture_->describe(), capture_->last_error());
     }
     notify("STATUS=" + format_systemd_status(s));
+  }
+
+  /// At stop (Asio thread, after the pipeline thread has ended): the whole run in one line.
+  void log_final_status() {
+    const StatusSample s = make_sample(start_, sample_totals(), StatusKind::kFinal);
+    spdlog::info("{}{}", format_status(s), recording_status(recorder_));
+  }
+
+  /// Debug, once per status period at most: robots whose stream went stale or fresh again.
+  void log_stream_changes(const std::vector<net::HeadingStream>& streams) {
+    const double stale_ms = handover_.current()->heading_store.stale_after_ms;
+    for (const net::HeadingStream& h : streams) {
+      const auto it = stream_states_.try_emplace(h.robot_id, net::StreamState::kNeverHeard).first;
+      const net::StreamState was = it->second;
+      it->second = h.state;
+      if (h.state == was) continue;
+      if (h.state == net::StreamState::kStale) {
+        spdlog::debug("heading stream of robot {} is stale: newest heading {:.0f} ms old (> {} ms)",
+                      h.robot_id, h.age_ms, stale_ms);
+      } else if (was == net::StreamState::kStale) {
+        spdlog::debug("heading stream of robot {} is fresh again: {:.1f} Hz, newest {:.0f} ms old",
+                      h.robot_id, h.rate_hz, h.age_ms);
+      } else {
+        spdlog::debug("heading stream of robot {} started: {:.1f} Hz", h.robot_id, h.rate_hz);
+      }
+    }
+  }
+
+  /// Debug, once per status period: the receiver's counters since start, every outcome.
+  static void log_receiver_counters(const net::HeadingReceiverCounters& c) {
+    spdlog::debug(
+        "heading receiver totals: datagrams={} unknown_sender={} headings={} reassembled={} "
+        "fragments_stored={} dup={} rejected={} repeated_counter={} stale_counter={} "
+        "evicted={} counter_resets={} bad_header={} unknown_topic={} bad_type={} "
+        "bad_fragment={} too_large={} bad_payload={} bad_message={} inbox_overflow={} "
+        "socket_errors={}",
+        c.datagrams, c.unknown_sender, c.headings, c.reassembled, c.fragments_stored,
+        c.dropped_duplicate, c.dropped_rejected, c.dropped_repeated_counter,
+        c.dropped_stale_counter, c.dropped_incomplete_evicted, c.counter_resets, c.bad_header,
+        c.unknown_topic, c.bad_type, c.bad_fragment, c.too_large, c.bad_payload, c.bad_message,
+        c.inbox_overflow, c.socket_errors);
   }
 
   /// Pipeline thread: hands one frame's capture-to-output latency to the Asio thread, which
@@ -525,7 +588,7 @@ class Daemon {
   asio::steady_timer watchdog_timer_;
   asio::steady_timer run_for_timer_;
   std::chrono::microseconds watchdog_period_{0};
-  PacketCounters packets_;
+  std::atomic<std::uint64_t> packets_out_{0};  // written by the pipeline thread's output
   io::CaptureThread* capture_ = nullptr;
   net::HeadingReceiver* receiver_ = nullptr;       // null when no robots are configured
   pose::PoseSender* sender_ = nullptr;             // null when pose_output is disabled
@@ -533,7 +596,9 @@ class Daemon {
   record::Recorder* recorder_ = nullptr;           // null when recording is disabled
   Pipeline* pipeline_ = nullptr;
   io::SpscQueue<Frame>* queue_ = nullptr;
+  Totals start_;  // at start: the final status covers the whole run
   Totals last_;
+  std::map<int, net::StreamState> stream_states_;  // as of the last status (Asio thread only)
   // Capture-to-output latency, ms, 0.1 ms bins up to 500 ms (Asio thread only).
   Histogram latency_period_{0.1, 5000};
   Histogram latency_total_{0.1, 5000};

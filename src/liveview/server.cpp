@@ -77,6 +77,10 @@ struct LiveViewServer::Impl {
     std::lock_guard<std::mutex> lock(status_mutex);
     return status_line;
   }
+  std::string daemon_json_copy() const {
+    std::lock_guard<std::mutex> lock(status_mutex);
+    return daemon_json;
+  }
 
   LiveViewConfig cfg;
   double observer_heading_rad;
@@ -102,6 +106,7 @@ struct LiveViewServer::Impl {
 
   mutable std::mutex status_mutex;
   std::string status_line;
+  std::string daemon_json;  ///< One JSON value, or empty.
   AtomicCounters c;
 };
 
@@ -460,6 +465,7 @@ std::string LiveViewServer::Impl::status_json() const {
          ",\"height_px\":" + std::to_string(latest->height_px) +
          ",\"bytes\":" + std::to_string(latest->bytes.size()) + "}";
   }
+  if (std::string d = daemon_json_copy(); !d.empty()) s += ",\"daemon\":" + d;
   s += ",\"status_line\":" + json_quote(status_line_copy()) + "}\n";
   return s;
 }
@@ -566,9 +572,10 @@ OfferResult LiveViewServer::offer(const cv::Mat& bgr, const pipeline::FrameOutpu
   return r == PublishResult::kReplaced ? OfferResult::kReplaced : OfferResult::kAccepted;
 }
 
-void LiveViewServer::set_status_line(std::string line) {
+void LiveViewServer::set_status_line(std::string line, std::string daemon_json) {
   std::lock_guard<std::mutex> lock(impl_->status_mutex);
   impl_->status_line = std::move(line);
+  impl_->daemon_json = std::move(daemon_json);
 }
 
 LiveViewCounters LiveViewServer::counters() const {

@@ -150,7 +150,7 @@ TEST_F(Blackbox, RunsOnVideoTestSrcPrintsStatusAndStopsOnSigterm) {
   ASSERT_NE(first, std::string::npos) << p.output();
   ASSERT_NE(p.wait_for("state=streaming", 30, first + 1), std::string::npos) << p.output();
   EXPECT_NE(p.output().find("fps_in="), std::string::npos);
-  EXPECT_NE(p.output().find("packets in/out/bad="), std::string::npos);
+  EXPECT_NE(p.output().find("packets in/out/bad/unknown="), std::string::npos);
   const auto t0 = Clock::now();
   p.signal(SIGTERM);
   const int rc = p.wait_exit(10);  // hang guard; the bar is 1 s, printed below
@@ -158,6 +158,7 @@ TEST_F(Blackbox, RunsOnVideoTestSrcPrintsStatusAndStopsOnSigterm) {
   std::printf("SIGTERM -> exit in %.0f ms\n", ms);
   EXPECT_EQ(rc, 0) << p.output();
   EXPECT_NE(p.output().find("received SIGTERM, stopping"), std::string::npos);
+  EXPECT_NE(p.output().find("final status ("), std::string::npos) << p.output();
 }
 
 TEST_F(Blackbox, SigintStopsCleanly) {

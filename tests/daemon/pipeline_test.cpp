@@ -129,11 +129,57 @@ TEST(Status, FormatsOneLine) {
   EXPECT_EQ(format_status(s),
             "status: src=gst:x state=streaming fps_in=30.0 fps_out=29.0 drops=2 (total 5) "
             "src_gaps=4 src_failures=0 ms[total=13.00 detect=12.50] "
-            "packets in/out/bad=0/58/0 cfg=3 "
+            "packets in/out/bad/unknown=0/58/0/0 cfg=3 "
             "latency_ms[p50=14.20 p99=20.50 max=22.25 n=58] "
             "latency_total_ms[p50=14.10 p99=21.00 max=40.00 n=1000] "
             "faults[reopens=1 unknown_sender=7 send_errors=2]");
   EXPECT_EQ(format_systemd_status(s), "streaming: 30.0 fps in, 29.0 fps out, 5 drops, 13.0 ms/frame");
+}
+
+TEST(Status, NamesEachHeadingStreamAndTheStaleOnes) {
+  using net::HeadingStream;
+  using net::StreamState;
+  StatusSample s;
+  s.source = "sim:crossing";
+  s.capture_state = "streaming";
+  s.period_s = 5.0;
+  s.packets_in = 460;
+  s.packets_bad = 2;
+  s.packets_unknown = 7;
+  s.heading_streams = {HeadingStream{1, StreamState::kFresh, 30.04, 12.4, 900},
+                       HeadingStream{2, StreamState::kStale, 0.0, 2400.0, 55},
+                       HeadingStream{3, StreamState::kNeverHeard, 0.0, 0.0, 0}};
+  const std::string line = format_status(s);
+  EXPECT_NE(line.find("packets in/out/bad/unknown=460/0/2/7 "), std::string::npos) << line;
+  EXPECT_TRUE(line.ends_with(" headings[1=30.0Hz,12ms 2=0.0Hz,2400ms 3=never] stale=[2 3(never)]"))
+      << line;
+  EXPECT_EQ(format_systemd_status(s),
+            "streaming: 0.0 fps in, 0.0 fps out, 0 drops, 0.0 ms/frame, 2 heading streams stale");
+  EXPECT_EQ(format_heading_streams({HeadingStream{4, StreamState::kFresh, 10.0, 5.0, 3}}),
+            " headings[4=10.0Hz,5ms] stale=none");
+  EXPECT_EQ(format_heading_streams({}), "");  // no robots configured: no field
+  const std::string json = format_status_json(s);
+  EXPECT_NE(json.find(R"("packets":{"in":460,"out":0,"bad":2,"unknown":7})"), std::string::npos)
+      << json;
+  EXPECT_NE(json.find(R"({"robot_id":2,"state":"stale","rate_hz":0.00,"age_ms":2400.0,)"
+                      R"("headings":55})"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(json.find(R"({"robot_id":3,"state":"never")"), std::string::npos) << json;
+}
+
+TEST(Status, TheFinalLineSaysItCoversTheWholeRun) {
+  StatusSample s;
+  s.kind = StatusKind::kFinal;
+  s.source = "gst:x";
+  s.capture_state = "stopped";
+  s.period_s = 35.04;
+  s.frames_in = 700;
+  EXPECT_TRUE(
+      format_status(s).starts_with("final status (35.0 s): src=gst:x state=stopped "
+                                   "fps_in=20.0 "))
+      << format_status(s);
+  EXPECT_NE(format_status_json(s).find(R"("kind":"final")"), std::string::npos);
 }
 
 }  // namespace

@@ -225,6 +225,21 @@ TEST(LiveViewServer, StatusJsonHasCountersAndTheEscapedStatusLine) {
   }
 }
 
+TEST(LiveViewServer, StatusJsonCarriesTheDaemonsFigures) {
+  LiveViewServer s(test_config(), 0.0);
+  ASSERT_TRUE(s.start().is_ok());
+  s.set_status_line("status: x", R"({"heading_streams":[{"robot_id":1,"state":"stale"}]})");
+  const auto r = get(s.port(), "/status.json");
+  ASSERT_TRUE(r);
+  EXPECT_NE(r->body.find(R"("daemon":{"heading_streams":[{"robot_id":1,"state":"stale"}]})"),
+            std::string::npos)
+      << r->body;
+  s.set_status_line("status: y");  // no figures: no member
+  const auto r2 = get(s.port(), "/status.json");
+  ASSERT_TRUE(r2);
+  EXPECT_EQ(r2->body.find("\"daemon\""), std::string::npos) << r2->body;
+}
+
 TEST(LiveViewServer, PipelineCopiesNothingWithoutClientsAndRespectsMaxFps) {
   LiveViewConfig c = test_config();
   c.max_fps = 0.01;  // one frame per 87.5 s at most

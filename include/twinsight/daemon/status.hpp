@@ -1,25 +1,24 @@
-// The periodic one-line status (log and systemd STATUS=). Plain data and a
-// pure formatter; the counters are atomics shared by their writer thread and
-// the Asio thread that reads them (thread-safe).
+// The periodic one-line status (log, systemd STATUS=, the live view's /status.json) and the
+// final one at stop. Plain data and pure formatters (thread-compatible); the daemon fills a
+// StatusSample on its Asio thread.
 #pragma once
-#include <atomic>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "twinsight/net/stream_rate.hpp"
+
 namespace twinsight::daemon {
 
-/// Network packet counters. Written by the network code on the Asio thread
-/// (heading receiver: in/bad; pose sender: out) once the lead wires it.
-struct PacketCounters {
-  std::atomic<std::uint64_t> in{0};
-  std::atomic<std::uint64_t> out{0};
-  std::atomic<std::uint64_t> bad{0};
+enum class StatusKind : std::uint8_t {
+  kPeriodic,  ///< One status period: "status: ...".
+  kFinal,     ///< The whole run, at stop: "final status (S s): ...".
 };
 
-/// One status period's figures.
+/// One status period's figures (or the whole run's, kFinal).
 struct StatusSample {
+  StatusKind kind = StatusKind::kPeriodic;
   std::string source;               ///< FrameSource::describe().
   std::string capture_state;        ///< io::to_string(CaptureState).
   double period_s = 0.0;            ///< Length of the period measured.
@@ -32,7 +31,11 @@ struct StatusSample {
   std::uint64_t source_failures_total = 0;  ///< Read + open failures since start.
   std::vector<std::pair<std::string, double>> stage_ms;  ///< Mean ms per frame, per stage.
   double total_ms = 0.0;            ///< Mean pipeline ms per frame (all stages + output).
-  std::uint64_t packets_in = 0, packets_out = 0, packets_bad = 0;  ///< In the period.
+  // Datagrams in the period. in: heading datagrams received (every sender); out: pose
+  // datagrams queued; bad: heading datagrams from configured senders that were malformed
+  // (header, topic, type, fragment, size, payload, RobotHeading) or found the inbox full, plus
+  // pose datagrams the socket refused; unknown: heading datagrams from unconfigured senders.
+  std::uint64_t packets_in = 0, packets_out = 0, packets_bad = 0, packets_unknown = 0;
   std::uint64_t config_generation = 1;
   /// Capture-to-output latency: from the capture thread getting the frame to its pose packet
   /// being handed to the socket (the pipeline's end when pose output is off), ms.
@@ -46,13 +49,24 @@ struct StatusSample {
   std::uint64_t source_reopens_total = 0;   ///< Successful reopens of a failed source.
   std::uint64_t unknown_senders_total = 0;  ///< Heading datagrams from unconfigured senders.
   std::uint64_t send_errors_total = 0;      ///< Pose datagrams the socket refused.
+  /// Each configured robot's heading stream at the end of the period (rate over
+  /// heading_receiver.rate_window_ms, stale after heading_store.stale_after_ms).
+  std::vector<net::HeadingStream> heading_streams;
 };
 
 /// "status: src=... state=streaming fps_in=30.0 fps_out=30.0 drops=0 (total 0) src_gaps=0 ...
+///  packets in/out/bad/unknown=../../../.. cfg=..
 ///  latency_ms[p50=.. p99=.. max=.. n=..] latency_total_ms[p50=.. p99=.. max=.. n=..]
-///  faults[reopens=.. unknown_sender=.. send_errors=..]"
+///  faults[reopens=.. unknown_sender=.. send_errors=..]
+///  headings[1=30.0Hz,12ms 2=0.0Hz,2400ms 3=never] stale=[2 3(never)]"
+/// (headings[] and stale= only when robots are configured; stale=none when all are fresh).
 std::string format_status(const StatusSample& s);
+/// " headings[...] stale=[...]" of format_status (empty without streams).
+std::string format_heading_streams(const std::vector<net::HeadingStream>& streams);
 /// Shorter text for sd_notify STATUS=.
 std::string format_systemd_status(const StatusSample& s);
+/// The sample as one JSON object (the live view's /status.json "daemon" member): fps, drops,
+/// packets and each robot's heading stream {robot_id, state, rate_hz, age_ms, headings}.
+std::string format_status_json(const StatusSample& s);
 
 }  // namespace twinsight::daemon

@@ -2,7 +2,7 @@
 //   GET /             a small HTML page: the stream, the status text, counters
 //   GET /stream.mjpg  multipart/x-mixed-replace MJPEG, one part per rendered frame
 //   GET /frame.jpg    the next rendered frame as one JPEG
-//   GET /status.json  counters and the daemon's last status line
+//   GET /status.json  counters, the daemon's last status line and its figures ("daemon")
 // Anything else: 404; methods other than GET: 405; malformed requests: 400;
 // over max_clients connections: 503.
 //
@@ -85,8 +85,10 @@ class LiveViewServer {
   /// Never blocks on clients; copies only when a client waits and max_fps allows.
   OfferResult offer(const cv::Mat& bgr, const pipeline::FrameOutput& out, std::uint64_t seq);
 
-  /// The daemon's status line, drawn on the frames and served in /status.json.
-  void set_status_line(std::string line);
+  /// The daemon's status line, drawn on the frames and served in /status.json; `daemon_json`
+  /// (one JSON value, served verbatim as the "daemon" member; empty = none) carries the same
+  /// figures for programs.
+  void set_status_line(std::string line, std::string daemon_json = {});
 
   [[nodiscard]] LiveViewCounters counters() const;
   /// One line for the daemon's log: "live_view: clients=1 streams=1 served=..".
