@@ -134,8 +134,7 @@ void Detector::detect_raw(const cv::Mat& bgr, std::vector<RawHit>& hits) const {
   levels_.push_back(grey_);
   int hog_level = -1;
   const double max_h = std::min(cfg_.max_window_h_px, static_cast<double>(roi.height));
-  for (double wh = std::max(cfg_.min_window_h_px, kMinWindowScale * H); wh <= max_h + 1e-9;
-       wh *= cfg_.scale_factor) {
+  for (double wh = min_window_h_clamp().used_px; wh <= max_h + 1e-9; wh *= cfg_.scale_factor) {
     int octave = 0;
     double s = 1.0;
     octave_of(wh / H, octave, s);

@@ -21,6 +21,13 @@ cv::Mat LabeledImage::image() const {
   return cv::imread(path, cv::IMREAD_COLOR);
 }
 
+bool overlaps_ignore(const cv::Rect2f& window_box, const cv::Rect2f& ignore_box) {
+  const auto centre = [](const cv::Rect2f& r) {
+    return cv::Point2f(r.x + r.width * 0.5F, r.y + r.height * 0.5F);
+  };
+  return window_box.contains(centre(ignore_box)) || ignore_box.contains(centre(window_box));
+}
+
 namespace {
 std::string resolve(const std::string& base_file, const std::string& p) {
   if (fs::path(p).is_absolute()) return p;
@@ -54,10 +61,12 @@ std::vector<LabeledImage> load_csv_labels(const std::string& csv_path) {
     if (t.has_column("label")) {
       const std::string& label = t.text(r, "label");
       if (label == "fallen") {
-        b.fallen = true;
+        b.label = BoxLabel::kFallen;
+      } else if (label == "ignore") {
+        b.label = BoxLabel::kIgnore;
       } else if (!label.empty() && label != "robot") {
         throw std::runtime_error(csv_path + ": row " + std::to_string(r + 2) + ": label '" + label +
-                                 "', expected robot or fallen");
+                                 "', expected robot, fallen or ignore");
       }
     }
     out[it->second].robots.push_back(b);
@@ -76,7 +85,9 @@ std::vector<HeadingLabel> load_csv_heading_labels(const std::string& csv_path) {
   std::vector<HeadingLabel> out;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     if (t.text(r, "rel_heading_rad").empty()) continue;
-    if (t.has_column("label") && t.text(r, "label") == "fallen") continue;
+    if (t.has_column("label") && !t.text(r, "label").empty() && t.text(r, "label") != "robot") {
+      continue;  // fallen and ignore boxes carry no heading label
+    }
     const double w = t.number(r, "w");
     const double h = t.number(r, "h");
     if (w <= 0.0 || h <= 0.0) continue;
@@ -141,7 +152,8 @@ std::vector<LabeledImage> load_sequence_labels(const std::string& seq_dir, int f
     if (i < seq.truth.size()) {
       for (const dataset::RobotTruth& t : seq.truth[i]) {
         if (t.visible_fraction <= 0.0 || t.box.width <= 0.0F || t.box.height <= 0.0F) continue;
-        li.robots.push_back({t.box, t.visible_fraction, t.fallen});
+        li.robots.push_back(
+            {t.box, t.visible_fraction, t.fallen ? BoxLabel::kFallen : BoxLabel::kRobot});
       }
     }
     out.push_back(std::move(li));

@@ -153,7 +153,7 @@ LabeledImage make_synth_scene(std::uint64_t seed, const SynthOptions& opt) {
     if (it.fallen) tilt = (rng.uniform(0, 2) == 0 ? 1.0F : -1.0F) * static_cast<float>(rng.uniform(75.0, 100.0));
     LabeledBox lb;
     lb.box = draw_robot(img, rng, foot, it.fallen ? 0.8F * h : h, tilt, !it.fallen);
-    lb.fallen = it.fallen;
+    lb.label = it.fallen ? BoxLabel::kFallen : BoxLabel::kRobot;
     if (lb.box.area() > 0.0F) out.robots.push_back(lb);
   }
   // Camera: blur and noise.

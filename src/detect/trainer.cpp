@@ -24,7 +24,20 @@ struct GreyImage {
   std::vector<cv::Mat> levels;      // pyramid octaves (levels[0] = grey), as the runtime's
   std::vector<cv::Rect2f> upright;  // every upright robot (any visibility)
   std::vector<cv::Rect2f> fallen;
+  std::vector<cv::Rect2f> ignore;  // no positive, no negative (overlaps_ignore)
 };
+
+/// A candidate negative window's box is none: it overlaps an upright robot (IoU >= 0.3) or
+/// touches an ignore box (overlaps_ignore).
+bool near_labelled(const GreyImage& gi, const cv::Rect2f& box) {
+  for (const auto& u : gi.upright) {
+    if (box_iou(box, u) >= 0.3F) return true;
+  }
+  for (const auto& g : gi.ignore) {
+    if (overlaps_ignore(box, g)) return true;
+  }
+  return false;
+}
 
 struct Source {
   int image = 0;
@@ -115,8 +128,12 @@ class Trainer {
       GreyImage& gi = loaded[i];
       if (gi.grey.empty()) continue;
       for (const LabeledBox& b : data[i].robots) {
-        if (b.fallen) {
+        if (b.label == BoxLabel::kFallen) {
           gi.fallen.push_back(b.box);
+          continue;
+        }
+        if (b.label == BoxLabel::kIgnore) {
+          gi.ignore.push_back(b.box);
           continue;
         }
         gi.upright.push_back(b.box);
@@ -267,10 +284,11 @@ class Trainer {
   // mining_scale_factor (random phase), per octave one integral HOG, the
   // fine grid of mining_stride_px with the coarse screen of
   // mining_coarse_stride_px / mining_refine_stages (random grid offset), each
-  // window through the cascade with early rejection. Of the windows that pass
-  // and are no upright robot (box IoU < 0.3), at most per_visit are kept
-  // (reservoir sample), so one image cannot fill a stage. 30 % of the visits
-  // to images holding a fallen robot keep only windows centred on one.
+  // window through the cascade with early rejection. Of the windows that pass,
+  // are no upright robot (box IoU < 0.3) and touch no ignore box
+  // (overlaps_ignore), at most per_visit are kept (reservoir sample), so one
+  // image cannot fill a stage. 30 % of the visits to images holding a fallen
+  // robot keep only windows centred on one.
   void mine(int stage, int thread, int quota, std::int64_t max_windows, double deadline_s,
             MineOut& out) const {
     cv::RNG rng(cfg_.seed * 1000003ULL + static_cast<std::uint64_t>(stage) * 7919ULL + thread * 104729ULL + 5);
@@ -307,8 +325,7 @@ class Trainer {
       picks.clear();
       std::int64_t passed = 0;
       std::int64_t scanned = 0;
-      for (double wh = std::max<double>(cfg_.min_negative_window_h_px, kMinWindowScale * H) * phase;
-           wh <= max_h + 1e-9; wh *= sf) {
+      for (double wh = mining_min_window_h(cfg_).used_px * phase; wh <= max_h + 1e-9; wh *= sf) {
         int octave = 0;
         double s = 1.0;
         octave_of(wh / H, octave, s);
@@ -353,10 +370,7 @@ class Trainer {
               !target.contains(cv::Point2f(win.x + win.width * 0.5F, win.y + win.height * 0.5F))) {
             return;
           }
-          const cv::Rect2f box = window_to_box(model_, win);
-          for (const auto& u : gi.upright) {
-            if (box_iou(box, u) >= 0.3F) return;
-          }
+          if (near_labelled(gi, window_to_box(model_, win))) return;
           ++passed;
           if (static_cast<int>(picks.size()) < per_visit) {
             picks.push_back({smi, x, y});
@@ -777,10 +791,7 @@ class Trainer {
       const int ww = hw * cfg_.window_w_px / cfg_.window_h_px;
       if (ww >= gi.grey.cols || hw >= gi.grey.rows) continue;
       const cv::Rect r(rng.uniform(0, gi.grey.cols - ww), rng.uniform(0, gi.grey.rows - hw), ww, hw);
-      const cv::Rect2f box = window_to_box(model_, cv::Rect2f(r));
-      bool clear = true;
-      for (const auto& u : gi.upright) clear = clear && box_iou(box, u) < 0.3F;
-      if (!clear) continue;
+      if (near_labelled(gi, window_to_box(model_, cv::Rect2f(r)))) continue;
       cv::Mat out;
       cv::resize(gi.grey(r), out, ws, 0, 0, cv::INTER_AREA);
       cs.negatives.push_back(out);
@@ -803,6 +814,10 @@ class Trainer {
 };
 
 }  // namespace
+
+WindowHeightClamp mining_min_window_h(const TrainerConfig& cfg) {
+  return clamp_min_window_h(cfg.min_negative_window_h_px, cfg.window_h_px);
+}
 
 TrainResult train_cascade(const std::vector<LabeledImage>& data, const TrainerConfig& cfg,
                           const TrainProgress& progress) {

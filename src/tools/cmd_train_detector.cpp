@@ -126,6 +126,10 @@ int cmd_train_detector(int argc, char** argv) {
   });
   if (read != ArgsRead::kRun) return exit_code(read);
   if (out.empty()) return usage_error(command, "--out MODEL.yml is required");
+  if (const std::string w = clamp_warning("--min-neg-h", mining_min_window_h(cfg), cfg.window_h_px);
+      !w.empty()) {
+    std::fprintf(stderr, "train-detector: warning: %s for hard-negative mining\n", w.c_str());
+  }
   const auto t_start = std::chrono::steady_clock::now();
   try {
     std::vector<LabeledImage> data;

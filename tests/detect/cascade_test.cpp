@@ -92,7 +92,7 @@ TEST_F(TrainedCascade, DetectsRobotsInHeldOutScenes) {
     det.detect(li.bgr, obs);
     std::vector<char> matched(obs.size(), 0);
     for (const LabeledBox& b : li.robots) {
-      if (b.fallen) continue;
+      if (b.label != BoxLabel::kRobot) continue;
       ++total;
       for (std::size_t i = 0; i < obs.size(); ++i) {
         if (!matched[i] && box_iou(obs[i].box, b.box) >= 0.5F) {

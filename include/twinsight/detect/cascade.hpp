@@ -20,6 +20,21 @@ constexpr int kCascadeFormatVersion = 1;
 /// at 2^-k, scanned with window scales in [kMinWindowScale, 2 kMinWindowScale).
 constexpr double kMinWindowScale = 0.8;
 
+/// A requested smallest window height against a model's smallest scale (kMinWindowScale x its
+/// window height): scans start at used_px. Plain data.
+struct WindowHeightClamp {
+  double given_px = 0.0;  ///< As configured or given on the command line.
+  double used_px = 0.0;   ///< max(given_px, kMinWindowScale x window_h_px).
+  [[nodiscard]] bool raised() const { return used_px > given_px; }
+};
+
+/// The clamp every scan of a model with base window height `window_h_px` applies.
+WindowHeightClamp clamp_min_window_h(double given_px, int window_h_px);
+
+/// "FLAG GIVEN is below the smallest window height the model scans (0.8 x its WINDOW px
+/// window): using USED px"; empty when nothing was raised. For the caller to print.
+std::string clamp_warning(const std::string& flag, const WindowHeightClamp& c, int window_h_px);
+
 /// Octave and in-octave window scale for a window `rel` times the base window.
 inline void octave_of(double rel, int& octave, double& scale) {
   octave = 0;

@@ -74,6 +74,10 @@ class Detector {
 
   [[nodiscard]] const CascadeModel& model() const { return model_; }
   [[nodiscard]] const DetectorConfig& config() const { return cfg_; }
+  /// config().min_window_h_px against the model's smallest scale: detect() scans from used_px.
+  [[nodiscard]] WindowHeightClamp min_window_h_clamp() const {
+    return clamp_min_window_h(cfg_.min_window_h_px, model_.window_h_px);
+  }
   /// Windows evaluated by the last detect call (for benchmarks).
   [[nodiscard]] long long last_window_count() const { return last_windows_; }
 

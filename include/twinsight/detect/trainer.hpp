@@ -100,6 +100,10 @@ struct TrainResult {
 /// estimate of the seconds left.
 using TrainProgress = std::function<void(const StageReport&, int total_stages, double eta_s)>;
 
+/// min_negative_window_h_px against the trained window's smallest scale: mining scans from
+/// used_px (the caller reports a raised value).
+WindowHeightClamp mining_min_window_h(const TrainerConfig& cfg);
+
 /// Trains a cascade. Throws std::invalid_argument when there are no usable
 /// positives or no negative images.
 TrainResult train_cascade(const std::vector<LabeledImage>& data, const TrainerConfig& cfg,
