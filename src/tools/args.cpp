@@ -76,6 +76,12 @@ std::string ArgReader::value() {
   return argv_[++i_];
 }
 
+std::vector<std::string> ArgReader::values() {
+  std::vector<std::string> out{value()};
+  while (i_ + 1 < argc_ && argv_[i_ + 1][0] != '-') out.emplace_back(argv_[++i_]);
+  return out;
+}
+
 double ArgReader::real(double min, double max) {
   const std::string v = value();
   return parse_real(arg_, v, min, max);

@@ -29,11 +29,13 @@ namespace twinsight::tools {
 namespace {
 
 void detect_usage(std::FILE* out) {
-  std::fprintf(out,
+  std::fprintf(
+      out,
       "usage: twinsight detect [--model MODEL.yml | --baseline BASELINE.yml]\n"
       "                        (--image FILE... | --data SEQ_DIR) [options]\n"
       "  --model FILE       cascade model (default: the shipped data/models/detector.yml)\n"
       "  --baseline FILE    run the OpenCV HOG+SVM baseline instead\n"
+      "  --image FILE...    one or more images (--image may also be repeated)\n"
       "  --config FILE      detector YAML (keys of parse_detector_config)\n"
       "  --min-h PX / --max-h PX / --scale F / --stride N / --roi-v-min PX / --neighbors N\n"
       "  --coarse-stride N / --refine-stages K   coarse-to-fine screening (0: off)\n"
@@ -59,6 +61,7 @@ int cmd_detect(int argc, char** argv) {
   int first = 0, last = -1;
   bool eval = false, quiet = false, errors = false;
   DetectorConfig dc;
+  std::string min_h_flag = "detector.min_window_h_px";          // where the value came from
   std::vector<std::function<void(DetectorConfig&)>> overrides;  // flags over --config's keys
   const CommandInfo command{"twinsight detect", detect_usage};
   const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
@@ -69,7 +72,7 @@ int cmd_detect(int argc, char** argv) {
     } else if (a.is("--config")) {
       config_path = a.value();
     } else if (a.is("--image")) {
-      images.push_back(a.value());
+      for (std::string& f : a.values()) images.push_back(std::move(f));
     } else if (a.is("--data")) {
       data = a.value();
     } else if (a.is("--frames")) {
@@ -88,6 +91,7 @@ int cmd_detect(int argc, char** argv) {
     } else if (a.is("--draw")) {
       draw = a.value();
     } else if (a.is("--min-h")) {
+      min_h_flag = "--min-h";
       overrides.push_back([v = a.real()](DetectorConfig& c) { c.min_window_h_px = v; });
     } else if (a.is("--max-h")) {
       overrides.push_back([v = a.real()](DetectorConfig& c) { c.max_window_h_px = v; });
@@ -137,6 +141,11 @@ int cmd_detect(int argc, char** argv) {
         return 1;
       }
       cascade = std::make_unique<Detector>(std::move(std::get<Detector>(d)));
+      if (const std::string w = clamp_warning(min_h_flag, cascade->min_window_h_clamp(),
+                                              cascade->model().window_h_px);
+          !w.empty()) {
+        std::fprintf(stderr, "twinsight detect: warning: %s\n", w.c_str());
+      }
     }
     auto run = [&](const cv::Mat& img, std::vector<Observation>& obs) {
       if (cascade) {

@@ -57,6 +57,29 @@ TEST(ArgReader, ReadsFlagsValuesAndPositionals) {
   EXPECT_FALSE(args.next());
 }
 
+TEST(ArgReader, ValuesTakesEveryArgumentUpToTheNextFlag) {
+  Argv a({"--image", "A.png", "B.png", "c.jpg", "--quiet", "--image", "-odd.png", "D.png"});
+  ArgReader args = a.reader();
+  std::vector<std::string> images;
+  bool quiet = false;
+  while (args.next()) {
+    if (args.is("--image")) {
+      for (const std::string& f : args.values()) images.push_back(f);
+    } else if (args.is("--quiet")) {
+      quiet = true;
+    } else {
+      args.unknown();
+    }
+  }
+  // The first value may start with '-', as value() allows; later ones end at a flag.
+  EXPECT_EQ(images, (std::vector<std::string>{"A.png", "B.png", "c.jpg", "-odd.png", "D.png"}));
+  EXPECT_TRUE(quiet);
+  Argv none({"--image"});
+  ArgReader r = none.reader();
+  ASSERT_TRUE(r.next());
+  EXPECT_THROW(r.values(), ArgError);
+}
+
 TEST(ArgReader, NoArgumentsReadsNothing) {
   Argv a({});
   ArgReader args = a.reader();

@@ -28,6 +28,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 namespace twinsight::tools {
 
@@ -64,6 +65,9 @@ class ArgReader {
   /// Consumes the argument after the current flag as its value; ArgError
   /// "FLAG needs a value" when there is none.
   std::string value();
+  /// A flag taking several values ("--image A.png B.png"): value(), then every following
+  /// argument up to the next one starting with '-' (a file named "-x" can come first only).
+  std::vector<std::string> values();
   /// value() as an integer of type T in [min, max] (parse_integer / parse_unsigned).
   template <std::integral T>
   T integer(T min = std::numeric_limits<T>::min(), T max = std::numeric_limits<T>::max()) {
