@@ -120,7 +120,9 @@ TEST(Benchmark, SuiteUsesTheEvaluationSeedsAndEvalScenarios) {
     EXPECT_GE(e.seed, kEvalSeedFirst);
     EXPECT_LE(e.seed, kEvalSeedLast);
     if (e.kind == SuiteKind::kRandom) ++random;
-    if (e.kind == SuiteKind::kNamed) EXPECT_EQ(e.name.rfind("train", 0), std::string::npos);
+    if (e.kind == SuiteKind::kNamed) {
+      EXPECT_EQ(e.name.rfind("train", 0), std::string::npos);
+    }
   }
   EXPECT_EQ(random, 30);
   EXPECT_GT(suite.size(), 30U);  // and the named eval scenarios
