@@ -115,10 +115,11 @@ ScenarioResult run_entry(const SuiteEntry& e, const pipeline::ProcessorConfig& p
 
 }  // namespace
 
-std::vector<SuiteEntry> benchmark_suite(int random_count, bool named) {
+std::vector<SuiteEntry> benchmark_suite(int random_count, bool named, SeedRange range) {
+  const std::uint64_t first = range == SeedRange::kEvaluation ? kEvalSeedFirst : kDevSeedFirst;
   std::vector<SuiteEntry> suite;
   for (int i = 1; i <= random_count; ++i) {
-    const std::uint64_t seed = kEvalSeedFirst + static_cast<std::uint64_t>(i);
+    const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
     suite.push_back({"random_" + std::to_string(seed), SuiteKind::kRandom, seed, ""});
   }
   if (!named) return suite;
@@ -126,7 +127,8 @@ std::vector<SuiteEntry> benchmark_suite(int random_count, bool named) {
     if (sim::is_random_scenario_file(file)) continue;
     const sim::Scenario s = sim::load_scenario(file);
     if (s.use != sim::ScenarioUse::kEval) continue;
-    suite.push_back({s.name, SuiteKind::kNamed, kEvalSeedFirst, file});
+    const std::string name = range == SeedRange::kEvaluation ? s.name : s.name + "_dev";
+    suite.push_back({name, SuiteKind::kNamed, first, file});
   }
   return suite;
 }

@@ -152,9 +152,22 @@ BenchmarkReport make_report(const std::vector<ScenarioResult>& results) {
   return r;
 }
 
+namespace {
+
+/// "evaluation" when every randomized seed lies in the evaluation range, else "development".
+std::string range_name(const BenchmarkReport& r) {
+  for (const ScenarioResult& s : r.scenarios) {
+    if (s.entry.kind == SuiteKind::kRandom && s.entry.seed < kEvalSeedFirst) return "development";
+  }
+  return "evaluation";
+}
+
+}  // namespace
+
 std::string format_report_markdown(const BenchmarkReport& r) {
   std::string md = "## Benchmark suite: " + std::to_string(r.random_pooled.scenarios) +
-                   " randomized evaluation scenarios (pooled)\n\n| set | " + kFiguresHeader +
+                   " randomized " + range_name(r) + " scenarios (pooled)\n\n| set | " +
+                   kFiguresHeader +
                    " |\n|---|---|---|---|---|---|---|---|---|\n";
   md += "| randomized, pooled | " + figures_row(r.random_pooled.pooled) + " |\n\n";
   md += "Worst randomized scenario per figure:\n\n| figure | scenario | value |\n|---|---|---|\n";
@@ -201,6 +214,7 @@ std::string format_report_markdown(const BenchmarkReport& r) {
 std::string format_report_json(const BenchmarkReport& r) {
   Json j;
   j["randomized_scenarios"] = r.random_pooled.scenarios;
+  j["seed_range"] = range_name(r);
   j["pooled"] = figures_json(r.random_pooled.pooled);
   for (const WorstCase& w : r.worst) {
     j["worst"][w.metric] = Json{{"scenario", w.scenario}, {"value", w.value}};

@@ -25,6 +25,7 @@ void benchmark_usage(std::FILE* out) {
       out,
       "usage: twinsight benchmark [--config FILE] [--cache DIR] [--out DIR] [--random N]\n"
       "                           [--no-named] [--jobs N] [--frames N] [--keep-images] [--json]\n"
+      "                           [--seed-range eval|dev]\n"
       "Renders (once; later runs read the cache) and scores the benchmark suite:\n"
       "N randomized scenarios drawn with the evaluation seeds 900001.. (docs/evaluation.md)\n"
       "and every named eval scenario of config/scenarios/ at seed 900000. Prints the pooled\n"
@@ -35,6 +36,7 @@ void benchmark_usage(std::FILE* out) {
       "  --cache DIR    render cache (default $TWINSIGHT_CACHE or ~/.cache/twinsight/benchmark)\n"
       "  --out DIR      report folder (default CACHE/report)\n"
       "  --random N     randomized scenarios (default 30)\n"
+      "  --seed-range R eval (default: seeds 900001.., the report) or dev (200001..: for tuning)\n"
       "  --no-named     leave out the named eval scenarios\n"
       "  --jobs N       scenarios rendered and scored at once (default 2)\n"
       "  --frames N     score the first N frames of each (a smoke test; figures not comparable)\n"
@@ -57,6 +59,7 @@ int cmd_benchmark(int argc, char** argv) {
   std::string config_path, cache, out;
   int random = 30, jobs = 2, frames = -1;
   bool named = true, json = false, keep_images = false;
+  eval::SeedRange range = eval::SeedRange::kEvaluation;
   const CommandInfo command{"twinsight benchmark", benchmark_usage};
   const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
     if (a.is("--config")) {
@@ -67,6 +70,10 @@ int cmd_benchmark(int argc, char** argv) {
       out = a.value();
     } else if (a.is("--random")) {
       random = a.integer<int>(0, 99999);
+    } else if (a.is("--seed-range")) {
+      const std::string v = a.value();
+      if (v != "eval" && v != "dev") a.bad_value(v, "eval or dev");
+      range = v == "dev" ? eval::SeedRange::kDevelopment : eval::SeedRange::kEvaluation;
     } else if (a.is("--no-named")) {
       named = false;
     } else if (a.is("--jobs")) {
@@ -99,7 +106,7 @@ int cmd_benchmark(int argc, char** argv) {
                    r.entry.name.c_str(), r.rendered ? "rendered and scored" : "scored (cached)",
                    100 * r.table.detection_rate(), 100 * r.table.id_rate());
     };
-    const auto suite = eval::benchmark_suite(random, named);
+    const auto suite = eval::benchmark_suite(random, named, range);
     const eval::BenchmarkReport report =
         eval::make_report(eval::run_benchmark(suite, chain.processor, chain.heading_store, opt));
     const std::string out_dir = out.empty() ? opt.cache_dir + "/report" : out;

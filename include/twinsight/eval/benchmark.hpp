@@ -35,9 +35,13 @@ struct SuiteEntry {
   std::string scenario_file;  ///< Named scenarios: their YAML file.
 };
 
-/// `random_count` randomized scenarios with seeds kEvalSeedFirst + 1 ... and,
-/// when `named`, every scenario file with use: eval at seed kEvalSeedFirst.
-std::vector<SuiteEntry> benchmark_suite(int random_count, bool named);
+/// Which seed range a suite draws from (docs/evaluation.md).
+enum class SeedRange : std::uint8_t { kEvaluation, kDevelopment };
+
+/// `random_count` randomized scenarios with seeds first + 1 ... of `range` and,
+/// when `named`, every scenario file with use: eval at seed `first`.
+std::vector<SuiteEntry> benchmark_suite(int random_count, bool named,
+                                        SeedRange range = SeedRange::kEvaluation);
 
 /// What a scenario looks like, for the breakdowns.
 struct ScenarioTraits {
