@@ -1,5 +1,6 @@
 #include "twinsight/eval/benchmark.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -90,7 +91,10 @@ ScenarioResult run_entry(const SuiteEntry& e, const pipeline::ProcessorConfig& p
   ScenarioResult r;
   r.entry = e;
   r.traits = traits_of(d.scenario);
-  r.rendered = render_cached(d, dir, options.max_frames, options.keep_images);
+  // A moving observer re-renders the static scene every frame (seconds per frame): its
+  // frames are kept as PNG rather than rendered twice.
+  const bool keep_images = options.keep_images || d.scenario.camera_motion.enabled;
+  r.rendered = render_cached(d, dir, options.max_frames, keep_images);
   const dataset::Sequence seq = dataset::load_sequence(dir);
   pipeline::ProcessorConfig cfg = processor;
   cfg.identifier.robot_ids = team_of(seq);  // the team configures its own roster
@@ -99,7 +103,7 @@ ScenarioResult run_entry(const SuiteEntry& e, const pipeline::ProcessorConfig& p
   // Without kept images, the world renders each frame again (deterministic: the same
   // pixels as a written sequence; cheaper than decoding a 720p PNG).
   std::unique_ptr<sim::World> world;
-  if (!options.keep_images) {
+  if (!keep_images) {
     world = std::make_unique<sim::World>(d.scenario, d.seed);
     run.frame_image = [&world](int i) {
       if (world->frame_index() != i) throw std::runtime_error("frames asked for out of order");
@@ -140,10 +144,19 @@ std::vector<ScenarioResult> run_benchmark(const std::vector<SuiteEntry>& suite,
   fs::create_directories(options.cache_dir);
   std::vector<ScenarioResult> results(suite.size());
   std::vector<std::exception_ptr> errors(suite.size());
+  // Work order: scenarios with a moving observer (slow renders) first, so they overlap
+  // the others; results stay in suite order.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < suite.size(); ++i) order.push_back(i);
+  std::stable_partition(order.begin(), order.end(), [&](std::size_t i) {
+    return suite[i].kind == SuiteKind::kNamed &&
+           sim::load_scenario(suite[i].scenario_file).camera_motion.enabled;
+  });
   std::atomic<std::size_t> next{0};
   std::mutex report_mutex;
   auto worker = [&] {
-    for (std::size_t i = next++; i < suite.size(); i = next++) {
+    for (std::size_t k = next++; k < suite.size(); k = next++) {
+      const std::size_t i = order[k];
       try {
         results[i] = run_entry(suite[i], processor, heading_store, options);
         if (options.on_result) {

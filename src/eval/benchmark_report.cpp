@@ -100,17 +100,16 @@ Json figures_json(const Table1& t) {
 }
 
 std::string figures_row(const Table1& t) {
-  const std::string opponents = t.opponent_frames > 0
-                                    ? std::to_string(t.opponent_labelled_frames) + "/" +
-                                          std::to_string(t.opponent_frames)
-                                    : "-";
+  const std::string opponents = t.opponent_frames > 0 ? std::to_string(t.opponent_labelled_frames) +
+                                                            "/" + std::to_string(t.opponent_frames)
+                                                      : "-";
   char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "%.1f %% | %.1f | %.1f %% | %.1f %% / %.1f deg | %.2f %% | %.1f %% (%d) | %d (%.2f) | %s",
-                100 * t.detection_rate(), t.fp_per_1000_frames(), 100 * t.foot_rate(),
-                100 * t.heading_rate(), rad_to_deg(t.heading_mae_rad()),
-                100 * t.ground_median_rel_error(), 100 * t.id_rate(), t.id_frames,
-                t.total_id_switches(), switches_per_1000_robot_frames(t), opponents.c_str());
+  std::snprintf(
+      buf, sizeof buf,
+      "%.1f %% | %.1f | %.1f %% | %.1f %% / %.1f deg | %.2f %% | %.1f %% (%d) | %d (%.2f) | %s",
+      100 * t.detection_rate(), t.fp_per_1000_frames(), 100 * t.foot_rate(), 100 * t.heading_rate(),
+      rad_to_deg(t.heading_mae_rad()), 100 * t.ground_median_rel_error(), 100 * t.id_rate(),
+      t.id_frames, t.total_id_switches(), switches_per_1000_robot_frames(t), opponents.c_str());
   return buf;
 }
 
@@ -133,14 +132,18 @@ BenchmarkReport make_report(const std::vector<ScenarioResult>& results) {
     accumulate(r.random_pooled.pooled, s.table);
   }
   r.worst = {
-      worst_of(random, "detection", [](const Table1& t) { return t.detection_rate(); },
-               [](const Table1& t) { return t.eligible > 0; }),
-      worst_of(random, "foot", [](const Table1& t) { return t.foot_rate(); },
-               [](const Table1& t) { return t.foot_total > 0; }),
-      worst_of(random, "heading", [](const Table1& t) { return t.heading_rate(); },
-               [](const Table1& t) { return t.heading_total > 0; }),
-      worst_of(random, "identification", [](const Table1& t) { return t.id_rate(); },
-               [](const Table1& t) { return t.id_frames > 0; }),
+      worst_of(
+          random, "detection", [](const Table1& t) { return t.detection_rate(); },
+          [](const Table1& t) { return t.eligible > 0; }),
+      worst_of(
+          random, "foot", [](const Table1& t) { return t.foot_rate(); },
+          [](const Table1& t) { return t.foot_total > 0; }),
+      worst_of(
+          random, "heading", [](const Table1& t) { return t.heading_rate(); },
+          [](const Table1& t) { return t.heading_total > 0; }),
+      worst_of(
+          random, "identification", [](const Table1& t) { return t.id_rate(); },
+          [](const Table1& t) { return t.id_frames > 0; }),
   };
   r.by_camera_height = bin_by(random, {0.6, 0.9, 1.2, 1.5}, " m",
                               [](const ScenarioTraits& t) { return t.camera_height_m; });
@@ -167,8 +170,7 @@ std::string range_name(const BenchmarkReport& r) {
 std::string format_report_markdown(const BenchmarkReport& r) {
   std::string md = "## Benchmark suite: " + std::to_string(r.random_pooled.scenarios) +
                    " randomized " + range_name(r) + " scenarios (pooled)\n\n| set | " +
-                   kFiguresHeader +
-                   " |\n|---|---|---|---|---|---|---|---|---|\n";
+                   kFiguresHeader + " |\n|---|---|---|---|---|---|---|---|---|\n";
   md += "| randomized, pooled | " + figures_row(r.random_pooled.pooled) + " |\n\n";
   md += "Worst randomized scenario per figure:\n\n| figure | scenario | value |\n|---|---|---|\n";
   char buf[256];
@@ -178,7 +180,8 @@ std::string format_report_markdown(const BenchmarkReport& r) {
     md += buf;
   }
   md += "\n## Every scenario\n\n| scenario | robots (opponents) | camera height | light | h-fov | ";
-  md += std::string(kFiguresHeader) + " | ms/frame |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md += std::string(kFiguresHeader) +
+        " | ms/frame |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ScenarioResult& s : r.scenarios) {
     std::snprintf(buf, sizeof buf, "| %s%s | %d (%d) | %.2f m | %.2f | %.0f deg | ",
                   s.entry.name.c_str(), s.entry.kind == SuiteKind::kNamed ? " (named)" : "",
@@ -200,8 +203,10 @@ std::string format_report_markdown(const BenchmarkReport& r) {
   groups("camera height", r.by_camera_height);
   groups("light level", r.by_light_level);
   groups("robot count", r.by_robot_count);
-  md += "\n## By distance (randomized, counted robots)\n\n| distance | robots | detection | foot <= 8 "
-        "px | heading < 18 deg |\n|---|---|---|---|---|\n";
+  md +=
+      "\n## By distance (randomized, counted robots)\n\n| distance | robots | detection | foot <= "
+      "8 "
+      "px | heading < 18 deg |\n|---|---|---|---|---|\n";
   for (const DistanceBand& b : r.by_distance) {
     std::snprintf(buf, sizeof buf, "| %.0f-%.0f m | %d | %.1f %% | %.1f %% | %.1f %% |\n", b.min_m,
                   b.max_m, b.counted, pct(b.detected, b.counted), pct(b.foot_ok, b.foot_total),
@@ -247,7 +252,9 @@ std::string format_report_json(const BenchmarkReport& r) {
   groups("robot_count", r.by_robot_count);
   for (const DistanceBand& b : r.by_distance) {
     j["breakdowns"]["distance"].push_back(
-        Json{{"min_m", b.min_m}, {"max_m", b.max_m}, {"counted", b.counted},
+        Json{{"min_m", b.min_m},
+             {"max_m", b.max_m},
+             {"counted", b.counted},
              {"detection_rate", pct(b.detected, b.counted) / 100},
              {"foot_rate", pct(b.foot_ok, b.foot_total) / 100},
              {"heading_rate", pct(b.heading_ok, b.heading_total) / 100}});
@@ -265,8 +272,10 @@ cv::Mat render_report_png(const BenchmarkReport& r) {
   const cv::Scalar colors[] = {{178, 114, 0}, {0, 140, 230}, {60, 160, 60}, {40, 40, 200}};
   const char* names[] = {"detection", "foot", "heading", "identification"};
   const std::function<double(const Table1&)> rates[] = {
-      [](const Table1& t) { return t.detection_rate(); }, [](const Table1& t) { return t.foot_rate(); },
-      [](const Table1& t) { return t.heading_rate(); }, [](const Table1& t) { return t.id_rate(); }};
+      [](const Table1& t) { return t.detection_rate(); },
+      [](const Table1& t) { return t.foot_rate(); },
+      [](const Table1& t) { return t.heading_rate(); },
+      [](const Table1& t) { return t.id_rate(); }};
   for (int k = 0; k < 4; ++k) {
     plot::Series s{names[k], plot::SeriesKind::kLineWithDots, {}, {}, colors[k], 1, 3};
     for (std::size_t i = 0; i < r.scenarios.size(); ++i) {

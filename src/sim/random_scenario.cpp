@@ -27,7 +27,9 @@ std::string num(double v, int decimals = 3) {
 class Draw {
  public:
   Draw(std::uint64_t seed, std::uint64_t part) : rng_(derive_seed(seed, 100 + part, 0)) {}
-  double uniform(const Range& r) { return std::uniform_real_distribution<double>(r.min, r.max)(rng_); }
+  double uniform(const Range& r) {
+    return std::uniform_real_distribution<double>(r.min, r.max)(rng_);
+  }
   double uniform(double a, double b) { return uniform(Range{a, b}); }
   int integer(const Range& r) {
     const auto lo = static_cast<int>(std::ceil(r.min)), hi = static_cast<int>(std::floor(r.max));
@@ -44,7 +46,7 @@ class Draw {
 /// axis-aligned play area lies in front of it), plus a little yaw.
 struct View {
   double x_m = 0.0, y_m = 0.0;
-  double axis_rad = 0.0;     ///< 0, pi/2, pi or -pi/2.
+  double axis_rad = 0.0;  ///< 0, pi/2, pi or -pi/2.
   double half_fov_rad = 0.8;
   /// Camera-local (forward, left) to field coordinates.
   [[nodiscard]] std::pair<double, double> to_field(double fwd_m, double left_m) const {
@@ -146,8 +148,8 @@ std::string scene_text(const RandomRanges& R, Draw& d, const View& view) {
     const auto p1 = view.to_field(fwd + d.uniform(-0.5, 0.5), d.uniform(-0.8, 0.8));
     const auto p2 = view.to_field(fwd + d.uniform(-0.5, 0.5), -lat);
     s << "  referee: {enabled: true, path_m: [" << num(p0.first, 2) << ", " << num(p0.second, 2)
-      << ", " << num(p1.first, 2) << ", " << num(p1.second, 2) << ", " << num(p2.first, 2)
-      << ", " << num(p2.second, 2) << "], start_s: " << num(d.uniform(0.0, 5.0), 2)
+      << ", " << num(p1.first, 2) << ", " << num(p1.second, 2) << ", " << num(p2.first, 2) << ", "
+      << num(p2.second, 2) << "], start_s: " << num(d.uniform(0.0, 5.0), 2)
       << ", speed_mps: " << num(d.uniform(0.6, 1.3), 2)
       << ", pause_s: " << num(d.uniform(0.0, 3.0), 2) << "}\n";
   }
@@ -184,23 +186,28 @@ std::string script_text(Draw& d, const View& view, double duration_s) {
     const auto p = view.to_field(d.uniform(f0, f1), d.uniform(-1.6, 1.6));
     return "x_m: " + num(p.first, 2) + ", y_m: " + num(p.second, 2);
   };
-  const std::string rest = "      - {action: random, duration_s: " + num(duration_s + 30, 0) + "}\n";
+  const std::string rest =
+      "      - {action: random, duration_s: " + num(duration_s + 30, 0) + "}\n";
   const double u = d.uniform(0.0, 1.0);
   std::ostringstream s;
   s << "    script:\n";
   if (u < 0.4) {
     // random walk only
   } else if (u < 0.6) {
-    s << "      - {action: walk_to, " << pt(1.5, 5.0) << ", speed_mps: " << num(d.uniform(0.15, 0.3), 2) << "}\n"
+    s << "      - {action: walk_to, " << pt(1.5, 5.0)
+      << ", speed_mps: " << num(d.uniform(0.15, 0.3), 2) << "}\n"
       << "      - {action: turn, heading_deg: " << num(d.uniform(-180, 180), 0) << "}\n"
-      << "      - {action: walk_to, " << pt(1.5, 5.0) << ", speed_mps: " << num(d.uniform(0.15, 0.3), 2) << "}\n";
+      << "      - {action: walk_to, " << pt(1.5, 5.0)
+      << ", speed_mps: " << num(d.uniform(0.15, 0.3), 2) << "}\n";
   } else if (u < 0.72) {
     s << "      - {action: random, duration_s: " << num(d.uniform(0.5, 4.0), 2) << "}\n"
       << "      - {action: fall, direction: " << (d.chance(0.5) ? "front" : "back")
       << ", lie_s: " << num(d.uniform(1.0, 3.0), 2) << "}\n";
   } else if (u < 0.84) {
-    s << "      - {action: kick}\n      - {action: side_step, distance_m: " << num(d.uniform(-0.6, 0.6), 2)
-      << ", speed_mps: 0.1}\n      - {action: turn, heading_deg: " << num(d.uniform(-180, 180), 0) << "}\n";
+    s << "      - {action: kick}\n      - {action: side_step, distance_m: "
+      << num(d.uniform(-0.6, 0.6), 2)
+      << ", speed_mps: 0.1}\n      - {action: turn, heading_deg: " << num(d.uniform(-180, 180), 0)
+      << "}\n";
   } else {  // leave the view sideways and come back
     const auto out = view.to_field(d.uniform(2.0, 4.0), (d.chance(0.5) ? 1 : -1) * 4.0);
     s << "      - {action: walk_to, x_m: " << num(out.first, 2) << ", y_m: " << num(out.second, 2)
@@ -242,9 +249,9 @@ std::string robots_text(const RandomRanges& R, Draw& d, const View& view, int ow
     const bool opp = i >= own;
     const int id = opp ? 11 + (i - own) : own_ids[static_cast<std::size_t>(i)];
     const double heading = pair && i <= 1 ? heading0 : d.uniform(-180.0, 180.0);
-    s << "  - id: " << id << "\n    team: " << (opp ? "opponent" : "own") << "\n    x_m: "
-      << num(p.first, 2) << "\n    y_m: " << num(p.second, 2) << "\n    heading_deg: "
-      << num(heading, 0) << "\n    area_m: " << area << "\n";
+    s << "  - id: " << id << "\n    team: " << (opp ? "opponent" : "own")
+      << "\n    x_m: " << num(p.first, 2) << "\n    y_m: " << num(p.second, 2)
+      << "\n    heading_deg: " << num(heading, 0) << "\n    area_m: " << area << "\n";
     if (pair && i <= 1) {
       const auto t = view.to_field(fwd + d.uniform(-1.0, 1.0), lat + d.uniform(-0.3, 0.3));
       s << "    script:\n      - {action: walk_to, x_m: " << num(t.first, 2)
@@ -311,7 +318,8 @@ std::string draw_random_scenario_yaml(const RandomRanges& R, std::uint64_t seed,
   std::vector<int> own_ids(ids.begin(), ids.begin() + own);
   std::sort(own_ids.begin(), own_ids.end());
   std::ostringstream s;
-  s << "# Drawn by twinsight sim --random --seed " << seed << " (docs/sim.md, Randomized scenarios).\n"
+  s << "# Drawn by twinsight sim --random --seed " << seed
+    << " (docs/sim.md, Randomized scenarios).\n"
     << "name: random_" << seed << "\nuse: " << (use == ScenarioUse::kTrain ? "train" : "eval")
     << "\nduration_s: " << num(R.duration_s, 2) << "\nfps: 30\nseed: " << seed << "\n"
     << camera << lighting_text(R, light) << effects_text(R, fx) << scene_text(R, scene, view)

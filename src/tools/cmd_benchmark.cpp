@@ -1,13 +1,12 @@
 // `twinsight benchmark`: the benchmark suite (eval/benchmark.hpp): renders the
 // randomized evaluation scenarios and the named eval scenarios into a cache,
 // scores them with the chain of one config, prints and writes the report.
-#include <opencv2/core/utility.hpp>
-
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core/utility.hpp>
 #include <string>
 
 #include "twinsight/daemon/app_config.hpp"

@@ -66,9 +66,9 @@ TEST(RandomScenario, DrawsStayInsideTheDocumentedRanges) {
 }
 
 TEST(RandomScenario, RandomBlockNarrowsTheRanges) {
-  const std::string path = write_temp(
-      "random_block_test.yaml",
-      "name: six\nuse: train\nrandom: {robots: [6, 6], opponents: [0, 0], camera_height_m: [1.4, 1.4]}\n");
+  const std::string path = write_temp("random_block_test.yaml",
+                                      "name: six\nuse: train\nrandom: {robots: [6, 6], opponents: "
+                                      "[0, 0], camera_height_m: [1.4, 1.4]}\n");
   ASSERT_TRUE(is_random_scenario_file(path));
   ScenarioUse use = ScenarioUse::kEval;
   const RandomRanges r = load_random_ranges(path, use);
@@ -103,17 +103,19 @@ TEST(RandomScenario, WrittenYamlRendersTheSameFrames) {
     const SimFrame fa = a.step(), fb = b.step();
     ASSERT_EQ(cv::norm(fa.bgr, fb.bgr, cv::NORM_INF), 0.0) << "frame " << i;
     ASSERT_EQ(fa.robots.size(), fb.robots.size());
-    for (std::size_t k = 0; k < fa.robots.size(); ++k) EXPECT_EQ(fa.robots[k].box, fb.robots[k].box);
+    for (std::size_t k = 0; k < fa.robots.size(); ++k)
+      EXPECT_EQ(fa.robots[k].box, fb.robots[k].box);
   }
 }
 
 Scenario two_robots(const std::string& team2) {
-  return parse_scenario(config::Map::load_string(
-      "camera: {x_m: -3, height_m: 1.0, pitch_deg: 18}\n"
-      "robots:\n"
-      "  - {id: 1, x_m: 0.0, y_m: 0.6, heading_deg: 90}\n"
-      "  - {id: 2, team: " + team2 + ", x_m: 0.0, y_m: -0.6, heading_deg: 90}\n",
-      "two.yaml"));
+  return parse_scenario(
+      config::Map::load_string("camera: {x_m: -3, height_m: 1.0, pitch_deg: 18}\n"
+                               "robots:\n"
+                               "  - {id: 1, x_m: 0.0, y_m: 0.6, heading_deg: 90}\n"
+                               "  - {id: 2, team: " +
+                                   team2 + ", x_m: 0.0, y_m: -0.6, heading_deg: 90}\n",
+                               "two.yaml"));
 }
 
 TEST(Opponents, SendNoHeadings) {

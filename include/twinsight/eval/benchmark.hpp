@@ -29,7 +29,7 @@ enum class SuiteKind : std::uint8_t { kRandom, kNamed };
 
 /// One scenario of the suite.
 struct SuiteEntry {
-  std::string name;           ///< Cache folder name: random_<seed> or the named scenario.
+  std::string name;  ///< Cache folder name: random_<seed> or the named scenario.
   SuiteKind kind = SuiteKind::kRandom;
   std::uint64_t seed = 0;
   std::string scenario_file;  ///< Named scenarios: their YAML file.
@@ -66,10 +66,11 @@ struct BenchmarkOptions {
   /// runs; a scenario whose drawn YAML changed is written again).
   std::string cache_dir;
   /// Also keep the frames as PNG (for looking at them); without, the world renders each
-  /// frame again while it is scored, which costs less than decoding the PNG.
+  /// frame again while it is scored, which costs less than decoding the PNG (scenarios
+  /// with a moving observer, whose renders cost seconds, always keep them).
   bool keep_images = false;
-  int jobs = 2;               ///< Threads rendering and scoring scenarios.
-  int max_frames = -1;        ///< Per scenario; -1 all (a short run is a smoke test only).
+  int jobs = 2;         ///< Threads rendering and scoring scenarios.
+  int max_frames = -1;  ///< Per scenario; -1 all (a short run is a smoke test only).
   /// Called when a scenario is done (from the worker thread; serialized by run_benchmark).
   std::function<void(const ScenarioResult&)> on_result;
 };

@@ -34,7 +34,7 @@ struct DistanceBand {
 };
 
 struct BenchmarkReport {
-  GroupFigures random_pooled;  ///< The randomized (evaluation-seed) scenarios, pooled.
+  GroupFigures random_pooled;    ///< The randomized (evaluation-seed) scenarios, pooled.
   std::vector<WorstCase> worst;  ///< Over the randomized scenarios.
   std::vector<GroupFigures> by_camera_height, by_light_level, by_robot_count;
   std::vector<DistanceBand> by_distance;  ///< Randomized scenarios' counted robots.

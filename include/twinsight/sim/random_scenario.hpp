@@ -39,8 +39,8 @@ struct RandomRanges {
   Range carpet_texture{0.5, 1.8};
   Range carpet_wear{0.0, 2.5};
   Range line_width_m{0.04, 0.12};
-  Range robots{1.0, 6.0};      ///< All robots on the field, teammates and opponents.
-  Range opponents{0.0, 2.0};   ///< At most robots - 1.
+  Range robots{1.0, 6.0};     ///< All robots on the field, teammates and opponents.
+  Range opponents{0.0, 2.0};  ///< At most robots - 1.
   Range noise_sigma{1.0, 6.0};
   Range motion_blur_prob{0.0, 0.15};
   Range jpeg_quality{65.0, 95.0};  ///< When JPEG is on (half of the draws).
