@@ -274,34 +274,45 @@ Range read_range(const config::Map& m, const std::string& key, Range r, double l
   return {v[0], v[1]};
 }
 
+/// One key of a `random:` block: its member and the hard limits of its range.
+struct RangeKey {
+  const char* key;
+  Range RandomRanges::*member;
+  double lo, hi;
+};
+
+constexpr RangeKey kRangeKeys[] = {
+    {"camera_height_m", &RandomRanges::camera_height_m, 0.3, 2.5},
+    {"camera_pitch_deg", &RandomRanges::camera_pitch_deg, 0.0, 50.0},
+    {"camera_roll_deg", &RandomRanges::camera_roll_deg, -10.0, 10.0},
+    {"horizontal_fov_deg", &RandomRanges::horizontal_fov_deg, 40.0, 130.0},
+    {"distortion_k1", &RandomRanges::distortion_k1, -0.2, 0.2},
+    {"light_level", &RandomRanges::light_level, 0.2, 2.5},
+    {"color_temperature_k", &RandomRanges::color_temperature_k, 2000.0, 12000.0},
+    {"flicker_amplitude", &RandomRanges::flicker_amplitude, 0.0, 0.5},
+    {"sun_patches", &RandomRanges::sun_patches, 0.0, 8.0},
+    {"grass_hue_shift", &RandomRanges::grass_hue_shift, -1.0, 1.0},
+    {"grass_saturation", &RandomRanges::grass_saturation, 0.0, 2.0},
+    {"carpet_texture", &RandomRanges::carpet_texture, 0.0, 3.0},
+    {"carpet_wear", &RandomRanges::carpet_wear, 0.0, 3.0},
+    {"line_width_m", &RandomRanges::line_width_m, 0.01, 0.2},
+    {"robots", &RandomRanges::robots, 1.0, 6.0},
+    {"opponents", &RandomRanges::opponents, 0.0, 5.0},
+    {"noise_sigma", &RandomRanges::noise_sigma, 0.0, 40.0},
+    {"motion_blur_prob", &RandomRanges::motion_blur_prob, 0.0, 1.0},
+    {"jpeg_quality", &RandomRanges::jpeg_quality, 1.0, 100.0},
+    {"loss_prob", &RandomRanges::loss_prob, 0.0, 1.0},
+    {"latency_ms", &RandomRanges::latency_ms, 0.0, 2000.0},
+    {"outage_s", &RandomRanges::outage_s, 0.0, 600.0},
+    {"clock_offset_ms", &RandomRanges::clock_offset_ms, 0.0, 1e7},
+};
+
 }  // namespace
 
 RandomRanges parse_random_ranges(const config::Map& m) {
   RandomRanges r;
   m.read("duration_s", r.duration_s, 1.0, 600.0);
-  r.camera_height_m = read_range(m, "camera_height_m", r.camera_height_m, 0.3, 2.5);
-  r.camera_pitch_deg = read_range(m, "camera_pitch_deg", r.camera_pitch_deg, 0.0, 50.0);
-  r.camera_roll_deg = read_range(m, "camera_roll_deg", r.camera_roll_deg, -10.0, 10.0);
-  r.horizontal_fov_deg = read_range(m, "horizontal_fov_deg", r.horizontal_fov_deg, 40.0, 130.0);
-  r.distortion_k1 = read_range(m, "distortion_k1", r.distortion_k1, -0.2, 0.2);
-  r.light_level = read_range(m, "light_level", r.light_level, 0.2, 2.5);
-  r.color_temperature_k = read_range(m, "color_temperature_k", r.color_temperature_k, 2000, 12000);
-  r.flicker_amplitude = read_range(m, "flicker_amplitude", r.flicker_amplitude, 0.0, 0.5);
-  r.sun_patches = read_range(m, "sun_patches", r.sun_patches, 0.0, 8.0);
-  r.grass_hue_shift = read_range(m, "grass_hue_shift", r.grass_hue_shift, -1.0, 1.0);
-  r.grass_saturation = read_range(m, "grass_saturation", r.grass_saturation, 0.0, 2.0);
-  r.carpet_texture = read_range(m, "carpet_texture", r.carpet_texture, 0.0, 3.0);
-  r.carpet_wear = read_range(m, "carpet_wear", r.carpet_wear, 0.0, 3.0);
-  r.line_width_m = read_range(m, "line_width_m", r.line_width_m, 0.01, 0.2);
-  r.robots = read_range(m, "robots", r.robots, 1.0, 6.0);
-  r.opponents = read_range(m, "opponents", r.opponents, 0.0, 5.0);
-  r.noise_sigma = read_range(m, "noise_sigma", r.noise_sigma, 0.0, 40.0);
-  r.motion_blur_prob = read_range(m, "motion_blur_prob", r.motion_blur_prob, 0.0, 1.0);
-  r.jpeg_quality = read_range(m, "jpeg_quality", r.jpeg_quality, 1.0, 100.0);
-  r.loss_prob = read_range(m, "loss_prob", r.loss_prob, 0.0, 1.0);
-  r.latency_ms = read_range(m, "latency_ms", r.latency_ms, 0.0, 2000.0);
-  r.outage_s = read_range(m, "outage_s", r.outage_s, 0.0, 600.0);
-  r.clock_offset_ms = read_range(m, "clock_offset_ms", r.clock_offset_ms, 0.0, 1e7);
+  for (const RangeKey& k : kRangeKeys) r.*k.member = read_range(m, k.key, r.*k.member, k.lo, k.hi);
   m.finish();
   return r;
 }
