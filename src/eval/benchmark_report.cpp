@@ -18,15 +18,20 @@ constexpr double kFootTolerancePx = 8.0;
 const double kHeadingToleranceRad = deg_to_rad(18.0);
 
 /// Bins of a scenario trait: [edges[i], edges[i+1]), the last bin closed.
-std::vector<GroupFigures> bin_by(const std::vector<ScenarioResult>& results,
-                                 const std::vector<double>& edges, const std::string& unit,
-                                 const std::function<double(const ScenarioTraits&)>& trait) {
+std::vector<GroupFigures> labelled_bins(const std::vector<double>& edges, const std::string& unit) {
   std::vector<GroupFigures> bins(edges.size() - 1);
   for (std::size_t b = 0; b + 1 < edges.size(); ++b) {
     char label[96];
     std::snprintf(label, sizeof label, "%g-%g%s", edges[b], edges[b + 1], unit.c_str());
     bins[b].label = label;
   }
+  return bins;
+}
+
+/// Scenarios binned by a trait in bins [edges[i], edges[i+1]), the last bin closed.
+std::vector<GroupFigures> bin_by(const std::vector<ScenarioResult>& results,
+                                 std::vector<GroupFigures> bins, const std::vector<double>& edges,
+                                 const std::function<double(const ScenarioTraits&)>& trait) {
   for (const ScenarioResult& r : results) {
     const double v = trait(r.traits);
     for (std::size_t b = 0; b + 1 < edges.size(); ++b) {
@@ -145,11 +150,16 @@ BenchmarkReport make_report(const std::vector<ScenarioResult>& results) {
           random, "identification", [](const Table1& t) { return t.id_rate(); },
           [](const Table1& t) { return t.id_frames > 0; }),
   };
-  r.by_camera_height = bin_by(random, {0.6, 0.9, 1.2, 1.5}, " m",
+  const std::vector<double> heights{0.6, 0.9, 1.2, 1.5}, light{0.5, 0.8, 1.1, 1.4};
+  r.by_camera_height = bin_by(random, labelled_bins(heights, " m"), heights,
                               [](const ScenarioTraits& t) { return t.camera_height_m; });
-  r.by_light_level = bin_by(random, {0.5, 0.8, 1.1, 1.4}, "",
+  r.by_light_level = bin_by(random, labelled_bins(light, ""), light,
                             [](const ScenarioTraits& t) { return t.light_level; });
-  r.by_robot_count = bin_by(random, {1, 3, 5, 6}, " robots",
+  std::vector<GroupFigures> counts(3);
+  counts[0].label = "1-2 robots";
+  counts[1].label = "3-4 robots";
+  counts[2].label = "5-6 robots";
+  r.by_robot_count = bin_by(random, counts, {1, 3, 5, 6},
                             [](const ScenarioTraits& t) { return double(t.robots); });
   r.by_distance = distance_bands(r.random_pooled.pooled);
   return r;
