@@ -104,18 +104,26 @@ Json figures_json(const Table1& t) {
               {"opponent_mislabel_rate", t.opponent_mislabel_rate()}};
 }
 
+/// "12.3 %" of a rate over n > 0 cases, "- (n = 0)" when there is no case.
+std::string rate_text(double rate, int n) {
+  if (n == 0) return "- (n = 0)";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f %%", 100 * rate);
+  return buf;
+}
+
 std::string figures_row(const Table1& t) {
   const std::string opponents = t.opponent_frames > 0 ? std::to_string(t.opponent_labelled_frames) +
                                                             "/" + std::to_string(t.opponent_frames)
                                                       : "-";
   char buf[512];
   std::snprintf(
-      buf, sizeof buf,
-      "%.1f %% | %.1f | %.1f %% | %.1f %% / %.1f deg | %.2f %% | %.1f %% (%d) | %d (%.2f) | %s",
-      100 * t.detection_rate(), t.fp_per_1000_frames(), 100 * t.foot_rate(), 100 * t.heading_rate(),
-      rad_to_deg(t.heading_mae_rad()), 100 * t.ground_median_rel_error(), 100 * t.id_rate(),
-      t.id_frames, t.total_id_switches(), switches_per_1000_robot_frames(t), opponents.c_str());
-  return buf;
+      buf, sizeof buf, " | %.1f | %s | %s / %.1f deg | %.2f %% | %s (%d) | %d (%.2f) | %s",
+      t.fp_per_1000_frames(), rate_text(t.foot_rate(), t.foot_total).c_str(),
+      rate_text(t.heading_rate(), t.heading_total).c_str(), rad_to_deg(t.heading_mae_rad()),
+      100 * t.ground_median_rel_error(), rate_text(t.id_rate(), t.id_frames).c_str(), t.id_frames,
+      t.total_id_switches(), switches_per_1000_robot_frames(t), opponents.c_str());
+  return rate_text(t.detection_rate(), t.eligible) + buf;
 }
 
 const char* kFiguresHeader =
