@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "twinsight/core/angle.hpp"
@@ -289,11 +290,13 @@ cv::Mat render_report_png(const BenchmarkReport& r) {
   per.y.max = 100.0;
   const cv::Scalar colors[] = {{178, 114, 0}, {0, 140, 230}, {60, 160, 60}, {40, 40, 200}};
   const char* names[] = {"detection", "foot", "heading", "identification"};
+  // A rate over no case is NaN: not drawn.
+  auto rate = [](double r, int n) { return n > 0 ? r : std::numeric_limits<double>::quiet_NaN(); };
   const std::function<double(const Table1&)> rates[] = {
-      [](const Table1& t) { return t.detection_rate(); },
-      [](const Table1& t) { return t.foot_rate(); },
-      [](const Table1& t) { return t.heading_rate(); },
-      [](const Table1& t) { return t.id_rate(); }};
+      [&](const Table1& t) { return rate(t.detection_rate(), t.eligible); },
+      [&](const Table1& t) { return rate(t.foot_rate(), t.foot_total); },
+      [&](const Table1& t) { return rate(t.heading_rate(), t.heading_total); },
+      [&](const Table1& t) { return rate(t.id_rate(), t.id_frames); }};
   for (int k = 0; k < 4; ++k) {
     plot::Series s{names[k], plot::SeriesKind::kLineWithDots, {}, {}, colors[k], 1, 3};
     for (std::size_t i = 0; i < r.scenarios.size(); ++i) {
