@@ -143,6 +143,7 @@ identifier:                   # heading matching (docs/identification.md)
   evidence_time_constant_s: 3 # long-term heading evidence per tracklet and robot, s, [0, 3600]; 0 off
   bind_confirm_frames: 3      # a new binding must win this many frames in a row, frames, [1, 1000]
   stale_heading_gate_rad: 1.0 # stale stream: refuse hold/rebind when seen headings differ this much from the last broadcast, rad, [0, pi]
+  max_mean_heading_error_rad: 0.6  # heading gate: a pair whose mean seen-vs-broadcast heading error exceeds this is not labelled, rad, [0, pi]
   encounter_overlap: 0.3      # overlapping tracklets withhold labels until headings confirm them, share of the smaller box, [0, 1]; 0 off
 
 heading_store:                # received headings per robot (docs/nimbro.md)
