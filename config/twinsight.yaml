@@ -63,9 +63,6 @@ detector:                     # HOG-feature AdaBoost cascade (docs/detector.md)
   nms_iou: 0.4                # windows grouped / boxes suppressed above this IoU, [0, 1]
   min_neighbors: 2            # raw windows needed for a detection, [1, 1000]
   min_score: 0                # detections with a lower score are dropped, [-1e9, 1e9]
-  scan_from_lens: false       # [restart] lower min_window_h_px to the window of a robot_height_m robot scan_max_distance_m away through the calibrated lens (wide lenses)
-  robot_height_m: 0.92        # [restart] standing robot, ground to head top, metres, [0.1, 5]
-  scan_max_distance_m: 6.5    # [restart] farthest robot the scan must find, metres, [0.5, 100]
 
 heading:                      # heading SVM (docs/heading_foot_geometry.md)
   enabled: true               # [restart] false: no heading estimation (identification by position only)

@@ -10,20 +10,6 @@
 
 namespace twinsight::detect {
 
-double lens_min_window_h_px(const CascadeModel& model, double fy_px, double robot_height_m,
-                            double distance_m) {
-  return robot_height_m * fy_px / distance_m * model.window_h_px / model.box_h_px;
-}
-
-DetectorConfig with_lens_range(const DetectorConfig& cfg, const CascadeModel& model, double fy_px) {
-  DetectorConfig out = cfg;
-  if (!cfg.scan_from_lens) return out;
-  out.min_window_h_px = std::min(
-      cfg.min_window_h_px,
-      lens_min_window_h_px(model, fy_px, cfg.robot_height_m, cfg.scan_max_distance_m));
-  return out;
-}
-
 DetectorConfig parse_detector_config(const config::Map& m) {
   DetectorConfig c;
   m.read("model_path", c.model_path);
@@ -39,9 +25,6 @@ DetectorConfig parse_detector_config(const config::Map& m) {
   m.read("nms_iou", c.nms_iou, 0.0, 1.0);
   m.read("min_neighbors", c.min_neighbors, 1, 1000);
   m.read("min_score", c.min_score, -1e9, 1e9);
-  m.read("scan_from_lens", c.scan_from_lens);
-  m.read("robot_height_m", c.robot_height_m, 0.1, 5.0);
-  m.read("scan_max_distance_m", c.scan_max_distance_m, 0.5, 100.0);
   if (c.max_window_h_px < c.min_window_h_px) {
     m.fail("max_window_h_px", "a value >= min_window_h_px");
   }

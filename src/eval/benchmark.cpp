@@ -31,19 +31,9 @@ std::string read_text(const std::string& path) {
 }
 
 /// The scenario of an entry and the YAML text that defines it.
-struct DrawnScenario {
-  sim::Scenario scenario;
-  std::string yaml;
-  std::uint64_t seed = 0;
-};
-
-DrawnScenario scenario_of(const SuiteEntry& e) {
-  if (e.kind == SuiteKind::kNamed) {
-    return {sim::load_scenario(e.scenario_file), read_text(e.scenario_file), e.seed};
-  }
-  const sim::RandomRanges ranges;
-  return {sim::draw_random_scenario(ranges, e.seed, sim::ScenarioUse::kEval),
-          sim::draw_random_scenario_yaml(ranges, e.seed, sim::ScenarioUse::kEval), e.seed};
+sim::ScenarioSource scenario_of(const SuiteEntry& e) {
+  if (e.kind == SuiteKind::kNamed) return sim::load_scenario_source(e.scenario_file, e.seed);
+  return sim::draw_random_scenario({}, e.seed, sim::ScenarioUse::kEval);
 }
 
 ScenarioTraits traits_of(const sim::Scenario& s) {
@@ -62,8 +52,8 @@ std::string complete_marker(int frames) { return "frames: " + std::to_string(fra
 
 /// Writes `d`'s sequence (truth, broadcasts, camera; images only with `keep_images`)
 /// into `dir` unless the cache holds exactly this scenario; true when written.
-bool render_cached(const DrawnScenario& d, const std::string& dir, int max_frames,
-                   bool keep_images) {
+bool render_cached(const sim::ScenarioSource& d, std::uint64_t seed, const std::string& dir,
+                   int max_frames, bool keep_images) {
   const int all = d.scenario.frame_count();
   const int n = max_frames < 0 ? all : std::min(max_frames, all);
   const std::string marker = dir + "/.complete";
@@ -73,9 +63,9 @@ bool render_cached(const DrawnScenario& d, const std::string& dir, int max_frame
     return false;
   }
   fs::remove_all(dir);
-  sim::World world(d.scenario, d.seed);
+  sim::World world(d.scenario, seed);
   {
-    sim::SequenceWriter writer(dir, world, d.seed,
+    sim::SequenceWriter writer(dir, world, seed,
                                sim::SequenceWriterOptions{1, keep_images, d.yaml});
     for (int i = 0; i < n; ++i) writer.write(world.step());
   }
@@ -86,7 +76,7 @@ bool render_cached(const DrawnScenario& d, const std::string& dir, int max_frame
 ScenarioResult run_entry(const SuiteEntry& e, const pipeline::ProcessorConfig& processor,
                          const net::HeadingStoreConfig& heading_store,
                          const BenchmarkOptions& options) {
-  const DrawnScenario d = scenario_of(e);
+  const sim::ScenarioSource d = scenario_of(e);
   const std::string dir = options.cache_dir + "/" + e.name;
   ScenarioResult r;
   r.entry = e;
@@ -94,7 +84,7 @@ ScenarioResult run_entry(const SuiteEntry& e, const pipeline::ProcessorConfig& p
   // A moving observer re-renders the static scene every frame (seconds per frame): its
   // frames are kept as PNG rather than rendered twice.
   const bool keep_images = options.keep_images || d.scenario.camera_motion.enabled;
-  r.rendered = render_cached(d, dir, options.max_frames, keep_images);
+  r.rendered = render_cached(d, e.seed, dir, options.max_frames, keep_images);
   const dataset::Sequence seq = dataset::load_sequence(dir);
   pipeline::ProcessorConfig cfg = processor;
   cfg.identifier.robot_ids = team_of(seq);  // the team configures its own roster
@@ -104,7 +94,7 @@ ScenarioResult run_entry(const SuiteEntry& e, const pipeline::ProcessorConfig& p
   // pixels as a written sequence; cheaper than decoding a 720p PNG).
   std::unique_ptr<sim::World> world;
   if (!keep_images) {
-    world = std::make_unique<sim::World>(d.scenario, d.seed);
+    world = std::make_unique<sim::World>(d.scenario, e.seed);
     run.frame_image = [&world](int i) {
       if (world->frame_index() != i) throw std::runtime_error("frames asked for out of order");
       return world->step().bgr;
@@ -124,7 +114,7 @@ std::vector<SuiteEntry> benchmark_suite(int random_count, bool named, SeedRange 
   std::vector<SuiteEntry> suite;
   for (int i = 1; i <= random_count; ++i) {
     const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
-    suite.push_back({"random_" + std::to_string(seed), SuiteKind::kRandom, seed, ""});
+    suite.push_back({"random_" + std::to_string(seed), SuiteKind::kRandom, seed, "", false});
   }
   if (!named) return suite;
   for (const std::string& file : sim::scenario_files()) {
@@ -132,7 +122,7 @@ std::vector<SuiteEntry> benchmark_suite(int random_count, bool named, SeedRange 
     const sim::Scenario s = sim::load_scenario(file);
     if (s.use != sim::ScenarioUse::kEval) continue;
     const std::string name = range == SeedRange::kEvaluation ? s.name : s.name + "_dev";
-    suite.push_back({name, SuiteKind::kNamed, first, file});
+    suite.push_back({name, SuiteKind::kNamed, first, file, s.camera_motion.enabled});
   }
   return suite;
 }
@@ -148,10 +138,8 @@ std::vector<ScenarioResult> run_benchmark(const std::vector<SuiteEntry>& suite,
   // the others; results stay in suite order.
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < suite.size(); ++i) order.push_back(i);
-  std::stable_partition(order.begin(), order.end(), [&](std::size_t i) {
-    return suite[i].kind == SuiteKind::kNamed &&
-           sim::load_scenario(suite[i].scenario_file).camera_motion.enabled;
-  });
+  std::stable_partition(order.begin(), order.end(),
+                        [&](std::size_t i) { return suite[i].moving_observer; });
   std::atomic<std::size_t> next{0};
   std::mutex report_mutex;
   auto worker = [&] {

@@ -30,10 +30,6 @@ int locked_svm_save(const std::string& path, const svm_model* model) {
   return svm_save_model(path.c_str(), model);
 }
 
-}  // namespace
-
-namespace {
-
 std::string strip_suffix(const std::string& path) {
   for (const char* ext : {".svm", ".yaml"}) {
     const std::string e = ext;

@@ -13,20 +13,14 @@ geometry::CameraModel load_camera(const geometry::CameraConfig& cfg) {
       geometry::CameraCalibration::load(resolve_data_path(cfg.calibration_file)), cfg.pose());
 }
 
-/// The detector of `cfg`, its scan range from the lens of `camera` when scan_from_lens is on.
-std::unique_ptr<detect::Detector> load_detector(const detect::DetectorConfig& cfg,
-                                                const geometry::CameraConfig& camera) {
+std::unique_ptr<detect::Detector> load_detector(const detect::DetectorConfig& cfg) {
   detect::DetectorConfig resolved = cfg;
   if (!resolved.model_path.empty()) resolved.model_path = resolve_data_path(resolved.model_path);
   auto made = detect::Detector::create(resolved);
   if (auto* st = std::get_if<Status>(&made)) {
     throw std::runtime_error("detector model: " + st->message);
   }
-  auto& d = std::get<detect::Detector>(made);
-  if (!cfg.scan_from_lens) return std::make_unique<detect::Detector>(std::move(d));
-  const double fy = geometry::CameraCalibration::load(resolve_data_path(camera.calibration_file))
-                        .camera_matrix(1, 1);
-  return std::make_unique<detect::Detector>(d.model(), detect::with_lens_range(resolved, d.model(), fy));
+  return std::make_unique<detect::Detector>(std::move(std::get<detect::Detector>(made)));
 }
 
 ident::IdentifierConfig with_image_diagonal(ident::IdentifierConfig c, cv::Size size) {
@@ -92,7 +86,7 @@ bool StoreLookup::is_stale(int robot_id, TimeNs now) const { return store_.is_st
 
 FrameProcessor::FrameProcessor(const ProcessorConfig& cfg, cv::Size image_size)
     : cfg_(cfg),
-      detector_(load_detector(cfg.detector, cfg.camera)),
+      detector_(load_detector(cfg.detector)),
       heading_filters_(cfg.heading.filter),
       foot_(cfg.foot),
       camera_(load_camera(cfg.camera)),

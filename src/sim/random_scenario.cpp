@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <random>
 #include <sstream>
 #include <vector>
@@ -338,12 +339,26 @@ std::string draw_random_scenario_yaml(const RandomRanges& R, std::uint64_t seed,
   return s.str();
 }
 
-Scenario draw_random_scenario(const RandomRanges& ranges, std::uint64_t seed, ScenarioUse use) {
+ScenarioSource draw_random_scenario(const RandomRanges& ranges, std::uint64_t seed,
+                                    ScenarioUse use) {
   const std::string name = "random_" + std::to_string(seed);
-  Scenario s = parse_scenario(
-      config::Map::load_string(draw_random_scenario_yaml(ranges, seed, use), name + ".yaml"));
-  s.file = name + ".yaml";
-  return s;
+  ScenarioSource out;
+  out.yaml = draw_random_scenario_yaml(ranges, seed, use);
+  out.scenario = parse_scenario(config::Map::load_string(out.yaml, name + ".yaml"));
+  out.scenario.file = name + ".yaml";
+  return out;
+}
+
+ScenarioSource load_scenario_source(const std::string& path, std::uint64_t seed) {
+  if (is_random_scenario_file(path)) {
+    ScenarioUse use = ScenarioUse::kEval;
+    const RandomRanges ranges = load_random_ranges(path, use);
+    return draw_random_scenario(ranges, seed, use);
+  }
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return {load_scenario(path), text.str()};
 }
 
 bool is_random_scenario_file(const std::string& path) {

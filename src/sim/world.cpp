@@ -69,8 +69,7 @@ float value_noise(double x, double y, std::uint32_t s) {
 
 /// The links that carry a team's colour marker (upper arms and shoulders).
 bool is_marker_link(const std::string& link) {
-  return link.find("upper_arm") != std::string::npos ||
-         link.find("shoulder") != std::string::npos;
+  return link.find("upper_arm") != std::string::npos || link.find("shoulder") != std::string::npos;
 }
 
 /// A colour's chroma scaled by `saturation` around its mean level (1: unchanged, exactly).
@@ -337,6 +336,8 @@ struct World::Impl {
 
   void build_background();
   SimFrame advance(bool render);
+  /// The teammates' broadcasts sent in (prev_ns, now_ns]; opponents send nothing.
+  void broadcast(TimeNs prev_ns, TimeNs now_ns, std::vector<HeadingMessage>& out);
   void pose_robot(std::size_t slot, const RobotState& s);
   void render_robot(std::size_t slot, const RobotState& s, bool need_alone, SimRobotTruth& truth);
   [[nodiscard]] bool touches_clutter(const cv::Rect& r) const;
@@ -684,6 +685,15 @@ bool World::Impl::touches_clutter(const cv::Rect& r0) const {
   return sum > 0;
 }
 
+void World::Impl::broadcast(TimeNs prev_ns, TimeNs now_ns, std::vector<HeadingMessage>& out) {
+  for (auto& r : robots) {
+    if (r.behaviour.config().team == RobotTeam::kOpponent) continue;
+    const RobotState& a = r.prev;
+    const RobotState& b = r.behaviour.state();
+    r.channel.generate(prev_ns, now_ns, a.yaw_rad, b.yaw_rad, a.x_m, a.y_m, b.x_m, b.y_m, out);
+  }
+}
+
 void World::Impl::render_robot(std::size_t slot, const RobotState& s, bool need_alone,
                                SimRobotTruth& truth) {
   Projected& P = robot_proj[slot];
@@ -869,12 +879,7 @@ SimFrame World::Impl::advance(bool render) {
   }
   I.referee.update(t);
   if (!render) {
-    for (auto& r : I.robots) {
-      if (r.behaviour.config().team == RobotTeam::kOpponent) continue;  // sends nothing
-      r.channel.generate(prev_ns, f.stamp_ns, r.prev.yaw_rad, r.behaviour.state().yaw_rad,
-                         r.prev.x_m, r.prev.y_m, r.behaviour.state().x_m, r.behaviour.state().y_m,
-                         f.headings);
-    }
+    I.broadcast(prev_ns, f.stamp_ns, f.headings);
     ++I.frame;
     return f;
   }
@@ -1033,13 +1038,7 @@ SimFrame World::Impl::advance(bool render) {
   f.bgr = img;
   if (I.opt.keep_id_buffer) f.id = I.target.id.clone();
   // Heading broadcasts sent during (prev, now].
-  for (auto& r : I.robots) {
-    if (r.behaviour.config().team == RobotTeam::kOpponent) continue;  // sends nothing
-    const RobotState& a = r.prev;
-    const RobotState& b = r.behaviour.state();
-    r.channel.generate(prev_ns, f.stamp_ns, a.yaw_rad, b.yaw_rad, a.x_m, a.y_m, b.x_m, b.y_m,
-                       f.headings);
-  }
+  I.broadcast(prev_ns, f.stamp_ns, f.headings);
   ++I.frame;
   return f;
 }

@@ -7,8 +7,6 @@
 #include <ctime>
 #include <exception>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -105,31 +103,6 @@ int contact_sheet(const std::string& out, long seed_override) {
   return 0;
 }
 
-/// A scenario to render and the YAML text to write beside it.
-struct ScenarioSource {
-  sim::Scenario scenario;
-  std::string yaml;
-};
-
-/// The named scenario file, a file's `random:` distribution drawn by `seed`, or
-/// the default distribution (`random`) drawn by `seed`.
-ScenarioSource scenario_source(const std::string& file, bool random, const std::string& use,
-                               long seed) {
-  sim::RandomRanges ranges;
-  sim::ScenarioUse u = use == "train" ? sim::ScenarioUse::kTrain : sim::ScenarioUse::kEval;
-  if (!random && !sim::is_random_scenario_file(file)) {
-    std::ifstream in(file);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return {sim::load_scenario(file), text.str()};
-  }
-  if (!random) ranges = sim::load_random_ranges(file, u);
-  const auto sd = static_cast<std::uint64_t>(seed);
-  ScenarioSource out{sim::draw_random_scenario(ranges, sd, u),
-                     sim::draw_random_scenario_yaml(ranges, sd, u)};
-  return out;
-}
-
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
@@ -178,14 +151,19 @@ int cmd_sim(int argc, char** argv) {
     if (!sheet.empty()) return contact_sheet(sheet, seed);
     const std::string file = !bench.empty() ? bench : scenario;
     if ((file.empty() && !random) || (bench.empty() && out.empty())) {
-      return usage_error(command,
-                         "give --scenario FILE --out DIR, --random --seed N --out DIR, --bench FILE "
-                         "or --contact-sheet");
+      return usage_error(
+          command,
+          "give --scenario FILE --out DIR, --random --seed N --out DIR, --bench FILE "
+          "or --contact-sheet");
     }
     if ((random || (!file.empty() && sim::is_random_scenario_file(file))) && seed < 0) {
       return usage_error(command, "a randomized scenario needs --seed N");
     }
-    const ScenarioSource src = scenario_source(file, random, use, seed);
+    const sim::ScenarioSource src =
+        random ? sim::draw_random_scenario(
+                     {}, static_cast<std::uint64_t>(seed),
+                     use == "train" ? sim::ScenarioUse::kTrain : sim::ScenarioUse::kEval)
+               : sim::load_scenario_source(file, static_cast<std::uint64_t>(std::max(0L, seed)));
     const sim::Scenario& s = src.scenario;
     const std::uint64_t sd = seed >= 0 ? static_cast<std::uint64_t>(seed) : s.seed;
     sim::WorldOptions opt;

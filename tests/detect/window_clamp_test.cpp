@@ -41,20 +41,3 @@ TEST(WindowClamp, DetectorAndTrainerReportTheirClamp) {
 
 }  // namespace
 }  // namespace twinsight::detect
-
-namespace twinsight::detect {
-namespace {
-
-TEST(LensRange, LowersTheSmallestWindowForAWideLensOnly) {
-  CascadeModel m;  // 64 px window, 52 px box
-  EXPECT_NEAR(lens_min_window_h_px(m, 450.0, 0.92, 6.5), 0.92 * 450.0 / 6.5 * 64.0 / 52.0, 1e-9);
-  DetectorConfig cfg;
-  cfg.scan_from_lens = true;
-  EXPECT_NEAR(with_lens_range(cfg, m, 450.0).min_window_h_px, 78.39, 0.01);  // wide lens
-  EXPECT_DOUBLE_EQ(with_lens_range(cfg, m, 680.0).min_window_h_px, 104.0);  // 118 px: kept
-  cfg.scan_from_lens = false;
-  EXPECT_DOUBLE_EQ(with_lens_range(cfg, m, 450.0).min_window_h_px, 104.0);
-}
-
-}  // namespace
-}  // namespace twinsight::detect

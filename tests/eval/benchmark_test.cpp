@@ -79,7 +79,7 @@ TEST(Benchmark, PoolingSumsCountsAndKeepsRobotsApart) {
 
 ScenarioResult result(const std::string& name, double height, int robots, int detected) {
   ScenarioResult r;
-  r.entry = {name, SuiteKind::kRandom, 1, ""};
+  r.entry = {name, SuiteKind::kRandom, 1, "", false};
   r.traits.camera_height_m = height;
   r.traits.light_level = 1.0;
   r.traits.robots = robots;

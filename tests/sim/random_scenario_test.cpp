@@ -39,7 +39,7 @@ TEST(RandomScenario, DrawsStayInsideTheDocumentedRanges) {
   std::set<int> robot_counts;
   int with_opponents = 0;
   for (std::uint64_t seed = 1; seed <= 300; ++seed) {
-    const Scenario s = draw_random_scenario(r, seed, ScenarioUse::kEval);
+    const Scenario s = draw_random_scenario(r, seed, ScenarioUse::kEval).scenario;
     SCOPED_TRACE("seed " + std::to_string(seed));
     EXPECT_GE(s.observer.cam_height_m, 0.6 - 1e-9);
     EXPECT_LE(s.observer.cam_height_m, 1.5 + 1e-9);
@@ -73,7 +73,7 @@ TEST(RandomScenario, RandomBlockNarrowsTheRanges) {
   ScenarioUse use = ScenarioUse::kEval;
   const RandomRanges r = load_random_ranges(path, use);
   EXPECT_EQ(use, ScenarioUse::kTrain);
-  const Scenario s = draw_random_scenario(r, 7, use);
+  const Scenario s = draw_random_scenario(r, 7, use).scenario;
   EXPECT_EQ(s.robots.size(), 6U);
   for (const auto& rc : s.robots) EXPECT_EQ(rc.team, RobotTeam::kOwn);
   EXPECT_NEAR(s.observer.cam_height_m, 1.4, 1e-9);
@@ -97,7 +97,7 @@ TEST(RandomScenario, WrittenYamlRendersTheSameFrames) {
   const RandomRanges r;
   const std::string path =
       write_temp("random_roundtrip.yaml", draw_random_scenario_yaml(r, 123, ScenarioUse::kEval));
-  World a(draw_random_scenario(r, 123, ScenarioUse::kEval), 123, small());
+  World a(draw_random_scenario(r, 123, ScenarioUse::kEval).scenario, 123, small());
   World b(load_scenario(path), 123, small());
   for (int i = 0; i < 3; ++i) {
     const SimFrame fa = a.step(), fb = b.step();

@@ -36,22 +36,7 @@ struct DetectorConfig {
   double nms_iou = 0.4;            ///< Windows grouped / boxes suppressed above this IoU.
   int min_neighbors = 2;           ///< Raw windows needed for a detection.
   double min_score = 0.0;          ///< Detections with a lower score are dropped.
-  /// Scan range from the lens: the smallest window is lowered (never raised) to the
-  /// window of a robot robot_height_m tall seen scan_max_distance_m away with the
-  /// calibration's focal length (lens_min_window_h_px), so a wide lens still finds
-  /// the far robots. Off: min_window_h_px as given.
-  bool scan_from_lens = false;
-  double robot_height_m = 0.92;       ///< Standing robot, ground to head top.
-  double scan_max_distance_m = 6.5;   ///< Farthest robot the scan must find.
 };
-
-/// The window height (pixels) whose robot box is a robot `robot_height_m` tall at
-/// `distance_m` through a lens of focal length `fy_px`: h * fy / d * window_h / box_h.
-double lens_min_window_h_px(const CascadeModel& model, double fy_px, double robot_height_m,
-                            double distance_m);
-
-/// `cfg` with min_window_h_px lowered to lens_min_window_h_px when scan_from_lens is on.
-DetectorConfig with_lens_range(const DetectorConfig& cfg, const CascadeModel& model, double fy_px);
 
 /// detector: { model_path, min_window_h_px, max_window_h_px, scale_factor,
 /// stride_px, coarse_stride_px, refine_stages, roi_v_min_px, roi_px: [x,y,w,h], nms_iou, min_neighbors, min_score }

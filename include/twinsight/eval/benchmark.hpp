@@ -32,7 +32,8 @@ struct SuiteEntry {
   std::string name;  ///< Cache folder name: random_<seed> or the named scenario.
   SuiteKind kind = SuiteKind::kRandom;
   std::uint64_t seed = 0;
-  std::string scenario_file;  ///< Named scenarios: their YAML file.
+  std::string scenario_file;     ///< Named scenarios: their YAML file.
+  bool moving_observer = false;  ///< camera_motion: slow renders, scheduled first.
 };
 
 /// Which seed range a suite draws from (docs/evaluation.md).

@@ -59,8 +59,18 @@ RandomRanges parse_random_ranges(const config::Map& m);
 std::string draw_random_scenario_yaml(const RandomRanges& ranges, std::uint64_t seed,
                                       ScenarioUse use);
 
-/// parse_scenario() of draw_random_scenario_yaml(); `file` names the draw.
-Scenario draw_random_scenario(const RandomRanges& ranges, std::uint64_t seed, ScenarioUse use);
+/// A scenario to render and the YAML text that defines it (written beside its sequence).
+struct ScenarioSource {
+  Scenario scenario;
+  std::string yaml;
+};
+
+/// One draw: its YAML and parse_scenario() of it (`file` names the draw).
+ScenarioSource draw_random_scenario(const RandomRanges& ranges, std::uint64_t seed,
+                                    ScenarioUse use);
+
+/// A scenario file with its text; a file with a `random:` block is drawn by `seed`.
+ScenarioSource load_scenario_source(const std::string& path, std::uint64_t seed);
 
 /// True when the scenario file holds a `random:` block (a distribution, not a scene).
 bool is_random_scenario_file(const std::string& path);
