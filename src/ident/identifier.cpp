@@ -46,6 +46,15 @@ double low_pass_gain(double dt_s, double time_constant_s) {
 
 }  // namespace
 
+bool reachable(const cv::Point2d& predicted_m, const cv::Point2d& seen_m, double unseen_s,
+               double max_speed_mps, double margin_m, double margin_fraction) {
+  if (max_speed_mps <= 0.0) return true;
+  const double range_m = std::hypot(seen_m.x, seen_m.y);
+  const double reach_m =
+      max_speed_mps * std::max(0.0, unseen_s) + margin_m + margin_fraction * range_m;
+  return cv::norm(seen_m - predicted_m) <= reach_m;
+}
+
 double heading_gamma(const std::vector<double>& newest_headings_rad) {
   const std::size_t r = newest_headings_rad.size();
   if (r < 2) return 0.5;
@@ -140,6 +149,15 @@ bool Identifier::label_withheld(const track::Tracklet& t, int robot_id, bool fre
                          mean_heading_error(pairs, config_.use_heading_confidence) <= gate;
   if (confirmed) encounter_ns_.erase(enc);
   return !confirmed;
+}
+
+bool Identifier::reachable_pair(const Memory& m, const std::optional<cv::Point2d>& seen_m,
+                                TimeNs stamp) const {
+  if (config_.max_robot_speed_mps <= 0.0 || !m.seen || !m.has_ground || !seen_m) return true;
+  const double unseen_s = to_seconds(stamp - m.last_seen_ns);
+  if (unseen_s > config_.label_memory_s) return true;  // forgotten: anywhere
+  return reachable(predict(m, stamp), *seen_m, unseen_s, config_.max_robot_speed_mps,
+                   config_.reach_margin_m, config_.reach_margin_fraction);
 }
 
 cv::Point2d Identifier::predict(const Memory& m, TimeNs stamp) const {
@@ -336,6 +354,10 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
             g = config_.hold_cost + 0.5 * d_m / config_.rebind_max_distance_m;
           }
         }
+      }
+      if (improved && !bound && g < kNoEvidenceCost && !reachable_pair(mem, t_ground, stamp)) {
+        ++stats_.unreachable_pairs;
+        g = kNoEvidenceCost;
       }
       raw(i, j) = g;
       by_heading[static_cast<std::size_t>(i) * r_all + j] = evidence && g < kNoEvidenceCost;

@@ -49,6 +49,9 @@ IdentifierConfig parse_identifier_config(const config::Map& m) {
   m.read("stale_heading_gate_rad", c.stale_heading_gate_rad, 0.0, kPi);
   m.read("encounter_overlap", c.encounter_overlap, 0.0, 1.0);
   m.read("stream_lag_ms", c.stream_lag_ms, 0.0, 10000.0);
+  m.read("max_robot_speed_mps", c.max_robot_speed_mps, 0.0, 20.0);
+  m.read("reach_margin_m", c.reach_margin_m, 0.0, 100.0);
+  m.read("reach_margin_fraction", c.reach_margin_fraction, 0.0, 10.0);
   m.read("label_memory_s", c.label_memory_s, 0.0, 3600.0);
   m.read("max_prediction_s", c.max_prediction_s, 0.0, 60.0);
   m.read("position_time_constant_s", c.position_time_constant_s, 0.0, 100.0);

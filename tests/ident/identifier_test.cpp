@@ -426,5 +426,48 @@ TEST(Identifier, TrackletWithTooFewHeadingsIsNotLabelledInPaperMode) {
   EXPECT_DOUBLE_EQ(ident.last_cost()(1, 0), kNoEvidenceCost);
 }
 
+// ---- reachability gate -----------------------------------------------------------
+
+TEST(Reachable, DistanceWithinWalkPlusMarginsOnly) {
+  // 0.5 m/s for 2 s = 1 m, + 0.5 m + 0.1 x the seen point's range (about 3.5 m) = 1.85 m.
+  const cv::Point2d from(3.0, 0.0);
+  EXPECT_TRUE(reachable(from, {3.0, 1.79}, 2.0, 0.5, 0.5, 0.1));
+  EXPECT_FALSE(reachable(from, {3.0, 1.9}, 2.0, 0.5, 0.5, 0.1));
+  EXPECT_FALSE(reachable(from, {3.0, 1.2}, 0.0, 0.5, 0.5, 0.1)) << "no time: margins only";
+  EXPECT_TRUE(reachable(from, {3.0, 0.7}, -1.0, 0.5, 0.5, 0.1)) << "negative time counts as 0";
+  EXPECT_TRUE(reachable(from, {30.0, 30.0}, 0.0, 0.0, 0.0, 0.0)) << "speed 0: gate off";
+}
+
+// Robot 1 is seen at (3, 1) until frame 40 and then hidden; from frame 45 an opponent
+// (tracklet 5) stands 3 m away at (3, -2) facing exactly as robot 1 broadcasts. From
+// frame 80 robot 1 is seen again near where it was (tracklet 9).
+std::vector<std::vector<RobotEstimate>> run_opponent_elsewhere(const IdentifierConfig& cfg) {
+  ScriptedLookup lookup;
+  lookup.listed = {1};
+  lookup.streams[1] = [](int) { return 0.8; };
+  Identifier ident(cfg);
+  ScriptedTracks tracks(3);
+  std::vector<std::vector<RobotEstimate>> frames;
+  for (int f = 0; f < 120; ++f) {
+    if (f < 40) tracks.see(0, f, {3.0, 1.0}, 0.8);
+    if (f == 40) tracks.remove(0);
+    if (f >= 45) tracks.see(5, f, {3.0, -2.0}, 0.8);
+    if (f >= 80) tracks.see(9, f, {3.1, 1.2}, 0.8);
+    frames.push_back(ident.update(tracks.list(), lookup, stamp_of(f)));
+  }
+  return frames;
+}
+
+TEST(Identifier, OpponentFarFromAHiddenRobotDoesNotTakeItsLabel) {
+  IdentifierConfig cfg;
+  const auto ungated = run_opponent_elsewhere(cfg);
+  EXPECT_EQ(tracklet_of(ungated[70], 1), 5) << "without the gate the heading match wins";
+
+  cfg.max_robot_speed_mps = 0.6;
+  const auto gated = run_opponent_elsewhere(cfg);
+  for (int f = 45; f < 80; ++f) EXPECT_NE(tracklet_of(gated[f], 1), 5) << "frame " << f;
+  EXPECT_EQ(tracklet_of(gated[110], 1), 9) << "the robot itself, back near its place";
+}
+
 }  // namespace
 }  // namespace twinsight::ident

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <opencv2/core/types.hpp>
 #include <vector>
 
@@ -112,6 +113,18 @@ struct IdentifierConfig {
   /// (network latency beyond the store's extrapolation) counts as fresh with its heading
   /// up to this much earlier (gamma, R_rot[1]); 0: the paper's rule.
   double stream_lag_ms = 0.0;
+  /// `max_robot_speed_mps`: reachability gate. A robot remembered at a ground position
+  /// cannot be a tracklet farther from its predicted position than it could have walked
+  /// since it was last seen (this speed x unseen time, plus reach_margin_m and
+  /// reach_margin_fraction x the tracklet's range for the ground error): such a pair is
+  /// never labelled (an opponent elsewhere that happens to face the same way). Positions
+  /// are in the observer frame, so a moving observer needs its ego-motion in this speed.
+  /// 0 disables.
+  double max_robot_speed_mps = 0.0;
+  /// `reach_margin_m`: the gate's constant slack, m.
+  double reach_margin_m = 0.5;
+  /// `reach_margin_fraction`: the gate's slack per metre of the tracklet's range.
+  double reach_margin_fraction = 0.15;
 
   // ---- memory and smoothing (both modes) ----
   /// `label_memory_s`: a robot unseen this long becomes kLost (no prediction, no rebind).
@@ -164,6 +177,13 @@ double identification_cost(const std::vector<HeadingPair>& pairs, double gamma,
                            double position_distance_px, double c_max_px, int tau_frames,
                            bool weighted = false);
 
+/// The reachability gate of IdentifierConfig::max_robot_speed_mps: can a robot last
+/// predicted at `predicted_m` (observer frame) be at `seen_m` after `unseen_s` seconds?
+/// True when the distance is at most speed x unseen_s + margin_m + margin_fraction x
+/// |seen_m|; always true when `max_speed_mps` <= 0 (gate off).
+bool reachable(const cv::Point2d& predicted_m, const cv::Point2d& seen_m, double unseen_s,
+               double max_speed_mps, double margin_m, double margin_fraction);
+
 /// Failure and event counters (monotonic since construction).
 struct IdentifierStats {
   std::uint64_t updates = 0;
@@ -172,6 +192,7 @@ struct IdentifierStats {
   std::uint64_t position_rebinds = 0;   ///< New bindings by position continuity.
   std::uint64_t lost_events = 0;        ///< Robots turning kLost.
   std::uint64_t ignored_robot_ids = 0;  ///< Lookup ids outside robot_ids (per id per update).
+  std::uint64_t unreachable_pairs = 0;  ///< Pairs refused by the reachability gate.
 };
 
 class Identifier {
@@ -226,6 +247,10 @@ class Identifier {
   bool label_withheld(const track::Tracklet& t, int robot_id, bool fresh, const Memory& mem,
                       const HeadingLookup& headings);
   [[nodiscard]] cv::Point2d predict(const Memory& m, TimeNs stamp) const;
+  /// The reachability gate for robot memory `m` and a tracklet's ground point `seen_m`
+  /// (true when the gate is off, the robot has no remembered position or none is seen).
+  [[nodiscard]] bool reachable_pair(const Memory& m, const std::optional<cv::Point2d>& seen_m,
+                                    TimeNs stamp) const;
   void filter_ground(Memory& m, const cv::Point2d& meas, TimeNs stamp) const;
 
   IdentifierConfig config_;
