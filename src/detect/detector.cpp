@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "twinsight/core/paths.hpp"
 #include "twinsight/detect/scan.hpp"
 
 namespace twinsight::detect {
@@ -32,12 +33,7 @@ DetectorConfig parse_detector_config(const config::Map& m) {
   return c;
 }
 
-std::string default_model_path() {
-  const std::string installed = std::string(TWINSIGHT_DATA_DIR) + "/models/detector.yml";
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(installed, ec)) return installed;
-  return std::string(TWINSIGHT_SOURCE_DIR) + "/data/models/detector.yml";
-}
+std::string default_model_path() { return data_layout().data_dir + "/models/detector.yml"; }
 
 std::vector<Observation> group_hits(std::vector<RawHit> hits, double nms_iou, int min_neighbors,
                                     double min_score) {

@@ -4,18 +4,16 @@
 #include <stdexcept>
 #include <thread>
 
+#include "twinsight/core/paths.hpp"
+
 namespace twinsight::sim {
 
 std::string resolve_scenario(const std::string& name_or_path) {
   if (std::filesystem::exists(name_or_path)) return name_or_path;
-  const std::string src =
-      std::string(TWINSIGHT_SOURCE_DIR) + "/config/scenarios/" + name_or_path + ".yaml";
-  if (std::filesystem::exists(src)) return src;
-  const std::string share =
-      std::string(TWINSIGHT_DATA_DIR) + "/scenarios/" + name_or_path + ".yaml";
-  if (std::filesystem::exists(share)) return share;
-  throw std::runtime_error("sim:" + name_or_path + ": no such scenario file (looked for " + src +
-                           " and " + share + ")");
+  const std::string named = data_layout().scenario_dir + "/" + name_or_path + ".yaml";
+  if (std::filesystem::exists(named)) return named;
+  throw std::runtime_error("sim:" + name_or_path + ": no such scenario file (looked for " +
+                           named + ")");
 }
 
 LiveSim::LiveSim(const LiveSimConfig& config) : config_(config) {

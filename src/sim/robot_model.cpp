@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "twinsight/core/paths.hpp"
+
 namespace twinsight::sim {
 namespace {
 
@@ -227,10 +229,7 @@ std::vector<Eigen::Isometry3d> RobotModel::forward_kinematics(const std::vector<
 }
 
 std::string default_urdf_path() {
-  const std::string src =
-      std::string(TWINSIGHT_SOURCE_DIR) + "/data/robot_model/igus_op/igus_op.urdf";
-  if (std::filesystem::exists(src)) return src;
-  return std::string(TWINSIGHT_DATA_DIR) + "/robot_model/igus_op/igus_op.urdf";
+  return data_layout().data_dir + "/robot_model/igus_op/igus_op.urdf";
 }
 
 }  // namespace twinsight::sim

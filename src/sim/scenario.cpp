@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "twinsight/core/angle.hpp"
+#include "twinsight/core/paths.hpp"
 
 namespace twinsight::sim {
 namespace {
@@ -240,13 +241,12 @@ Scenario load_scenario(const std::string& path) {
 
 std::vector<std::string> scenario_files() {
   std::vector<std::string> out;
-  for (const std::string& dir : {std::string(TWINSIGHT_SOURCE_DIR) + "/config/scenarios",
-                                 std::string(TWINSIGHT_DATA_DIR) + "/scenarios"}) {
-    if (!std::filesystem::is_directory(dir)) continue;
+  const std::string& dir = data_layout().scenario_dir;
+  std::error_code ec;
+  if (std::filesystem::is_directory(dir, ec)) {
     for (const auto& e : std::filesystem::directory_iterator(dir)) {
       if (e.path().extension() == ".yaml") out.push_back(e.path().string());
     }
-    if (!out.empty()) break;
   }
   std::sort(out.begin(), out.end());
   return out;

@@ -42,8 +42,8 @@ struct DetectorConfig {
 /// stride_px, coarse_stride_px, refine_stages, roi_v_min_px, roi_px: [x,y,w,h], nms_iou, min_neighbors, min_score }
 DetectorConfig parse_detector_config(const config::Map& m);
 
-/// The model shipped with twinsight: <data dir>/models/detector.yml when
-/// installed, else <source dir>/data/models/detector.yml.
+/// The model shipped with twinsight: models/detector.yml under data_layout().data_dir
+/// (installed share dir or the source tree's data/, core/paths.hpp).
 std::string default_model_path();
 
 /// One window the whole cascade accepted (image px).

@@ -35,8 +35,9 @@ struct LiveSimConfig {
   int width_px = 0, height_px = 0;  ///< Render size; 0 = the scenario's.
 };
 
-/// "crossing" -> config/scenarios/crossing.yaml of the source tree (or the
-/// installed share dir); an existing path is returned unchanged. Throws
+/// "crossing" -> crossing.yaml in data_layout().scenario_dir (config/scenarios of the
+/// source tree, or the installed share dir's scenarios/); an existing path is returned
+/// unchanged. Throws
 /// std::runtime_error naming what it looked for.
 std::string resolve_scenario(const std::string& name_or_path);
 

@@ -99,8 +99,8 @@ class RobotModel {
   int root_ = 0;
 };
 
-/// The default model: data/robot_model/igus_op/igus_op.urdf in the source tree
-/// (or the installed share dir when the source tree is gone).
+/// The default model: robot_model/igus_op/igus_op.urdf under data_layout().data_dir
+/// (the source tree's data/ or the installed share dir, core/paths.hpp).
 std::string default_urdf_path();
 
 }  // namespace twinsight::sim
