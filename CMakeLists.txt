@@ -171,10 +171,6 @@ if(TWINSIGHT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# ---- install -------------------------------------------------------------------
-include(GNUInstallDirs)
-install(TARGETS twinsightd twinsight_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES config/twinsight.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/twinsight OPTIONAL)
-install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/twinsight)
-install(DIRECTORY config/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/twinsight/scenarios)
-install(FILES systemd/twinsight.service DESTINATION lib/systemd/system OPTIONAL)
+# ---- install and the Debian package ------------------------------------------------
+include(cmake/package.cmake)
+include(cmake/package_tests.cmake)
