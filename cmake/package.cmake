@@ -47,9 +47,9 @@ set(CPACK_PACKAGE_CONTACT
     "twinsight maintainers <maintainers@users.noreply.twinsight.example>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
     "tracks and identifies teammate humanoid soccer robots")
+# The synopsis is CPACK_PACKAGE_DESCRIPTION_SUMMARY; this is the extended description.
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "tracks and identifies teammate humanoid soccer robots
-twinsightd reads a robot's camera, detects the humanoid robots in view,
+    "twinsightd reads a robot's camera, detects the humanoid robots in view,
 tracks them and tells the identical-looking teammates apart by matching
 the headings it sees with the headings each robot broadcasts (NimbRo topic
 transport). It multicasts the fused poses in an authenticated packet.

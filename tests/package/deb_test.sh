@@ -99,7 +99,7 @@ lintian)
   need lintian lintian
   DEB=$(deb)
   set +e
-  lintian --no-tag-display-limit --allow-root --fail-on error "$DEB" | tee "$ROOT_DIR/lintian.txt"
+  lintian --tag-display-limit 0 --fail-on error "$DEB" | tee "$ROOT_DIR/lintian.txt"
   rc=${PIPESTATUS[0]}
   set -e
   grep -q '^E:' "$ROOT_DIR/lintian.txt" && fail "lintian errors"
@@ -108,7 +108,16 @@ lintian)
   ;;
 verify)
   need systemd-analyze systemd
-  out=$(systemd-analyze verify --root="$ROOT" /lib/systemd/system/twinsight.service 2>&1) ||
+  # The unpacked package plus what the target system brings: systemd's own units
+  # (sysinit.target, ...) and /bin/kill (ExecReload=), copied from this machine.
+  SYS=$ROOT_DIR/sysroot
+  rm -rf "$SYS"
+  cp -a "$ROOT" "$SYS"
+  mkdir -p "$SYS/lib/systemd/system" "$SYS/bin"
+  cp -an /lib/systemd/system/. "$SYS/lib/systemd/system/"
+  [ -x /bin/kill ] || fail "/bin/kill not found: install Debian package procps"
+  cp -n /bin/kill "$SYS/bin/kill"
+  out=$(systemd-analyze verify --root="$SYS" /lib/systemd/system/twinsight.service 2>&1) ||
     { echo "$out"; fail "systemd-analyze verify"; }
   [ -z "$out" ] || { echo "$out"; fail "systemd-analyze verify printed warnings"; }
   echo "systemd-analyze verify: clean"
