@@ -1,8 +1,8 @@
 -- Wireshark dissector: NimbRo topic transport v1 (UDP, non-FEC), as AIS-Bonn's
 -- nimbro_network udp_sender sends it and twinsight's heading receiver reads it
 -- (docs/nimbro.md). Fields under "nimbro_tt.". RobotHeading messages
--- (/robotmodel/robot_heading) are decoded when they travel uncompressed in one
--- datagram; a bz2 payload is shown as bytes.
+-- (/robotmodel/robot_heading) are decoded when they travel in one datagram, plain
+-- or bz2 (decompressed here, at most 64 KiB, CRCs checked).
 -- Use: tshark -X lua_script:nimbro_tt.lua ... or copy to ~/.local/lib/wireshark/plugins/.
 -- Decodes UDP ports 17001 (twinsight's default) and 5050 (the sender's default);
 -- Decode As... or the "ports" preference adds others.
@@ -31,6 +31,7 @@ f.counter = ProtoField.uint16("nimbro_tt.topic_msg_counter", "Topic message coun
 f.payload_offset = ProtoField.uint32("nimbro_tt.payload_offset", "Payload offset in the message", base.DEC)
 f.payload_length = ProtoField.uint32("nimbro_tt.payload_length", "Payload length", base.DEC)
 f.payload = ProtoField.bytes("nimbro_tt.payload", "Payload")
+f.decompressed_length = ProtoField.uint32("nimbro_tt.decompressed_length", "bz2 decompressed length", base.DEC)
 f.rh_sec = ProtoField.uint32("nimbro_tt.robot_heading.stamp_sec", "stamp.sec", base.DEC)
 f.rh_nsec = ProtoField.uint32("nimbro_tt.robot_heading.stamp_nsec", "stamp.nsec", base.DEC)
 f.rh_heading = ProtoField.float("nimbro_tt.robot_heading.heading", "heading (rad)")
@@ -48,7 +49,10 @@ local e_name = ProtoExpert.new("nimbro_tt.bad_name", "Name not NUL-terminated wi
                                expert.group.MALFORMED, expert.severity.ERROR)
 local e_size = ProtoExpert.new("nimbro_tt.bad_heading_size", "RobotHeading is not 48 bytes",
                                expert.group.MALFORMED, expert.severity.WARN)
-p.experts = { e_short, e_long, e_name, e_size }
+local e_bz2 = ProtoExpert.new("nimbro_tt.bz2_error", "bz2 payload does not decompress",
+                              expert.group.MALFORMED, expert.severity.ERROR)
+p.experts = { e_short, e_long, e_name, e_size, e_bz2 }
+local MAX_DECOMPRESSED = 65536
 
 p.prefs.ports = Pref.range("UDP ports", "17001,5050", "UDP ports of heading datagrams", 65535)
 
@@ -58,6 +62,206 @@ local function padded_name(tvb, offset)
   local nul = raw:find("\0", 1, true)
   if not nul then return raw, false end
   return raw:sub(1, nul - 1), true
+end
+
+-- ---- bz2 (bzip2 stream) decompression, for the payload of a single-datagram message ------
+-- Plain Lua 5.2 (bit32); the output is bounded (max_out bytes) and every block's CRC and the
+-- stream CRC are checked. Errors are raised as strings (the caller uses pcall).
+
+local band, bor, bxor, lshift, rshift = bit32.band, bit32.bor, bit32.bxor, bit32.lshift, bit32.rshift
+
+local crc_table = {}
+for i = 0, 255 do
+  local c = lshift(i, 24)
+  for _ = 1, 8 do
+    if band(c, 0x80000000) ~= 0 then c = bxor(lshift(c, 1), 0x04c11db7) else c = lshift(c, 1) end
+  end
+  crc_table[i] = band(c, 0xffffffff)
+end
+
+-- A canonical Huffman table (bzip2's code assignment) from the code lengths of 0-based symbols.
+local function huffman_table(lens)
+  local min_len, max_len = 32, 0
+  for _, l in ipairs(lens) do
+    if l < min_len then min_len = l end
+    if l > max_len then max_len = l end
+  end
+  local perm, count = {}, {}
+  for l = min_len, max_len do
+    count[l] = 0
+    for s, ls in ipairs(lens) do
+      if ls == l then perm[#perm + 1] = s - 1; count[l] = count[l] + 1 end
+    end
+  end
+  local limit, base = {}, {}
+  local code, index = 0, 0
+  for l = min_len, max_len do
+    base[l] = index - code
+    code = code + count[l]
+    index = index + count[l]
+    limit[l] = code - 1
+    code = code * 2
+  end
+  return { min_len = min_len, max_len = max_len, limit = limit, base = base, perm = perm }
+end
+
+local function bz2_decompress(s, max_out)
+  local pos, n = 1, #s
+  local buf, cnt = 0, 0
+  local function bits(k)  -- the next k (<= 24) bits, most significant first
+    while cnt < k do
+      if pos > n then error("bz2: truncated", 0) end
+      buf = buf * 256 + s:byte(pos)
+      pos = pos + 1
+      cnt = cnt + 8
+    end
+    cnt = cnt - k
+    local d = 2 ^ cnt
+    local v = math.floor(buf / d)
+    buf = buf % d
+    return v
+  end
+  local function decode(t)
+    local l = t.min_len
+    local v = bits(l)
+    while v > t.limit[l] do
+      l = l + 1
+      if l > t.max_len then error("bz2: bad Huffman code", 0) end
+      v = v * 2 + bits(1)
+    end
+    return t.perm[v + t.base[l] + 1]
+  end
+
+  if bits(8) ~= 0x42 or bits(8) ~= 0x5a or bits(8) ~= 0x68 then error("bz2: no BZh header", 0) end
+  local level = bits(8) - 0x30
+  if level < 1 or level > 9 then error("bz2: bad block size", 0) end
+  -- A block of n symbols decodes to at least 4n/5 bytes: bound it by max_out too.
+  local block_bound = math.min(level * 100000, math.floor(max_out * 5 / 4) + 5)
+  local out, total, combined = {}, 0, 0
+  while true do
+    local m1, m2 = bits(24), bits(24)
+    if m1 == 0x177245 and m2 == 0x385090 then
+      local crc = bits(16) * 65536 + bits(16)
+      if crc ~= combined then error("bz2: stream CRC mismatch", 0) end
+      if pos <= n then error("bz2: trailing data", 0) end
+      return table.concat(out)
+    end
+    if m1 ~= 0x314159 or m2 ~= 0x265359 then error("bz2: bad block magic", 0) end
+    local block_crc = bits(16) * 65536 + bits(16)
+    if bits(1) ~= 0 then error("bz2: randomised block", 0) end
+    local orig_ptr = bits(24)
+    local used, seq = bits(16), {}
+    for i = 0, 15 do
+      if band(used, lshift(1, 15 - i)) ~= 0 then
+        local w = bits(16)
+        for j = 0, 15 do
+          if band(w, lshift(1, 15 - j)) ~= 0 then seq[#seq + 1] = i * 16 + j end
+        end
+      end
+    end
+    if #seq == 0 then error("bz2: no symbols", 0) end
+    local alpha = #seq + 2
+    local groups = bits(3)
+    if groups < 2 or groups > 6 then error("bz2: bad group count", 0) end
+    local nsel = bits(15)
+    if nsel < 1 then error("bz2: no selectors", 0) end
+    local order, selectors = {}, {}
+    for g = 1, groups do order[g] = g - 1 end
+    for i = 1, nsel do
+      local j = 1
+      while bits(1) == 1 do
+        j = j + 1
+        if j > groups then error("bz2: bad selector", 0) end
+      end
+      local v = table.remove(order, j)
+      table.insert(order, 1, v)
+      selectors[i] = v
+    end
+    local tables = {}
+    for g = 1, groups do
+      local lens, len = {}, bits(5)
+      for sym = 1, alpha do
+        while true do
+          if len < 1 or len > 20 then error("bz2: bad code length", 0) end
+          if bits(1) == 0 then break end
+          if bits(1) == 0 then len = len + 1 else len = len - 1 end
+        end
+        lens[sym] = len
+      end
+      tables[g] = huffman_table(lens)
+    end
+    -- Huffman -> run-length of zeros (RUNA/RUNB) -> move-to-front -> the BWT block.
+    local mtf, block, counts = {}, {}, {}
+    for i, b in ipairs(seq) do mtf[i] = b end
+    for b = 0, 255 do counts[b] = 0 end
+    local nblock, sel, left, t = 0, 0, 0, nil
+    local run, weight = 0, 1
+    local eob = alpha - 1
+    while true do
+      if left == 0 then
+        sel = sel + 1
+        if sel > nsel then error("bz2: selectors exhausted", 0) end
+        t = tables[selectors[sel] + 1]
+        left = 50
+      end
+      left = left - 1
+      local sym = decode(t)
+      if sym <= 1 then
+        if run == 0 then weight = 1 end
+        run = run + (sym + 1) * weight
+        weight = weight * 2
+        if nblock + run > block_bound then error("bz2: block too large", 0) end
+      else
+        if run > 0 then
+          local b = mtf[1]
+          for _ = 1, run do nblock = nblock + 1; block[nblock] = b end
+          counts[b] = counts[b] + run
+          run = 0
+        end
+        if sym == eob then break end
+        local b = table.remove(mtf, sym)  -- MTF index sym - 1, 1-based
+        table.insert(mtf, 1, b)
+        nblock = nblock + 1
+        if nblock > block_bound then error("bz2: block too large", 0) end
+        block[nblock] = b
+        counts[b] = counts[b] + 1
+      end
+    end
+    if orig_ptr >= nblock then error("bz2: bad origin pointer", 0) end
+    -- Inverse BWT (0-based positions), then the initial run-length coding, then the CRC.
+    local next_pos, cum = {}, {}
+    local sum = 0
+    for b = 0, 255 do cum[b] = sum; sum = sum + counts[b] end
+    for i = 0, nblock - 1 do
+      local b = block[i + 1]
+      next_pos[cum[b]] = i
+      cum[b] = cum[b] + 1
+    end
+    local p = next_pos[orig_ptr]
+    local crc, last, same = 0xffffffff, -1, 0
+    local chunk = {}
+    local function emit(c)
+      total = total + 1
+      if total > max_out then error("bz2: output larger than " .. max_out .. " bytes", 0) end
+      crc = bxor(band(lshift(crc, 8), 0xffffffff), crc_table[bxor(rshift(crc, 24), c)])
+      chunk[#chunk + 1] = string.char(c)
+    end
+    for _ = 1, nblock do
+      local c = block[p + 1]
+      p = next_pos[p]
+      if same == 4 then
+        for _ = 1, c do emit(last) end
+        same, last = 0, -1
+      else
+        emit(c)
+        if c == last then same = same + 1 else last, same = c, 1 end
+      end
+    end
+    crc = band(bxor(crc, 0xffffffff), 0xffffffff)
+    if crc ~= block_crc then error("bz2: block CRC mismatch", 0) end
+    combined = band(bxor(bor(band(lshift(combined, 1), 0xffffffff), rshift(combined, 31)), crc), 0xffffffff)
+    out[#out + 1] = table.concat(chunk)
+  end
 end
 
 local function add_robot_heading(tree, tvb, off)
@@ -115,8 +319,22 @@ function p.dissector(tvb, pinfo, tree)
   t:add(f.payload_length, plen)
   if plen > 0 then t:add(f.payload, tvb(FIRST_HEADER, plen)) end
   local compressed = (flags % 2) == 1
-  if ttype == HEADING_TYPE and not compressed and tvb(148, 2):le_uint() == 0 then
-    if plen == 48 then add_robot_heading(t, tvb, FIRST_HEADER) else t:add_proto_expert_info(e_size) end
+  if tvb(148, 2):le_uint() == 0 and plen > 0 then  -- the whole message is in this datagram
+    local msg, moff, mlen = tvb, FIRST_HEADER, plen
+    if compressed then
+      local ok, raw = pcall(bz2_decompress, tvb:raw(FIRST_HEADER, plen), MAX_DECOMPRESSED)
+      if ok then
+        t:add(f.decompressed_length, tvb(FIRST_HEADER, plen), #raw)
+        mlen = #raw
+        if mlen > 0 then msg, moff = ByteArray.new(raw, true):tvb("bz2 decompressed"), 0 end
+      else
+        t:add_proto_expert_info(e_bz2, raw)
+        msg = nil
+      end
+    end
+    if msg and ttype == HEADING_TYPE then
+      if mlen == 48 then add_robot_heading(t, msg, moff) else t:add_proto_expert_info(e_size) end
+    end
   end
   pinfo.cols.info = string.format("%s msg %d counter %d, %d bytes%s", name, tvb(2, 2):le_uint(),
                                   tvb(152, 2):le_uint(), plen, compressed and " bz2" or "")

@@ -1,7 +1,8 @@
 // The shipped Wireshark dissectors (wireshark/*.lua) against the project's own codecs:
 // datagrams made by the encoders go into a pcap, Debian's tshark decodes it with the
-// dissectors, and every field tshark prints must equal what the decoders give (floats as
-// tshark prints them: f32 with 6 significant digits, f64 with 15).
+// dissectors, and every field tshark prints must equal what the decoders give (bz2 payloads
+// decompressed by net::bz2_decompress; floats as tshark prints them: f32 with 6 significant
+// digits, f64 with 15).
 // Env: TWINSIGHT_WIRESHARK_DIR (the .lua files; ctest sets the packaged copies),
 //      TSHARK (default: tshark on PATH).
 #include <gtest/gtest.h>
@@ -21,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "twinsight/net/bz2.hpp"
 #include "twinsight/net/nimbro_packet.hpp"
 #include "twinsight/net/robot_heading.hpp"
 #include "twinsight/pose/pose_wire.hpp"
@@ -87,9 +89,17 @@ Fields expect_nimbro(const std::vector<std::uint8_t>& d) {
   f["nimbro_tt.flags.compressed"] = (v.flags & net::kFlagCompressed) ? "1" : "0";
   f["nimbro_tt.flags.relay"] = (v.flags & net::kFlagRelay) ? "1" : "0";
   f["nimbro_tt.topic_msg_counter"] = std::to_string(v.topic_msg_counter);
+  if (v.remaining_packets != 0 || v.payload.empty()) return f;  // not the whole message
+  std::vector<std::uint8_t> message(v.payload.begin(), v.payload.end());
+  if (v.flags & net::kFlagCompressed) {
+    std::vector<std::uint8_t> raw;
+    EXPECT_EQ(net::bz2_decompress(v.payload, 65536, raw), net::Bz2Result::kOk);
+    f["nimbro_tt.decompressed_length"] = std::to_string(raw.size());
+    message = raw;
+  }
   net::RobotHeadingMsg m;
-  if (v.topic_type == net::kRobotHeadingType && (v.flags & net::kFlagCompressed) == 0 &&
-      net::deserialize(v.payload, m) == net::RobotHeadingResult::kOk) {
+  if (v.topic_type == net::kRobotHeadingType &&
+      net::deserialize(message, m) == net::RobotHeadingResult::kOk) {
     f["nimbro_tt.robot_heading.stamp_sec"] = std::to_string(m.stamp_sec);
     f["nimbro_tt.robot_heading.stamp_nsec"] = std::to_string(m.stamp_nsec);
     f["nimbro_tt.robot_heading.heading"] = f32(m.heading);
@@ -261,7 +271,7 @@ TEST_F(Dissectors, NimbroAndPoseFieldsEqualTheDecoders) {
   test::PcapWriter pcap((work_ / "wire.pcap").string());
   std::vector<Fields> expected;
   std::uint32_t t = 1'700'000'000;
-  // RobotHeading broadcasts, plain (decoded) and bz2 (header only), as a robot sends them.
+  // RobotHeading broadcasts, plain and bz2, as a robot sends them.
   for (int i = 0; i < 8; ++i) {
     net::RobotHeadingMsg m;
     m.stamp_sec = 1000 + static_cast<std::uint32_t>(rng() % 100000);
@@ -291,6 +301,18 @@ TEST_F(Dissectors, NimbroAndPoseFieldsEqualTheDecoders) {
     pcap.add_udp(t + 1, 0, robot, observer, d);
     expected.push_back(expect_nimbro(d));
   }
+  // Another topic, bz2, in one datagram: decompressed, not decoded.
+  net::OutgoingMessage other = big;
+  other.msg_id = 10;
+  other.compress_bz2 = true;
+  other.payload.assign(600, 0);
+  for (std::size_t i = 0; i < other.payload.size(); ++i) {
+    other.payload[i] = static_cast<std::uint8_t>(i % 7 == 0 ? rng() : 'a' + i % 5);
+  }
+  const auto one = net::encode_message(other);
+  ASSERT_EQ(one.size(), 1U);
+  pcap.add_udp(t + 1, 1, robot, observer, one[0]);
+  expected.push_back(expect_nimbro(one[0]));
   // Pose packets with 0, 1, 3 and 16 robots.
   std::uint64_t seq = 1'766'000'000'000'000ULL;
   for (std::size_t n : {0U, 1U, 3U, 16U}) {
