@@ -173,4 +173,6 @@ endif()
 
 # ---- install and the Debian package ------------------------------------------------
 include(cmake/package.cmake)
-include(cmake/package_tests.cmake)
+if(TWINSIGHT_SANITIZE STREQUAL "")
+  include(cmake/package_tests.cmake)  # the plain suite only: a sanitizer build is no package
+endif()
