@@ -79,8 +79,10 @@ run)
       -e '/^heading_receiver:/,/^[a-z_]*:/{/^    - {id:/d;s|^  robots:.*|  robots: []|}' \
       "$ROOT/etc/twinsight/twinsight.yaml" > "$W/run.yaml"
   "$BIN/twinsightd" --check-config "$W/run.yaml" >/dev/null || fail "derived config invalid"
+  rc=0
   trace daemon "$BIN/twinsightd" --config "$W/run.yaml" --run-for-frames 6 --run-for-s 120 \
-    > "$W/daemon.log" 2>&1 || { cat "$W/daemon.log"; fail "twinsightd exited $?"; }
+    > "$W/daemon.log" 2>&1 || rc=$?
+  [ "$rc" -eq 0 ] || { cat "$W/daemon.log"; fail "twinsightd exited $rc"; }
   cat "$W/daemon.log"
   grep -Eq 'stopped: [0-9]+ frames captured, [1-9][0-9]* processed' "$W/daemon.log" ||
     fail "the daemon processed no frame"
@@ -91,8 +93,13 @@ run)
       fail "$(basename "$t"): file access into the source/build tree"
     fi
   done
-  grep -hF "\"$ROOT/usr/share/twinsight/models/heading.svm\"" "$W"/trace.daemon | head -1 |
-    grep -q . || fail "the daemon did not read the packaged heading model"
+  # ... and the data came from the unpacked share folder.
+  S=$ROOT/usr/share/twinsight
+  for want in daemon:models/detector.yml daemon:models/heading.svm \
+              daemon:camera/sim_1280x720.yaml sim:robot_model/igus_op/igus_op.urdf; do
+    grep -qF "\"$S/${want#*:}\"" "$W/trace.${want%%:*}" ||
+      fail "${want%%:*} did not open the packaged ${want#*:}"
+  done
   echo "installed binaries ran from $ROOT without the build tree"
   ;;
 lintian)
