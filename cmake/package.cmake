@@ -2,7 +2,7 @@
 #   /usr/bin                  twinsightd, twinsight
 #   /etc/twinsight            twinsight.yaml (a conffile)
 #   /lib/systemd/system       twinsight.service
-#   /usr/share/twinsight      models, camera, robot_model, scenarios, wireshark dissectors;
+#   /usr/share/twinsight      data/ (models, camera, robot_model, wireshark dissectors), scenarios;
 #                             the installed binaries find it beside their bin folder
 #                             (core/paths.hpp), whatever root the package is unpacked into
 #   /usr/share/doc/twinsight  README.md, copyright, changelog.gz
@@ -18,8 +18,6 @@ install(TARGETS twinsightd twinsight_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BIN
 install(FILES config/twinsight.yaml DESTINATION ${TWINSIGHT_CONFIG_INSTALL_DIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/twinsight)
 install(DIRECTORY config/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/twinsight/scenarios)
-install(DIRECTORY wireshark/ DESTINATION ${CMAKE_INSTALL_DATADIR}/twinsight/wireshark
-        FILES_MATCHING PATTERN "*.lua" PATTERN "README.md")
 install(FILES systemd/twinsight.service DESTINATION ${TWINSIGHT_UNIT_INSTALL_DIR})
 
 # Debian wants the changelog and the man pages compressed with gzip -9n (no name, no time).
@@ -28,14 +26,14 @@ file(MAKE_DIRECTORY ${pkg_gen})
 foreach(f changelog man/twinsightd.1 man/twinsight.1)
   get_filename_component(name ${f} NAME)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-               ${CMAKE_CURRENT_SOURCE_DIR}/packaging/${f})
-  execute_process(COMMAND gzip -9nc ${CMAKE_CURRENT_SOURCE_DIR}/packaging/${f}
+               ${CMAKE_CURRENT_SOURCE_DIR}/scripts/packaging/${f})
+  execute_process(COMMAND gzip -9nc ${CMAKE_CURRENT_SOURCE_DIR}/scripts/packaging/${f}
                   OUTPUT_FILE ${pkg_gen}/${name}.gz RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "gzip ${f} failed")
   endif()
 endforeach()
-install(FILES README.md packaging/copyright ${pkg_gen}/changelog.gz
+install(FILES README.md scripts/packaging/copyright ${pkg_gen}/changelog.gz
         DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/twinsight)
 install(FILES ${pkg_gen}/twinsightd.1.gz ${pkg_gen}/twinsight.1.gz
         DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
@@ -63,10 +61,10 @@ set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
-    ${CMAKE_CURRENT_SOURCE_DIR}/packaging/deb/conffiles
-    ${CMAKE_CURRENT_SOURCE_DIR}/packaging/deb/postinst
-    ${CMAKE_CURRENT_SOURCE_DIR}/packaging/deb/prerm
-    ${CMAKE_CURRENT_SOURCE_DIR}/packaging/deb/postrm)
+    ${CMAKE_CURRENT_SOURCE_DIR}/scripts/packaging/deb/conffiles
+    ${CMAKE_CURRENT_SOURCE_DIR}/scripts/packaging/deb/postinst
+    ${CMAKE_CURRENT_SOURCE_DIR}/scripts/packaging/deb/prerm
+    ${CMAKE_CURRENT_SOURCE_DIR}/scripts/packaging/deb/postrm)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
 set(CPACK_INSTALL_DEFAULT_DIRECTORY_PERMISSIONS
     OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

@@ -64,6 +64,12 @@ detector:                     # HOG-feature AdaBoost cascade (docs/detector.md)
   min_neighbors: 2            # raw windows needed for a detection, [1, 1000]
   min_score: 0                # detections with a lower score are dropped, [-1e9, 1e9]
 
+size_gate:                    # size plausibility from the camera pose (detect/size_gate.hpp, docs/detector.md)
+  enabled: false              # drop boxes too short or too tall for where they stand
+  min_height_m: 0.6           # an upright robot's box reaches at least this high, m, [0, 10] (the igus robot: 0.88 m)
+  max_height_m: 1.2           # ... and at most this, m, [0, 10], > min_height_m
+  border_px: 2                # boxes this close to the image's top or bottom edge are not judged, px, [0, 1000]
+
 heading:                      # heading SVM (docs/heading_foot_geometry.md)
   enabled: true               # [restart] false: no heading estimation (identification by position only)
   model_path: data/models/heading  # [restart] prefix of PREFIX.svm + PREFIX.yaml

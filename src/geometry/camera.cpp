@@ -140,6 +140,17 @@ std::optional<cv::Point2d> CameraModel::pixel_to_ground(cv::Point2f px) const {
   return cv::Point2d(t * ray[0], t * ray[1]);
 }
 
+std::optional<double> CameraModel::upright_height_m(cv::Point2f bottom_px,
+                                                    cv::Point2f top_px) const {
+  const std::optional<cv::Point2d> g = pixel_to_ground(bottom_px);
+  if (!g) return std::nullopt;
+  const cv::Vec3d ray = pixel_ray(top_px);
+  const double horizontal = std::hypot(ray[0], ray[1]);
+  if (horizontal < 1e-9) return std::nullopt;
+  const double t = std::hypot(g->x, g->y) / horizontal;
+  return pose_.height_m + t * ray[2];
+}
+
 std::optional<cv::Point2f> CameraModel::point_to_pixel(const cv::Vec3d& p_m) const {
   const cv::Vec3d rel = p_m - cv::Vec3d(0, 0, pose_.height_m);
   const cv::Vec3d pc = r_obs_cam_.t() * rel;

@@ -1,5 +1,7 @@
 #include "twinsight/pipeline/frame_processor.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -68,6 +70,7 @@ HeadingStageConfig parse_heading_stage_config(const config::Map& m) {
 ProcessorConfig parse_processor_config(const config::Map& root) {
   ProcessorConfig c;
   c.detector = detect::parse_detector_config(root.map("detector"));
+  c.size_gate = detect::parse_size_gate_config(root.map("size_gate"));
   c.heading = parse_heading_stage_config(root.map("heading"));
   c.foot = foot::parse_foot_config(root.map("foot"));
   c.camera = geometry::parse_camera_config(root.map("camera"));
@@ -113,6 +116,16 @@ void FrameProcessor::process(const cv::Mat& bgr, TimeNs stamp,
 void FrameProcessor::detect(const cv::Mat& bgr, FrameOutput& out) {
   Timer t(out, Step::kDetect);
   detector_->detect(bgr, out.observations);
+  out.size_rejected = 0;
+  if (!cfg_.size_gate.enabled) return;
+  const auto rejected = [&](const Observation& obs) {
+    const detect::BoxSize v = detect::judge_box_size(obs.box, camera_, bgr.rows, cfg_.size_gate);
+    return v == detect::BoxSize::kTooShort || v == detect::BoxSize::kTooTall;
+  };
+  const auto first = std::remove_if(out.observations.begin(), out.observations.end(), rejected);
+  out.size_rejected = static_cast<int>(out.observations.end() - first);
+  out.observations.erase(first, out.observations.end());
+  size_rejected_total_ += static_cast<std::uint64_t>(out.size_rejected);
 }
 
 void FrameProcessor::estimate_headings(const cv::Mat& bgr, FrameOutput& out) {

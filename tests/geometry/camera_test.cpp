@@ -132,6 +132,21 @@ TEST(CameraModel, GroundPixelGroundRoundTrip) {
   }
 }
 
+TEST(CameraModel, UprightHeightOfAPointAboveAGroundPoint) {
+  const CameraModel cam(rational_calibration(), {1.1, 0.35, 0.02, 0.1});
+  for (const double h_m : {0.3, 0.88, 1.5}) {
+    const cv::Vec3d foot(3.2, -0.7, 0.0);
+    const auto bottom = cam.point_to_pixel(foot);
+    const auto top = cam.point_to_pixel(foot + cv::Vec3d(0.0, 0.0, h_m));
+    ASSERT_TRUE(bottom && top);
+    const auto got = cam.upright_height_m(*bottom, *top);
+    ASSERT_TRUE(got);
+    EXPECT_NEAR(*got, h_m, 1e-3) << "height " << h_m;
+  }
+  // A bottom pixel above the horizon stands nowhere.
+  EXPECT_FALSE(cam.upright_height_m({640.0F, 0.0F}, {640.0F, 0.0F}));
+}
+
 TEST(CameraModel, PointBehindCameraHasNoPixel) {
   const CameraModel cam(pinhole(), {0.6, 0.3, 0.0, 0.0});
   EXPECT_FALSE(cam.ground_to_pixel({-2.0, 0.0}).has_value());

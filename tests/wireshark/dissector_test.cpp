@@ -1,4 +1,4 @@
-// The shipped Wireshark dissectors (wireshark/*.lua) against the project's own codecs:
+// The shipped Wireshark dissectors (data/wireshark/*.lua) against the project's own codecs:
 // datagrams made by the encoders go into a pcap, Debian's tshark decodes it with the
 // dissectors, and every field tshark prints must equal what the decoders give (bz2 payloads
 // decompressed by net::bz2_decompress; floats as tshark prints them: f32 with 6 significant

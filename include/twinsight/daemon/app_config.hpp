@@ -15,6 +15,7 @@
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/detect/detector.hpp"
+#include "twinsight/detect/size_gate.hpp"
 #include "twinsight/foot/foot.hpp"
 #include "twinsight/geometry/camera.hpp"
 #include "twinsight/ident/identifier.hpp"
@@ -60,6 +61,7 @@ PipelineConfig parse_pipeline_config(const config::Map& m);
   X(logging, ::twinsight::daemon::LoggingConfig, ::twinsight::daemon::parse_logging_config) \
   X(pipeline, ::twinsight::daemon::PipelineConfig, ::twinsight::daemon::parse_pipeline_config) \
   X(detector, ::twinsight::detect::DetectorConfig, ::twinsight::detect::parse_detector_config) \
+  X(size_gate, ::twinsight::detect::SizeGateConfig, ::twinsight::detect::parse_size_gate_config) \
   X(heading, ::twinsight::pipeline::HeadingStageConfig, ::twinsight::pipeline::parse_heading_stage_config) \
   X(foot, ::twinsight::foot::FootConfig, ::twinsight::foot::parse_foot_config) \
   X(camera, ::twinsight::geometry::CameraConfig, ::twinsight::geometry::parse_camera_config) \
@@ -77,7 +79,7 @@ struct AppConfig {
 #undef TWINSIGHT_APP_MEMBER
   /// The processor's sections as one struct (detector .. identifier).
   [[nodiscard]] pipeline::ProcessorConfig processor() const {
-    return {detector, heading, foot, camera, tracker, identifier};
+    return {detector, size_gate, heading, foot, camera, tracker, identifier};
   }
   std::string file;           ///< Where it came from ("<embedded default>" for the built-in one).
   std::string document_yaml;  ///< The document as parsed (for reload diffs).

@@ -91,6 +91,13 @@ class CameraModel {
   /// around the image (e.g. camera looking steeply down).
   [[nodiscard]] std::optional<double> horizon_v_px(double u_px) const;
 
+  /// Height above the ground (m) of the ray through `top_px` where it passes over the
+  /// ground point seen at `bottom_px` (same horizontal distance from the camera): how
+  /// tall an upright object is that stands at bottom_px and reaches up to top_px.
+  /// nullopt when bottom_px is at or above the horizon or top_px's ray is vertical.
+  [[nodiscard]] std::optional<double> upright_height_m(cv::Point2f bottom_px,
+                                                       cv::Point2f top_px) const;
+
   /// Fills obs.ground_xy_m, ground_status, bearing_rad from obs.foot_px, and
   /// obs.abs_heading_rad when obs.has_heading. The foot pixel sees the near
   /// edge of the feet; `foot_to_centre_m` moves the ground point that far on

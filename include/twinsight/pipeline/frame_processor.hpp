@@ -19,6 +19,7 @@
 #include "twinsight/core/observation.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/detect/detector.hpp"
+#include "twinsight/detect/size_gate.hpp"
 #include "twinsight/foot/foot.hpp"
 #include "twinsight/geometry/camera.hpp"
 #include "twinsight/heading/estimator.hpp"
@@ -42,6 +43,7 @@ HeadingStageConfig parse_heading_stage_config(const config::Map& m);
 /// All tunables of the chain (one struct per component, as in the YAML file).
 struct ProcessorConfig {
   detect::DetectorConfig detector;
+  detect::SizeGateConfig size_gate;
   HeadingStageConfig heading;
   foot::FootConfig foot;
   geometry::CameraConfig camera;
@@ -58,6 +60,7 @@ struct FrameOutput {
   std::vector<Observation> observations;
   std::vector<track::Tracklet> tracklets;
   std::vector<ident::RobotEstimate> robots;
+  int size_rejected = 0;  ///< Detections the size gate dropped this frame (detect::BoxSize).
   std::array<TimeNs, static_cast<std::size_t>(Step::kCount)> step_ns{};  ///< Time per step.
 };
 
@@ -87,6 +90,8 @@ class FrameProcessor {
                FrameOutput& out);
 
   // The steps, in order, for callers that time or skip them separately.
+  /// The detector, then the size gate (detect::judge_box_size with the current camera
+  /// pose): boxes too short or too tall for where they stand are dropped and counted.
   void detect(const cv::Mat& bgr, FrameOutput& out);
   void estimate_headings(const cv::Mat& bgr, FrameOutput& out);
   void refine_feet(const cv::Mat& bgr, FrameOutput& out);
@@ -107,6 +112,8 @@ class FrameProcessor {
   [[nodiscard]] const track::Tracker& tracker() const { return tracker_; }
   [[nodiscard]] const ident::Identifier& identifier() const { return identifier_; }
   [[nodiscard]] const geometry::CameraModel& camera() const { return camera_; }
+  /// Detections dropped by the size gate since construction.
+  [[nodiscard]] std::uint64_t size_rejected_total() const { return size_rejected_total_; }
   [[nodiscard]] bool has_heading_model() const { return heading_ != nullptr; }
   /// The heading stage's per-frame predictions of the last frame, parallel to
   /// FrameOutput::observations (unfiltered; empty without a heading model).
@@ -125,11 +132,12 @@ class FrameProcessor {
   double observer_heading_rad_;
   track::Tracker tracker_;
   ident::Identifier identifier_;
+  std::uint64_t size_rejected_total_ = 0;
 
   void filter_headings(TimeNs stamp, FrameOutput& out);
 };
 
-/// Reads the processor's sections (`detector`, `heading`, `foot`, `camera`,
+/// Reads the processor's sections (`detector`, `size_gate`, `heading`, `foot`, `camera`,
 /// `tracker`, `identifier`) from `root`; other keys are left for the caller.
 ProcessorConfig parse_processor_config(const config::Map& root);
 
