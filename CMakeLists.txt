@@ -96,6 +96,7 @@ twinsight_component(geometry DEPS core config)
 twinsight_component(dataset  DEPS core config)
 twinsight_component(plot     DEPS core dataset)
 twinsight_component(net      DEPS core config)
+target_link_libraries(net_tests PRIVATE nlohmann_json::nlohmann_json)  # reads the published JointState values
 twinsight_component(pose     DEPS core config)
 twinsight_component(track    DEPS core config)
 twinsight_component(metrics  DEPS core track)
