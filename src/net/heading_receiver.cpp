@@ -220,6 +220,7 @@ void HeadingReceiver::handle_datagram(std::size_t n, TimeNs now) {
 }
 
 void HeadingReceiver::deliver(Sender& s, const HeadingUpdate& u, TimeNs now) {
+  if (heading_tap_ && u.robot_id == heading_tap_id_) heading_tap_(u);
   {
     const std::lock_guard<std::mutex> lock(streams_mutex_);
     s.stream.add(u.recv_ns);

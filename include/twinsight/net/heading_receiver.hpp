@@ -111,6 +111,15 @@ class HeadingReceiver {
                                          int robot_id)>;
   void set_datagram_tap(DatagramTap tap) { tap_ = std::move(tap); }
 
+  /// Sees every valid heading of robot `robot_id` on the network thread, as it goes into the
+  /// inbox (the observer's own heading stream into its ObserverStore). Must return at once.
+  /// Set before start(); empty = none.
+  using HeadingTap = std::function<void(const HeadingUpdate&)>;
+  void set_heading_tap(int robot_id, HeadingTap tap) {
+    heading_tap_id_ = robot_id;
+    heading_tap_ = std::move(tap);
+  }
+
   /// Arms the first receive; call once. Thread-safe (posts to the io_context).
   void start();
   /// Closes the socket on the network thread; pending handlers finish as aborted.
@@ -155,6 +164,8 @@ class HeadingReceiver {
   HeadingReceiverConfig cfg_;
   Clock clock_;
   DatagramTap tap_;
+  int heading_tap_id_ = -1;
+  HeadingTap heading_tap_;
   boost::asio::ip::udp::socket socket_;
   boost::asio::ip::udp::endpoint local_;
   // Network thread only:

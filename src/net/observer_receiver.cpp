@@ -1,0 +1,307 @@
+#include "twinsight/net/observer_receiver.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/buffer.hpp>
+#include <boost/asio/post.hpp>
+#include <stdexcept>
+#include <utility>
+
+#include "twinsight/net/joint_state.hpp"
+#include "twinsight/net/observer_datagram.hpp"
+#include "twinsight/net/robot_heading.hpp"
+
+namespace twinsight::net {
+
+namespace asio = boost::asio;
+using asio::ip::udp;
+
+namespace {
+constexpr std::size_t kRecvBufferBytes = 65536;
+
+asio::ip::address normalise(const asio::ip::address& a) {
+  if (a.is_v6() && a.to_v6().is_v4_mapped()) {
+    return asio::ip::make_address_v4(asio::ip::v4_mapped, a.to_v6());
+  }
+  return a;
+}
+
+std::string endpoint_text(const udp::endpoint& e) {
+  return e.address().to_string() + ":" + std::to_string(e.port());
+}
+
+void check_address(const config::Map& m, const std::string& key, const std::string& value) {
+  boost::system::error_code ec;
+  asio::ip::make_address(value, ec);
+  if (ec) m.fail(key, "an IPv4 or IPv6 address");
+}
+}  // namespace
+
+struct ObserverReceiver::AtomicCounters {
+  std::atomic<std::uint64_t> datagrams{0}, unknown_sender{0}, socket_errors{0}, joint_states{0},
+      headings{0}, observer_datagrams{0}, bad_nimbro{0}, bad_joint_state{0}, missing_joint{0},
+      bad_heading{0}, bad_observer_datagram{0}, rejected_values{0};
+};
+
+ObserverConfig parse_observer_config(const config::Map& m) {
+  ObserverConfig c;
+  std::string mode = c.mode == ObserverMode::kStatic ? "static" : "state";
+  m.read_choice("mode", mode, {"static", "state"});
+  c.mode = mode == "static" ? ObserverMode::kStatic : ObserverMode::kState;
+  m.read("own_robot_id", c.own_robot_id, -1, 1000000);
+  m.read("bind_address", c.bind_address);
+  check_address(m, "bind_address", c.bind_address);
+  m.read("port", c.port, 0, 65535);
+  m.read("pan_joint", c.pan_joint);
+  m.read("tilt_joint", c.tilt_joint);
+  if (c.pan_joint.empty()) m.fail("pan_joint", "a joint name");
+  if (c.tilt_joint.empty()) m.fail("tilt_joint", "a joint name");
+  m.read("log_interval_ms", c.log_interval_ms, 0.0, 3.6e6);
+  if (m.has("store")) c.store = parse_heading_store_config(m.map("store"));
+  if (m.has("reassembly")) c.reassembly = parse_reassembler_config(m.map("reassembly"));
+  if (m.has("senders")) {
+    c.senders.clear();
+    for (const config::Map& s : m.list("senders")) {
+      ObserverSenderEndpoint e;
+      s.read("address", e.address);
+      if (!s.has("address")) s.fail("address", "a sender address (required)");
+      check_address(s, "address", e.address);
+      s.read("port", e.port, 0, 65535);
+      s.finish();
+      c.senders.push_back(e);
+    }
+  }
+  m.finish();
+  return c;
+}
+
+ObserverReceiver::ObserverReceiver(asio::io_context& io, ObserverConfig cfg, ObserverStore& store,
+                                   Clock clock)
+    : cfg_(std::move(cfg)),
+      store_(store),
+      clock_(std::move(clock)),
+      socket_(io),
+      buf_(kRecvBufferBytes),
+      c_(std::make_unique<AtomicCounters>()) {
+  const std::vector<TopicSpec> topics = {
+      {std::string(kJointStateTopic), std::string(kJointStateType), kJointStateMd5},
+      {std::string(kRobotHeadingTopic), std::string(kRobotHeadingType), kRobotHeadingMd5}};
+  for (const ObserverSenderEndpoint& s : cfg_.senders) {
+    boost::system::error_code ec;
+    const auto a = asio::ip::make_address(s.address, ec);
+    if (ec || s.port < 0 || s.port > 65535) {
+      throw std::invalid_argument("net::ObserverReceiver: bad sender '" + s.address + ":" +
+                                  std::to_string(s.port) + "'");
+    }
+    senders_.push_back({normalise(a), static_cast<std::uint16_t>(s.port),
+                        Reassembler(cfg_.reassembly, topics)});
+  }
+  boost::system::error_code ec;
+  const std::string where = cfg_.bind_address + ":" + std::to_string(cfg_.port);
+  const auto bind_addr = asio::ip::make_address(cfg_.bind_address, ec);
+  if (ec) throw std::runtime_error("net::ObserverReceiver: bad bind address " + where);
+  const udp::endpoint ep(bind_addr, static_cast<std::uint16_t>(cfg_.port));
+  socket_.open(ep.protocol(), ec);
+  if (!ec) socket_.set_option(asio::socket_base::reuse_address(true), ec);
+  if (!ec) socket_.bind(ep, ec);
+  if (ec) {
+    throw std::runtime_error("net::ObserverReceiver: cannot bind " + where + ": " + ec.message());
+  }
+  local_ = socket_.local_endpoint(ec);
+}
+
+ObserverReceiver::~ObserverReceiver() {
+  boost::system::error_code ec;
+  socket_.close(ec);
+}
+
+void ObserverReceiver::start() {
+  asio::post(socket_.get_executor(), [this] { arm(); });
+}
+
+void ObserverReceiver::stop() {
+  asio::post(socket_.get_executor(), [this] {
+    boost::system::error_code ec;
+    socket_.close(ec);
+  });
+}
+
+void ObserverReceiver::arm() {
+  if (!socket_.is_open()) return;
+  socket_.async_receive_from(asio::buffer(buf_), from_,
+                             [this](const boost::system::error_code& ec, std::size_t n) {
+                               on_receive(ec, n);
+                             });
+}
+
+void ObserverReceiver::on_receive(const boost::system::error_code& ec, std::size_t n) {
+  if (ec == asio::error::operation_aborted || !socket_.is_open()) return;
+  const TimeNs now = clock_();
+  if (ec) {
+    c_->socket_errors.fetch_add(1, std::memory_order_relaxed);
+    log_limited(kLogSocket, now, "receive error: " + ec.message());
+  } else {
+    try {
+      handle(std::span<const std::uint8_t>(buf_.data(), n), from_, now);
+    } catch (const std::exception& e) {  // only std::bad_alloc is possible; never escape
+      c_->socket_errors.fetch_add(1, std::memory_order_relaxed);
+      log_limited(kLogSocket, now, std::string("datagram handling failed: ") + e.what());
+    }
+  }
+  arm();
+}
+
+ObserverReceiver::Sender* ObserverReceiver::find_sender(const udp::endpoint& from) {
+  const auto addr = normalise(from.address());
+  Sender* any_port = nullptr;
+  for (Sender& s : senders_) {
+    if (s.address != addr) continue;
+    if (s.port == from.port()) return &s;
+    if (s.port == 0 && any_port == nullptr) any_port = &s;
+  }
+  return any_port;
+}
+
+void ObserverReceiver::handle(std::span<const std::uint8_t> bytes, const udp::endpoint& from,
+                              TimeNs now) {
+  c_->datagrams.fetch_add(1, std::memory_order_relaxed);
+  Sender* s = find_sender(from);
+  const std::string who = endpoint_text(from);
+  if (s == nullptr) {
+    c_->unknown_sender.fetch_add(1, std::memory_order_relaxed);
+    log_limited(kLogUnknown, now, "datagram from unknown sender " + who);
+    return;
+  }
+  if (looks_like_observer_datagram(bytes)) {
+    handle_observer_datagram(bytes, who, now);
+    return;
+  }
+  CompletedMessage msg;
+  const PushResult r = s->reassembler.push(bytes, now, msg);
+  switch (r) {
+    case PushResult::kComplete: handle_message(msg, who, now); return;
+    case PushResult::kPending:
+    case PushResult::kDuplicateFragment:
+    case PushResult::kRepeatedCounter:
+    case PushResult::kStaleCounter:
+    case PushResult::kRejectedFragment:
+      return;  // normal on a lossy network
+    default:
+      c_->bad_nimbro.fetch_add(1, std::memory_order_relaxed);
+      log_limited(kLogBad, now, "sender " + who + ": dropped NimbRo datagram: " + to_string(r));
+      return;
+  }
+}
+
+void ObserverReceiver::handle_observer_datagram(std::span<const std::uint8_t> bytes,
+                                                const std::string& who, TimeNs now) {
+  ObserverDatagram d;
+  const ObserverDecodeError err = decode_observer_datagram(bytes, d);
+  if (err.result != ObserverDatagramResult::kOk) {
+    c_->bad_observer_datagram.fetch_add(1, std::memory_order_relaxed);
+    log_limited(kLogBad, now, "sender " + who + ": bad observer datagram: " + err.describe());
+    return;
+  }
+  c_->observer_datagrams.fetch_add(1, std::memory_order_relaxed);
+  ObserverValues v;
+  v.pan_rad = d.head_pan_rad;
+  v.tilt_rad = d.head_tilt_rad;
+  add(ObserverInput::kHeadJoints, now, d.stamp_ns, v, who);
+  if (d.has_trunk) {
+    v.trunk_pitch_rad = d.trunk_pitch_rad;
+    v.trunk_roll_rad = d.trunk_roll_rad;
+    add(ObserverInput::kTrunk, now, d.stamp_ns, v, who);
+  }
+  if (d.has_field_pose) {
+    v.field_x_m = d.field_x_m;
+    v.field_y_m = d.field_y_m;
+    v.field_theta_rad = d.field_theta_rad;
+    v.has_field_cov = d.has_field_cov;
+    v.field_cov = d.field_cov;
+    add(ObserverInput::kFieldPose, now, d.stamp_ns, v, who);
+  }
+}
+
+void ObserverReceiver::handle_message(const CompletedMessage& msg, const std::string& who,
+                                      TimeNs now) {
+  if (msg.topic == kRobotHeadingTopic) {
+    RobotHeadingMsg h;
+    if (const RobotHeadingResult r = deserialize(msg.payload, h); r != RobotHeadingResult::kOk) {
+      c_->bad_heading.fetch_add(1, std::memory_order_relaxed);
+      log_limited(kLogBad, now, "sender " + who + ": bad RobotHeading: " + to_string(r));
+      return;
+    }
+    c_->headings.fetch_add(1, std::memory_order_relaxed);
+    ObserverValues v;
+    v.heading_rad = h.heading;
+    add(ObserverInput::kHeading, now, stamp_ns(h), v, who);
+    return;
+  }
+  JointStateMsg js;
+  if (const JointStateResult r = deserialize(msg.payload, js); r != JointStateResult::kOk) {
+    c_->bad_joint_state.fetch_add(1, std::memory_order_relaxed);
+    log_limited(kLogBad, now, "sender " + who + ": bad JointState: " + to_string(r));
+    return;
+  }
+  const auto pan = joint_position(js, cfg_.pan_joint);
+  const auto tilt = joint_position(js, cfg_.tilt_joint);
+  if (!pan || !tilt) {
+    c_->missing_joint.fetch_add(1, std::memory_order_relaxed);
+    log_limited(kLogBad, now, "sender " + who + ": JointState seq " + std::to_string(js.seq) +
+                                  " lacks joint '" + (pan ? cfg_.tilt_joint : cfg_.pan_joint) +
+                                  "' (observer.pan_joint / tilt_joint)");
+    return;
+  }
+  c_->joint_states.fetch_add(1, std::memory_order_relaxed);
+  ObserverValues v;
+  v.pan_rad = *pan;
+  v.tilt_rad = *tilt;
+  add(ObserverInput::kHeadJoints, now, stamp_ns(js), v, who);
+}
+
+void ObserverReceiver::add(ObserverInput input, TimeNs now, TimeNs stamp, const ObserverValues& v,
+                           const std::string& who) {
+  const ObserverAddResult r = store_.add(input, now, stamp, v);
+  if (r != ObserverAddResult::kNonFinite && r != ObserverAddResult::kOutOfRange) return;
+  c_->rejected_values.fetch_add(1, std::memory_order_relaxed);
+  log_limited(kLogBad, now, "sender " + who + ": " + to_string(input) + " rejected: " +
+                                to_string(r));
+}
+
+void ObserverReceiver::log_limited(LogKind kind, TimeNs now, const std::string& what) {
+  const TimeNs interval = static_cast<TimeNs>(cfg_.log_interval_ms * 1e6);
+  if (last_log_ns_[kind] != 0 && now - last_log_ns_[kind] < interval) {
+    ++suppressed_[kind];
+    return;
+  }
+  if (suppressed_[kind] > 0) {
+    spdlog::warn("observer receiver: {} (and {} similar since the last report)", what,
+                 suppressed_[kind]);
+  } else {
+    spdlog::warn("observer receiver: {}", what);
+  }
+  suppressed_[kind] = 0;
+  last_log_ns_[kind] = now == 0 ? 1 : now;
+}
+
+ObserverReceiverCounters ObserverReceiver::counters() const {
+  const auto ld = [](const std::atomic<std::uint64_t>& a) {
+    return a.load(std::memory_order_relaxed);
+  };
+  ObserverReceiverCounters c;
+  c.datagrams = ld(c_->datagrams);
+  c.unknown_sender = ld(c_->unknown_sender);
+  c.socket_errors = ld(c_->socket_errors);
+  c.joint_states = ld(c_->joint_states);
+  c.headings = ld(c_->headings);
+  c.observer_datagrams = ld(c_->observer_datagrams);
+  c.bad_nimbro = ld(c_->bad_nimbro);
+  c.bad_joint_state = ld(c_->bad_joint_state);
+  c.missing_joint = ld(c_->missing_joint);
+  c.bad_heading = ld(c_->bad_heading);
+  c.bad_observer_datagram = ld(c_->bad_observer_datagram);
+  c.rejected_values = ld(c_->rejected_values);
+  return c;
+}
+
+}  // namespace twinsight::net
