@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Decoder and listener for twinsight fused-pose packets (wire v1, docs/pose_packet.md).
+"""Decoder and listener for twinsight fused-pose packets (wire v2 and v1, docs/pose_packet.md).
 
 Standard library only: copy this one file to any machine of the team.
 
@@ -29,14 +29,17 @@ import sys
 import time
 
 MAGIC = b"TWSP"
-WIRE_VERSION = 1
-HEADER = struct.Struct("<4sBBHHHIQqfff")  # 44 bytes
+WIRE_VERSION = 2
+WIRE_VERSION_V1 = 1
+HEADER = struct.Struct("<4sBBHHHIQqfff")  # 44 bytes: the v1 header, the start of v2's
+HEADER_V2 = struct.Struct("<BBHffff")  # 20 bytes after it in v2: frame, reserved, inputs, cov
+HEADER_SIZE = {WIRE_VERSION_V1: HEADER.size, WIRE_VERSION: HEADER.size + HEADER_V2.size}
 ROBOT = struct.Struct("<BBHfffffffffffI")  # 52 bytes
 MAC_SIZE = 16
 MAX_ROBOTS = 16
 MIN_KEY_SIZE = 16
 MAX_KEY_SIZE = 1024
-MIN_PACKET = HEADER.size + MAC_SIZE
+MIN_PACKET = HEADER.size + MAC_SIZE  # the smallest (v1, no robots)
 UNIDENTIFIED = 0xFF
 
 HEADER_FIELDS = ("flags", "seq", "stamp_ns", "observer_field_x_m", "observer_field_y_m",
@@ -49,6 +52,19 @@ STATE_NAMES = ("visible", "predicted", "heading_identified", "position_only", "f
 FLAG_OBSERVER_POSE = 1 << 0
 FLAG_OBSERVER_HEADING = 1 << 1
 STATE_FIELD_POSITION = 1 << 5
+FRAME_NAMES = ("egocentric", "field")
+INPUT_NAMES = ("heading", "head_joints", "trunk", "field_pose")
+INPUT_STATE_NAMES = ("not_used", "missing", "stale", "fresh")
+INPUTS_STATIC_CAMERA = 1 << 8
+
+
+def frame_name(frame):
+    return FRAME_NAMES[frame] if frame < len(FRAME_NAMES) else "frame%d" % frame
+
+
+def input_states(inputs):
+    """PosePacket inputs bits -> {input name: state name}, in wire order."""
+    return {name: INPUT_STATE_NAMES[(inputs >> (2 * i)) & 3] for i, name in enumerate(INPUT_NAMES)}
 
 
 class KeyError_(Exception):
@@ -106,12 +122,15 @@ def verify(data, key):
         return "too_short"
     if data[:4] != MAGIC:
         return "bad_magic"
-    if data[4] != WIRE_VERSION:
+    if data[4] not in HEADER_SIZE:
         return "bad_version"
+    header = HEADER_SIZE[data[4]]
+    if len(data) < header + MAC_SIZE:
+        return "too_short"
     count = data[5]
     if count > MAX_ROBOTS:
         return "too_many_robots"
-    if len(data) != MIN_PACKET + count * ROBOT.size:
+    if len(data) != header + MAC_SIZE + count * ROBOT.size:
         return "bad_length"
     if len(key) < MIN_KEY_SIZE:
         return "bad_mac"
@@ -128,9 +147,17 @@ def decode(data, key):
     h = HEADER.unpack_from(data, 0)
     packet = {"version": h[1], "team_id": h[3], "observer_id": h[4]}
     packet.update(zip(HEADER_FIELDS, h[6:]))
+    if h[1] == WIRE_VERSION:
+        frame, _, inputs, cxx, cxy, cyy, ctt = HEADER_V2.unpack_from(data, HEADER.size)
+        packet.update({"frame": frame_name(frame), "inputs": inputs,
+                       "input_status": input_states(inputs),
+                       "static_camera": bool(inputs & INPUTS_STATIC_CAMERA),
+                       "observer_cov_xx_m2": cxx, "observer_cov_xy_m2": cxy,
+                       "observer_cov_yy_m2": cyy, "observer_cov_theta_rad2": ctt})
+    header = HEADER_SIZE[h[1]]
     robots = []
     for i in range(h[2]):
-        r = dict(zip(ROBOT_FIELDS, ROBOT.unpack_from(data, HEADER.size + i * ROBOT.size)))
+        r = dict(zip(ROBOT_FIELDS, ROBOT.unpack_from(data, header + i * ROBOT.size)))
         del r["_reserved"]
         robots.append(r)
     packet["robots"] = robots
@@ -179,7 +206,8 @@ def _finite(v):
 
 def to_json(packet):
     """One line, same keys and order as the C++ twinsight::pose::to_json."""
-    p = {k: _finite(v) for k, v in packet.items() if k != "robots"}
+    p = {k: (v if isinstance(v, dict) else _finite(v))
+         for k, v in packet.items() if k != "robots"}
     p["robots"] = [{k: _finite(v) for k, v in r.items()} for r in packet["robots"]]
     return json.dumps(p, separators=(",", ":"), allow_nan=False)
 
@@ -201,6 +229,11 @@ def to_text(packet):
         head += " obs_x_m=%r obs_y_m=%r obs_heading_rad=%r" % (
             packet["observer_field_x_m"], packet["observer_field_y_m"],
             packet["observer_field_heading_rad"])
+    if packet["version"] == WIRE_VERSION:
+        head += " frame=%s inputs=%s camera=%s" % (
+            packet["frame"],
+            ",".join("%s:%s" % kv for kv in packet["input_status"].items()),
+            "static" if packet["static_camera"] else "chain")
     if not packet["robots"]:
         return head + " robots=0"
     lines = []

@@ -1,6 +1,7 @@
 #include "twinsight/pose/pose_packet.hpp"
 
 #include <charconv>
+#include <iterator>
 #include <cmath>
 #include <string_view>
 
@@ -64,7 +65,26 @@ void text_float(std::string& s, std::string_view k, float v) {
   append_float(s, v);
 }
 
+constexpr std::string_view kInputNames[] = {"heading", "head_joints", "trunk", "field_pose"};
+constexpr std::string_view kInputStateNames[] = {"not_used", "missing", "stale", "fresh"};
+
+InputState state_of(const PosePacket& p, std::size_t i) {
+  return input_state(p.inputs, static_cast<ObserverInputBit>(i));
+}
+
 }  // namespace
+
+std::string frame_name(PoseFrame f) {
+  switch (f) {
+    case PoseFrame::kEgocentric: return "egocentric";
+    case PoseFrame::kField: return "field";
+  }
+  return "frame" + std::to_string(static_cast<unsigned>(f));
+}
+
+std::string input_state_name(InputState s) {
+  return std::string(kInputStateNames[static_cast<std::size_t>(s) & 3U]);
+}
 
 std::string robot_state_names(std::uint16_t state) { return bit_names(state, kStateNames, 16); }
 
@@ -83,6 +103,28 @@ std::string to_json(const PosePacket& p) {
   field_float(s, "observer_field_x_m", p.observer_field_x_m);
   field_float(s, "observer_field_y_m", p.observer_field_y_m);
   field_float(s, "observer_field_heading_rad", p.observer_field_heading_rad);
+  if (p.version == kWireVersion) {
+    key(s, "frame");
+    s += '"';
+    s += frame_name(p.frame);
+    s += '"';
+    field_int(s, "inputs", unsigned{p.inputs});
+    key(s, "input_status");
+    s += '{';
+    for (std::size_t i = 0; i < std::size(kInputNames); ++i) {
+      key(s, kInputNames[i]);
+      s += '"';
+      s += input_state_name(state_of(p, i));
+      s += '"';
+    }
+    s += '}';
+    key(s, "static_camera");
+    s += (p.inputs & kInputsStaticCamera) != 0 ? "true" : "false";
+    field_float(s, "observer_cov_xx_m2", p.observer_cov_xx_m2);
+    field_float(s, "observer_cov_xy_m2", p.observer_cov_xy_m2);
+    field_float(s, "observer_cov_yy_m2", p.observer_cov_yy_m2);
+    field_float(s, "observer_cov_theta_rad2", p.observer_cov_theta_rad2);
+  }
   key(s, "robots");
   s += '[';
   for (std::size_t i = 0; i < p.robots.size(); ++i) {
@@ -117,6 +159,18 @@ std::string to_text(const PosePacket& p) {
     text_float(head, "obs_x_m", p.observer_field_x_m);
     text_float(head, "obs_y_m", p.observer_field_y_m);
     text_float(head, "obs_heading_rad", p.observer_field_heading_rad);
+  }
+  if (p.version == kWireVersion) {
+    head += " frame=";
+    head += frame_name(p.frame);
+    head += " inputs=";
+    for (std::size_t i = 0; i < std::size(kInputNames); ++i) {
+      if (i > 0) head += ',';
+      head += kInputNames[i];
+      head += ':';
+      head += input_state_name(state_of(p, i));
+    }
+    head += (p.inputs & kInputsStaticCamera) != 0 ? " camera=static" : " camera=chain";
   }
   if (p.robots.empty()) return head + " robots=0\n";
   std::string s;

@@ -47,7 +47,9 @@ void sign(std::vector<std::uint8_t>& d) {
 std::vector<std::uint8_t> canonical(std::vector<std::uint8_t> d) {
   d[10] = 0;  // header reserved u16
   d[11] = 0;
-  for (std::size_t i = 0; i < d[5]; ++i) d[pose::kHeaderSize + i * pose::kRobotRecordSize + 1] = 0;
+  const std::size_t header = pose::header_size(d[4]);
+  if (d[4] == pose::kWireVersion) d[45] = 0;  // v2 reserved u8 after frame
+  for (std::size_t i = 0; i < d[5]; ++i) d[header + i * pose::kRobotRecordSize + 1] = 0;
   sign(d);
   return d;
 }
@@ -62,9 +64,9 @@ bool same_packet(const pose::PosePacket& a, const pose::PosePacket& b) {
 }
 
 void check_decoded(const pose::PosePacket& p, const std::vector<std::uint8_t>& wire) {
-  FUZZ_CHECK(p.version == pose::kWireVersion);
+  FUZZ_CHECK(p.version == pose::kWireVersion || p.version == pose::kWireVersionV1);
   FUZZ_CHECK(p.robots.size() <= pose::kMaxRobots);
-  FUZZ_CHECK(wire.size() == pose::packet_size(p.robots.size()));
+  FUZZ_CHECK(wire.size() == pose::packet_size(p.robots.size(), p.version));
   std::vector<std::uint8_t> again;
   FUZZ_CHECK(pose::encode(p, kKey, kKeySize, again) == pose::EncodeResult::kOk);
   FUZZ_CHECK(again == canonical(wire));
@@ -100,7 +102,7 @@ void check_as_received(const std::uint8_t* data, std::size_t size) {
 }
 
 void check_resigned(const std::uint8_t* data, std::size_t size) {
-  if (size < pose::kMinPacketSize) return;
+  if (size < pose::kMinPacketSizeV1) return;
   std::vector<std::uint8_t> w(data, data + size);
   sign(w);
   const pose::DecodeResult framing = pose::check_framing(w.data(), w.size());

@@ -462,7 +462,7 @@ TEST(Listen, PrintsPacketsAndCountsThenExits) {
   int lines = 0;
   for (char ch : text) lines += ch == '\n' ? 1 : 0;
   EXPECT_EQ(lines, 3) << text;
-  EXPECT_NE(text.find("{\"version\":1,\"team_id\":5,\"observer_id\":3,"), std::string::npos)
+  EXPECT_NE(text.find("{\"version\":2,\"team_id\":5,\"observer_id\":3,"), std::string::npos)
       << text;
   EXPECT_NE(text.find("\"seq\":7,"), std::string::npos) << text;
   EXPECT_NE(errors.find("listen: accepted=3 rejected=0"), std::string::npos) << errors;

@@ -65,19 +65,23 @@ std::vector<std::uint8_t> encoded(const PosePacket& p) {
 }
 
 TEST(PoseWire, SizesMatchTheByteTable) {
-  EXPECT_EQ(kHeaderSize, 44U);
+  EXPECT_EQ(kHeaderSize, 64U);
+  EXPECT_EQ(kHeaderSizeV1, 44U);
   EXPECT_EQ(kRobotRecordSize, 52U);
-  EXPECT_EQ(packet_size(0), 60U);
-  EXPECT_EQ(packet_size(kMaxRobots), 892U);
+  EXPECT_EQ(packet_size(0), 80U);
+  EXPECT_EQ(packet_size(kMaxRobots), 912U);
+  EXPECT_EQ(packet_size(0, kWireVersionV1), 60U);
+  EXPECT_EQ(packet_size(kMaxRobots, kWireVersionV1), 892U);
+  EXPECT_EQ(packet_size(0, 3), kMacSize);  // unknown version: no header
   EXPECT_LE(kMaxPacketSize, 1400U);  // fits this machine's 1400-byte MTU, unfragmented
   for (std::size_t n : {0U, 1U, 5U, 16U})
     EXPECT_EQ(encoded(sample_packet(n)).size(), packet_size(n));
 }
 
-// Golden vector computed independently with Python's struct + hmac (see docs/pose_packet.md):
-// a change of layout breaks this test.
-TEST(PoseWire, MatchesGoldenVector) {
+/// The documented test vector's packet (docs/pose_packet.md), in wire version `version`.
+PosePacket golden_packet(std::uint8_t version) {
   PosePacket p;
+  p.version = version;
   p.team_id = 0x1234;
   p.observer_id = 0x42;
   p.flags = kObserverPoseKnown;
@@ -102,6 +106,38 @@ TEST(PoseWire, MatchesGoldenVector) {
   r.confidence = 0.75F;
   r.age_ms = 40;
   p.robots.push_back(r);
+  if (version == kWireVersion) {
+    p.frame = PoseFrame::kField;
+    p.inputs = 0xDF;  // heading, head joints, field pose fresh; trunk missing; chain camera
+    p.observer_cov_xx_m2 = 0.0625F;
+    p.observer_cov_yy_m2 = 0.125F;
+    p.observer_cov_theta_rad2 = 0.25F;
+  }
+  return p;
+}
+
+// Golden vectors computed independently with Python's struct + hmac (see docs/pose_packet.md):
+// a change of layout breaks these tests.
+TEST(PoseWire, MatchesGoldenVectorV2) {
+  const PosePacket p = golden_packet(kWireVersion);
+  const std::vector<std::uint8_t> golden = from_hex(
+      "545753500201341242000000010000000807060504030201feffffffffffffff0000c03f000010c00000003f"
+      "0100df000000803d000000000000003e0000803e"
+      "030025000000803f0000003f00002040000080bf000040400000803e000000be0000803d000000000000003e"
+      "0000403f28000000f150949eb43849ed930f980e32718df9");
+  ASSERT_EQ(golden.size(), 132U);
+  EXPECT_EQ(encoded(p), golden);
+  PosePacket back;
+  ASSERT_EQ(decode(golden.data(), golden.size(), key32(), back), DecodeResult::kOk);
+  EXPECT_EQ(back, p);
+  EXPECT_EQ(input_state(back.inputs, ObserverInputBit::kTrunk), InputState::kMissing);
+  EXPECT_EQ(input_state(back.inputs, ObserverInputBit::kFieldPose), InputState::kFresh);
+  EXPECT_EQ(back.inputs & kInputsStaticCamera, 0);
+}
+
+// The previous version still decodes (and encodes, for receivers not yet updated).
+TEST(PoseWire, MatchesGoldenVectorV1) {
+  const PosePacket p = golden_packet(kWireVersionV1);
   const std::vector<std::uint8_t> golden = from_hex(
       "545753500101341242000000010000000807060504030201feffffffffffffff0000c03f000010c00000003f"
       "030025000000803f0000003f00002040000080bf000040400000803e000000be0000803d000000000000003e"
@@ -111,6 +147,35 @@ TEST(PoseWire, MatchesGoldenVector) {
   PosePacket back;
   ASSERT_EQ(decode(golden.data(), golden.size(), key32(), back), DecodeResult::kOk);
   EXPECT_EQ(back, p);
+  EXPECT_EQ(back.version, kWireVersionV1);
+  EXPECT_EQ(back.frame, PoseFrame::kEgocentric);  // v2 fields at their defaults
+  EXPECT_EQ(back.inputs, 0);
+}
+
+TEST(PoseWire, V1AndV2RoundTripAndRejectEachOthersLengths) {
+  for (std::uint8_t v : {kWireVersionV1, kWireVersion}) {
+    PosePacket p = sample_packet(3);
+    p.version = v;
+    if (v == kWireVersionV1) p.inputs = 0;
+    auto bytes = encoded(p);
+    ASSERT_EQ(bytes.size(), packet_size(3, v));
+    PosePacket back;
+    ASSERT_EQ(decode(bytes.data(), bytes.size(), key32(), back), DecodeResult::kOk) << int{v};
+    EXPECT_EQ(back, p);
+    bytes[4] = v == kWireVersion ? kWireVersionV1 : kWireVersion;  // claims the other layout
+    EXPECT_EQ(check_framing(bytes.data(), bytes.size()), DecodeResult::kBadLength) << int{v};
+  }
+}
+
+TEST(PoseWire, InputStateBitsAreIndependent) {
+  std::uint16_t bits = kInputsStaticCamera;
+  bits = with_input_state(bits, ObserverInputBit::kHeadJoints, InputState::kStale);
+  bits = with_input_state(bits, ObserverInputBit::kFieldPose, InputState::kFresh);
+  EXPECT_EQ(bits, kInputsStaticCamera | (2U << 2) | (3U << 6));
+  EXPECT_EQ(input_state(bits, ObserverInputBit::kHeading), InputState::kNotUsed);
+  bits = with_input_state(bits, ObserverInputBit::kHeadJoints, InputState::kFresh);
+  EXPECT_EQ(input_state(bits, ObserverInputBit::kHeadJoints), InputState::kFresh);
+  EXPECT_EQ(input_state(bits, ObserverInputBit::kFieldPose), InputState::kFresh);
 }
 
 TEST(PoseWire, RoundTripZeroAndMaxRobots) {
@@ -160,12 +225,16 @@ TEST(PoseWire, RoundTripEdgeValues) {
   EXPECT_EQ(std::memcmp(&back.robots[0].cov_xy_m2, &p.robots[0].cov_xy_m2, 4), 0);
 }
 
-TEST(PoseWire, EncoderWritesVersionOneWhateverThePacketSays) {
+TEST(PoseWire, EncoderWritesThePacketsVersionAndRefusesUnknownOnes) {
   PosePacket p = sample_packet(1);
+  EXPECT_EQ(encoded(p)[4], kWireVersion);
+  p.version = kWireVersionV1;
+  EXPECT_EQ(encoded(p)[4], kWireVersionV1);
+  EXPECT_EQ(std::memcmp(encoded(p).data(), "TWSP", 4), 0);
   p.version = 9;
-  const auto bytes = encoded(p);
-  EXPECT_EQ(bytes[4], kWireVersion);
-  EXPECT_EQ(std::memcmp(bytes.data(), "TWSP", 4), 0);
+  std::vector<std::uint8_t> out{1};
+  EXPECT_EQ(encode(p, key32(), out), EncodeResult::kBadVersion);
+  EXPECT_TRUE(out.empty());
 }
 
 TEST(PoseWire, EncoderRefusesTooManyRobotsAndShortKeys) {
@@ -215,9 +284,9 @@ const MalformedCase kMalformed[] = {
        return v;
      },
      DecodeResult::kBadVersion},
-    {"version 2",
+    {"version 3",
      [](std::vector<std::uint8_t> v) {
-       v[4] = 2;
+       v[4] = 3;
        return v;
      },
      DecodeResult::kBadVersion},

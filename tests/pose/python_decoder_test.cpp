@@ -106,6 +106,12 @@ class PythonDecoder : public ::testing::Test {
     p.observer_field_x_m = -4.1F;
     p.observer_field_y_m = 1e-30F;
     p.observer_field_heading_rad = 3.14159274F;
+    p.frame = PoseFrame::kField;
+    p.inputs = kInputsStaticCamera | 0x1B;  // heading fresh, joints stale, trunk missing
+    p.observer_cov_xx_m2 = 0.04F;
+    p.observer_cov_xy_m2 = -0.001F;
+    p.observer_cov_yy_m2 = std::numeric_limits<float>::quiet_NaN();
+    p.observer_cov_theta_rad2 = 0.0025F;
     for (int i = 0; i < 3; ++i) {
       RobotPose r;
       r.robot_id = i == 2 ? kUnidentifiedRobot : static_cast<std::uint8_t>(i + 1);
@@ -143,9 +149,10 @@ std::vector<std::string> lines_of(const std::string& s) {
 TEST_F(PythonDecoder, DecodesCppPacketsIdentically) {
   std::vector<PosePacket> packets;
   std::string args = "--key " + key_path_ + " --decode-hex";
-  for (std::size_t robots : {std::size_t{0}, std::size_t{3}, kMaxRobots}) {
+  for (std::size_t robots : {std::size_t{0}, std::size_t{3}, kMaxRobots, std::size_t{2}}) {
     PosePacket p = sample();
     p.robots.resize(robots, p.robots.empty() ? RobotPose{} : p.robots.back());
+    if (robots == 2) p.version = kWireVersionV1;  // the previous version, decoded alike
     std::vector<std::uint8_t> bytes;
     ASSERT_EQ(encode(p, test::test_key().bytes(), bytes), EncodeResult::kOk);
     args += " " + hex(bytes);
@@ -161,6 +168,12 @@ TEST_F(PythonDecoder, DecodesCppPacketsIdentically) {
   }
   EXPECT_NE(lines[1].find("\"seq\":18446744073709551614"), std::string::npos) << lines[1];
   EXPECT_NE(lines[1].find("\"cov_xy_m2\":null"), std::string::npos) << lines[1];  // NaN
+  EXPECT_NE(lines[1].find("\"frame\":\"field\",\"inputs\":283,\"input_status\":{\"heading\":"
+                          "\"fresh\",\"head_joints\":\"stale\",\"trunk\":\"missing\","
+                          "\"field_pose\":\"not_used\"},\"static_camera\":true"),
+            std::string::npos)
+      << lines[1];
+  EXPECT_EQ(lines[3].find("\"frame\""), std::string::npos) << lines[3];  // v1: no such field
 }
 
 TEST_F(PythonDecoder, RejectsForgedAndMalformedPackets) {
@@ -177,9 +190,12 @@ TEST_F(PythonDecoder, RejectsForgedAndMalformedPackets) {
   auto mac = bytes;
   mac.back() ^= 0x80;
   cases.push_back({mac, "rejected: bad_mac"});
-  auto v2 = bytes;
-  v2[4] = 2;
-  cases.push_back({v2, "rejected: bad_version"});
+  auto v3 = bytes;
+  v3[4] = 3;
+  cases.push_back({v3, "rejected: bad_version"});
+  auto v1_claim = bytes;  // a v2 packet claiming v1: the layouts' lengths differ
+  v1_claim[4] = 1;
+  cases.push_back({v1_claim, "rejected: bad_length"});
   auto magic = bytes;
   magic[1] = 'X';
   cases.push_back({magic, "rejected: bad_magic"});
@@ -191,7 +207,12 @@ TEST_F(PythonDecoder, RejectsForgedAndMalformedPackets) {
   cases.push_back({many, "rejected: too_many_robots"});
   cases.push_back(
       {std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + 59), "rejected: too_short"});
-  cases.push_back({bytes, "{\"version\":1,"});  // the unmodified packet still decodes
+  cases.push_back({bytes, "{\"version\":2,"});  // the unmodified packet still decodes
+  PosePacket old = sample();
+  old.version = kWireVersionV1;
+  std::vector<std::uint8_t> v1;
+  ASSERT_EQ(encode(old, test::test_key().bytes(), v1), EncodeResult::kOk);
+  cases.push_back({v1, "{\"version\":1,"});  // the previous version decodes too
   std::string args = "--key " + key_path_ + " --decode-hex";
   for (const Case& c : cases) args += " " + hex(c.data);
   const ScriptRun r = run(args);
@@ -248,7 +269,7 @@ TEST_F(PythonDecoder, ListensToTheCppSenderOverLoopbackMulticast) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("accepted=3 rejected=0"), std::string::npos) << r.output;
   int lines = 0;
-  for (std::size_t pos = 0; (pos = r.output.find("{\"version\":1,\"team_id\":2,\"observer_id\":8",
+  for (std::size_t pos = 0; (pos = r.output.find("{\"version\":2,\"team_id\":2,\"observer_id\":8",
                                                  pos)) != std::string::npos;
        ++pos) {
     ++lines;

@@ -17,6 +17,11 @@ std::string robot_state_names(std::uint16_t state);
 /// "observer_pose|observer_heading" for PosePacket::flags bits ("none" for 0).
 std::string packet_flag_names(std::uint32_t flags);
 
+/// "egocentric" | "field" ("frame<N>" for a value this version does not know).
+std::string frame_name(PoseFrame f);
+/// "not_used" | "missing" | "stale" | "fresh".
+std::string input_state_name(InputState s);
+
 /// One JSON object on one line (no trailing newline). Keys in wire order, integers exact,
 /// floats as the shortest decimal that round-trips their double value (Python's repr), non-finite
 /// floats as null. The same schema as `scripts/pose_listen.py --json`.

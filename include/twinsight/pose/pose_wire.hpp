@@ -1,11 +1,16 @@
-// twinsight fused-pose packet, wire format v1: encoder, decoder, MAC check and replay window.
+// twinsight fused-pose packet, wire format v2 (and v1): encoder, decoder, MAC check and replay
+// window.
 //
 // DROP-IN HEADER for team members: this file is self-contained (C++17 standard library and
 // OpenSSL libcrypto only; link with -lcrypto) and is the very header the twinsight daemon
 // uses, so the two cannot drift apart. The byte table is in docs/pose_packet.md.
 //
 // Packet (all integers and floats little-endian, IEEE-754 binary32 floats):
-//   header 44 bytes | robot_count x 52-byte robot records | 16-byte MAC
+//   header (v2: 64 bytes, v1: 44) | robot_count x 52-byte robot records | 16-byte MAC
+// v2 adds to v1's header: which frame the robots are given in (egocentric only, or also the
+// field frame), the status of each observer input (heading, head joints, trunk, field pose)
+// and whether the camera pose is the config's static one, and the observer's field-pose
+// covariance. Decoders accept both versions; the encoder writes p.version (1 or 2).
 //   MAC = first 16 bytes of HMAC-SHA256(team key, every byte before the MAC).
 //
 // Typical receive path:
@@ -34,20 +39,28 @@ namespace twinsight::pose {
 // ---- constants -------------------------------------------------------------------------------
 
 inline constexpr std::uint8_t kMagic[4] = {'T', 'W', 'S', 'P'};
-inline constexpr std::uint8_t kWireVersion = 1;
-inline constexpr std::size_t kHeaderSize = 44;       ///< Bytes before the first robot record.
+inline constexpr std::uint8_t kWireVersion = 2;     ///< What the daemon sends.
+inline constexpr std::uint8_t kWireVersionV1 = 1;   ///< Still decoded (and encodable).
+inline constexpr std::size_t kHeaderSize = 64;       ///< v2: bytes before the first robot record.
+inline constexpr std::size_t kHeaderSizeV1 = 44;     ///< v1: bytes before the first robot record.
 inline constexpr std::size_t kRobotRecordSize = 52;  ///< Bytes per robot record.
 inline constexpr std::size_t kMacSize = 16;          ///< Truncated HMAC-SHA256.
 inline constexpr std::size_t kMaxRobots = 16;        ///< Largest packet: 892 bytes.
 inline constexpr std::size_t kMinKeySize = 16;       ///< Shorter team keys are refused.
+inline constexpr std::size_t kMinPacketSizeV1 = kHeaderSizeV1 + kMacSize;  ///< Smallest of all.
 inline constexpr std::size_t kMinPacketSize = kHeaderSize + kMacSize;
 inline constexpr std::size_t kMaxPacketSize = kMinPacketSize + kMaxRobots * kRobotRecordSize;
 /// RobotPose::robot_id of a tracked robot whose identity is not (yet) known.
 inline constexpr std::uint8_t kUnidentifiedRobot = 0xFF;
 
+/// Header bytes of wire version `version` (0 for an unknown version).
+constexpr std::size_t header_size(std::uint8_t version) {
+  return version == kWireVersion ? kHeaderSize : version == kWireVersionV1 ? kHeaderSizeV1 : 0;
+}
+
 /// Number of bytes a packet with `robot_count` robots occupies on the wire.
-constexpr std::size_t packet_size(std::size_t robot_count) {
-  return kMinPacketSize + robot_count * kRobotRecordSize;
+constexpr std::size_t packet_size(std::size_t robot_count, std::uint8_t version = kWireVersion) {
+  return header_size(version) + kMacSize + robot_count * kRobotRecordSize;
 }
 
 // ---- plain data ------------------------------------------------------------------------------
@@ -58,7 +71,37 @@ enum PacketFlags : std::uint32_t {
   kObserverHeadingKnown = 1U << 1,  ///< observer_field_heading_rad is valid (x/y maybe not).
 };
 
-/// RobotPose::state bits. Receivers ignore bits they do not know.
+/// PosePacket::frame (v2): in which frames the robots' positions are given.
+enum class PoseFrame : std::uint8_t {
+  kEgocentric = 0,  ///< Observer frame only (x_m, y_m): the observer's field pose is unknown.
+  kField = 1,       ///< Observer frame and field frame (field_x_m, field_y_m of each robot with
+                    ///< kFieldPositionValid), from the observer's fresh field pose.
+};
+
+/// The observer's inputs whose status a v2 packet carries (PosePacket::inputs).
+enum class ObserverInputBit : std::uint8_t { kHeading = 0, kHeadJoints = 1, kTrunk = 2, kFieldPose = 3 };
+/// Status of one input: 2 bits at 2 * ObserverInputBit in PosePacket::inputs.
+enum class InputState : std::uint8_t {
+  kNotUsed = 0,  ///< Not an input of this observer (a fixed camera: observer.mode static).
+  kMissing = 1,  ///< Expected, never received: a fallback was used.
+  kStale = 2,    ///< Received, but not fresh at the frame's time: a fallback was used.
+  kFresh = 3,    ///< Fresh at the frame's time and used.
+};
+/// PosePacket::inputs bit 8: the camera pose was the config's static one (head joints not
+/// fresh, or a fixed camera), not the kinematic chain's.
+inline constexpr std::uint16_t kInputsStaticCamera = 1U << 8;
+
+inline InputState input_state(std::uint16_t inputs, ObserverInputBit which) {
+  return static_cast<InputState>((inputs >> (2 * static_cast<unsigned>(which))) & 3U);
+}
+inline std::uint16_t with_input_state(std::uint16_t inputs, ObserverInputBit which,
+                                      InputState st) {
+  const unsigned shift = 2 * static_cast<unsigned>(which);
+  return static_cast<std::uint16_t>((inputs & ~(3U << shift)) |
+                                    (static_cast<unsigned>(st) << shift));
+}
+
+/// RobotState bits. Receivers ignore bits they do not know.
 enum RobotState : std::uint16_t {
   kVisible = 1U << 0,             ///< Seen by the camera in the frame of stamp_ns.
   kPredicted = 1U << 1,           ///< Not seen in that frame; position predicted by the filter.
@@ -109,6 +152,13 @@ struct PosePacket {
   float observer_field_x_m = 0.0F;  ///< Observer pose in the field frame (see flags).
   float observer_field_y_m = 0.0F;
   float observer_field_heading_rad = 0.0F;
+  // v2 only (a decoded v1 packet has the defaults):
+  PoseFrame frame = PoseFrame::kEgocentric;
+  std::uint16_t inputs = 0;  ///< InputState per ObserverInputBit, | kInputsStaticCamera.
+  float observer_cov_xx_m2 = 0.0F;  ///< Observer field-pose covariance (with kField), m^2.
+  float observer_cov_xy_m2 = 0.0F;
+  float observer_cov_yy_m2 = 0.0F;
+  float observer_cov_theta_rad2 = 0.0F;  ///< Variance of its field heading, rad^2.
   std::vector<RobotPose> robots;  ///< At most kMaxRobots.
 
   friend bool operator==(const PosePacket& a, const PosePacket& b) {
@@ -116,7 +166,11 @@ struct PosePacket {
            a.seq == b.seq && a.stamp_ns == b.stamp_ns && a.flags == b.flags &&
            a.observer_field_x_m == b.observer_field_x_m &&
            a.observer_field_y_m == b.observer_field_y_m &&
-           a.observer_field_heading_rad == b.observer_field_heading_rad && a.robots == b.robots;
+           a.observer_field_heading_rad == b.observer_field_heading_rad && a.frame == b.frame &&
+           a.inputs == b.inputs && a.observer_cov_xx_m2 == b.observer_cov_xx_m2 &&
+           a.observer_cov_xy_m2 == b.observer_cov_xy_m2 &&
+           a.observer_cov_yy_m2 == b.observer_cov_yy_m2 &&
+           a.observer_cov_theta_rad2 == b.observer_cov_theta_rad2 && a.robots == b.robots;
   }
   friend bool operator!=(const PosePacket& a, const PosePacket& b) { return !(a == b); }
 };
@@ -125,7 +179,7 @@ struct PosePacket {
 
 enum class DecodeResult : std::uint8_t {
   kOk,
-  kTooShort,       ///< Fewer than kMinPacketSize bytes.
+  kTooShort,       ///< Fewer than kMinPacketSizeV1 bytes (or the version's header + MAC).
   kBadMagic,       ///< Not a twinsight pose packet.
   kBadVersion,     ///< Unknown wire version.
   kBadLength,      ///< Size does not match robot_count.
@@ -160,6 +214,7 @@ inline const char* to_string(DecodeResult r) {
 enum class EncodeResult : std::uint8_t {
   kOk,
   kTooManyRobots,  ///< robots.size() > kMaxRobots; nothing written.
+  kBadVersion,     ///< p.version neither 1 nor 2; nothing written.
   kKeyTooShort,    ///< key shorter than kMinKeySize; nothing written.
   kCryptoError,    ///< OpenSSL failed; nothing written.
 };
@@ -170,6 +225,8 @@ inline const char* to_string(EncodeResult r) {
       return "ok";
     case EncodeResult::kTooManyRobots:
       return "too_many_robots";
+    case EncodeResult::kBadVersion:
+      return "bad_version";
     case EncodeResult::kKeyTooShort:
       return "key_too_short";
     case EncodeResult::kCryptoError:
@@ -236,19 +293,21 @@ inline bool hmac_sha256(const std::uint8_t* key, std::size_t key_len, const std:
 
 // ---- encode ----------------------------------------------------------------------------------
 
-/// Encodes and signs `p` into `out` (resized to packet_size(p.robots.size())). Writes
-/// kWireVersion whatever p.version says. On any result but kOk, `out` is left empty.
-/// `key` must be at least kMinKeySize bytes.
+/// Encodes and signs `p` into `out` (resized to packet_size(p.robots.size(), p.version)) in
+/// wire version p.version (2, or 1 for receivers not yet updated: v1 drops frame, inputs and
+/// the observer covariance). On any result but kOk, `out` is left empty. `key` must be at
+/// least kMinKeySize bytes.
 inline EncodeResult encode(const PosePacket& p, const std::uint8_t* key, std::size_t key_len,
                            std::vector<std::uint8_t>& out) {
   using namespace wire_detail;
   out.clear();
   if (p.robots.size() > kMaxRobots) return EncodeResult::kTooManyRobots;
   if (key == nullptr || key_len < kMinKeySize) return EncodeResult::kKeyTooShort;
-  out.resize(packet_size(p.robots.size()));
+  if (header_size(p.version) == 0) return EncodeResult::kBadVersion;
+  out.resize(packet_size(p.robots.size(), p.version));
   std::uint8_t* w = out.data();
   for (std::uint8_t m : kMagic) put_u8(w, m);
-  put_u8(w, kWireVersion);
+  put_u8(w, p.version);
   put_u8(w, static_cast<std::uint8_t>(p.robots.size()));
   put_u16(w, p.team_id);
   put_u16(w, p.observer_id);
@@ -259,6 +318,15 @@ inline EncodeResult encode(const PosePacket& p, const std::uint8_t* key, std::si
   put_f32(w, p.observer_field_x_m);
   put_f32(w, p.observer_field_y_m);
   put_f32(w, p.observer_field_heading_rad);
+  if (p.version == kWireVersion) {
+    put_u8(w, static_cast<std::uint8_t>(p.frame));
+    put_u8(w, 0);  // reserved
+    put_u16(w, p.inputs);
+    put_f32(w, p.observer_cov_xx_m2);
+    put_f32(w, p.observer_cov_xy_m2);
+    put_f32(w, p.observer_cov_yy_m2);
+    put_f32(w, p.observer_cov_theta_rad2);
+  }
   for (const RobotPose& r : p.robots) {
     put_u8(w, r.robot_id);
     put_u8(w, 0);  // reserved
@@ -297,12 +365,14 @@ inline EncodeResult encode(const PosePacket& p, const std::vector<std::uint8_t>&
 /// Checks framing (size, magic, version, robot count, length) without the key. Cheap; run it
 /// before verify() to drop junk without computing a MAC.
 inline DecodeResult check_framing(const std::uint8_t* data, std::size_t len) {
-  if (data == nullptr || len < kMinPacketSize) return DecodeResult::kTooShort;
+  if (data == nullptr || len < kMinPacketSizeV1) return DecodeResult::kTooShort;
   if (std::memcmp(data, kMagic, sizeof kMagic) != 0) return DecodeResult::kBadMagic;
-  if (data[4] != kWireVersion) return DecodeResult::kBadVersion;
+  const std::uint8_t version = data[4];
+  if (header_size(version) == 0) return DecodeResult::kBadVersion;
+  if (len < packet_size(0, version)) return DecodeResult::kTooShort;
   const std::size_t count = data[5];
   if (count > kMaxRobots) return DecodeResult::kTooManyRobots;
-  if (len != packet_size(count)) return DecodeResult::kBadLength;
+  if (len != packet_size(count, version)) return DecodeResult::kBadLength;
   return DecodeResult::kOk;
 }
 
@@ -340,6 +410,15 @@ inline DecodeResult decode(const std::uint8_t* data, std::size_t len, const std:
   p.observer_field_x_m = get_f32(r);
   p.observer_field_y_m = get_f32(r);
   p.observer_field_heading_rad = get_f32(r);
+  if (p.version == kWireVersion) {
+    p.frame = static_cast<PoseFrame>(get_u8(r));  // unknown values are kept as sent
+    (void)get_u8(r);                              // reserved
+    p.inputs = get_u16(r);
+    p.observer_cov_xx_m2 = get_f32(r);
+    p.observer_cov_xy_m2 = get_f32(r);
+    p.observer_cov_yy_m2 = get_f32(r);
+    p.observer_cov_theta_rad2 = get_f32(r);
+  }
   p.robots.resize(count);
   for (RobotPose& rp : p.robots) {
     rp.robot_id = get_u8(r);
