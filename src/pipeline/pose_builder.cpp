@@ -13,6 +13,14 @@ pose::PosePacket build_pose_packet(const FrameOutput& out, const ObserverPose& o
   p.observer_field_x_m = static_cast<float>(observer.field_x_m);
   p.observer_field_y_m = static_cast<float>(observer.field_y_m);
   p.observer_field_heading_rad = static_cast<float>(observer.heading_rad);
+  p.inputs = observer.inputs;
+  if (observer.field_pose_known) {
+    p.frame = pose::PoseFrame::kField;
+    p.observer_cov_xx_m2 = static_cast<float>(observer.field_cov[0]);
+    p.observer_cov_xy_m2 = static_cast<float>(observer.field_cov[1]);
+    p.observer_cov_yy_m2 = static_cast<float>(observer.field_cov[3]);
+    p.observer_cov_theta_rad2 = static_cast<float>(observer.field_cov[5]);
+  }
   const double c = std::cos(observer.heading_rad);
   const double s = std::sin(observer.heading_rad);
   for (const ident::RobotEstimate& r : out.robots) {
@@ -27,12 +35,15 @@ pose::PosePacket build_pose_packet(const FrameOutput& out, const ObserverPose& o
       case ident::IdState::kPredicted: rp.state |= pose::kPredicted; break;
       case ident::IdState::kLost: break;
     }
-    rp.x_m = static_cast<float>(r.ground_xy_m.x);
-    rp.y_m = static_cast<float>(r.ground_xy_m.y);
+    // Relative to the observer robot: the camera's ground point plus the camera's offset.
+    const double gx = r.ground_xy_m.x + observer.camera_offset_x_m;
+    const double gy = r.ground_xy_m.y + observer.camera_offset_y_m;
+    rp.x_m = static_cast<float>(gx);
+    rp.y_m = static_cast<float>(gy);
     if (observer.field_pose_known) {
       rp.state |= pose::kFieldPositionValid;
-      rp.field_x_m = static_cast<float>(observer.field_x_m + c * r.ground_xy_m.x - s * r.ground_xy_m.y);
-      rp.field_y_m = static_cast<float>(observer.field_y_m + s * r.ground_xy_m.x + c * r.ground_xy_m.y);
+      rp.field_x_m = static_cast<float>(observer.field_x_m + c * gx - s * gy);
+      rp.field_y_m = static_cast<float>(observer.field_y_m + s * gx + c * gy);
     }
     rp.heading_rad = static_cast<float>(r.heading_rad);
     rp.vx_m_s = static_cast<float>(r.velocity_m_s.x);
