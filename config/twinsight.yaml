@@ -158,6 +158,32 @@ heading_receiver:             # [restart] NimbRo topic transport v1 input (UDP)
     - {id: 2, address: 127.0.0.1, port: 17102}
     - {id: 3, address: 127.0.0.1, port: 17103}
 
+observer:                     # the observer's own state (docs/observer_state.md)
+  mode: static                # [restart] static (fixed camera: the camera section) | state (walking robot: received per frame)
+  own_robot_id: -1            # [restart] its RobotHeading stream in heading_receiver.robots is its heading too; -1 none, [-1, 1e6]
+  bind_address: 127.0.0.1     # [restart] local address of the observer-state socket (mode state)
+  port: 17002                 # [restart] UDP port: JointState / RobotHeading over NimbRo, or the TWOS datagram, [0, 65535]
+  senders:                    # [restart] only these senders are accepted (port 0: any port)
+    - {address: 127.0.0.1, port: 0}
+  pan_joint: neck_yaw         # [restart] JointState name of the head pan joint
+  tilt_joint: head_pitch      # [restart] JointState name of the head tilt joint
+  store:                      # [restart] same tolerance as heading_store (keys and ranges as there)
+    stale_after_ms: 500       # no sample for this long before the frame: stale, ms, [1, 3.6e6]
+    max_gap_ms: 250           # interpolate only between samples this close, ms, [1, 60000]
+    max_extrapolation_ms: 100 # beyond the newest sample by at most this, ms, [0, 60000]
+    offset_window_ms: 10000   # sliding window of the clock offset estimate, ms, [1, 3.6e6]
+
+kinematics:                   # camera chain trunk -> neck_yaw -> head_pitch -> camera (igus Humanoid Open Platform URDF)
+  neck_xyz_m: [-0.0284999999999998, 0.0, 0.1365]       # neck_yaw origin in trunk_link, m, each [-2, 2]
+  neck_rpy_rad: [0.0, 0.0, -0.145633370434016]         # ... its roll, pitch, yaw, rad, each [-2 pi, 2 pi]
+  head_xyz_m: [0.0, 0.0, 0.0504999999999999]           # head_pitch origin in neck_link, m
+  head_rpy_rad: [0.0, 0.0, 0.145633370434016]          # ... rad
+  camera_xyz_m: [0.0735836299363487, -0.0320999963345818, 0.070595781755363]  # camera_joint origin in head_link, m
+  camera_rpy_rad: [-1.60399263964928, 0.0, -1.57079632679489]                 # ... rad (optical frame: z forward, x right, y down)
+  trunk_height_m: 0.562       # trunk_link origin above the ground, standing (sole at -0.562 in the URDF), m, [0.05, 3]
+  trunk_pitch_rad: 0.0        # nominal posture when the trunk angles are not received (flagged), > 0 leans forward, rad, [-pi/2, pi/2]
+  trunk_roll_rad: 0.0         # ... > 0 leans right, rad, [-pi/2, pi/2]
+
 pose_output:                  # [restart] fused poses, UDP multicast (docs/pose_packet.md)
   enabled: false              # true needs key_file (mode 0600; refused if group/others can read it)
   group: 239.255.43.21        # IPv4 multicast group

@@ -138,7 +138,7 @@ const std::vector<std::string>& restart_only_keys() {
   static const std::vector<std::string> keys = {
       "source",           "pipeline.queue_capacity_frames", "detector.model_path",
       "heading",          "camera.calibration_file",        "heading_receiver",
-      "pose_output",      "identifier.robot_ids",
+      "pose_output",      "identifier.robot_ids",           "observer",
       "live_view",        "recording"};
   return keys;
 }

@@ -37,6 +37,8 @@
 #include "twinsight/io/capture_thread.hpp"
 #include "twinsight/io/spsc_queue.hpp"
 #include "twinsight/net/heading_receiver.hpp"
+#include "twinsight/net/observer_receiver.hpp"
+#include "twinsight/net/observer_state.hpp"
 #include "twinsight/pipeline/pose_builder.hpp"
 #include "twinsight/pose/key.hpp"
 #include "twinsight/pose/pose_sender.hpp"
@@ -191,6 +193,19 @@ class Daemon {
                    receiver->local_endpoint().port(), cfg->heading_receiver.robots.size());
     }
     receiver_ = receiver.get();
+    // Observer state (observer.mode state): a walking robot's heading, head and field pose.
+    std::unique_ptr<net::ObserverStore> observer_store;
+    std::unique_ptr<net::ObserverReceiver> observer_rx;
+    if (cfg->observer.mode == net::ObserverMode::kState) {
+      observer_store = std::make_unique<net::ObserverStore>(cfg->observer.store);
+      observer_rx = std::make_unique<net::ObserverReceiver>(io_, cfg->observer, *observer_store);
+      observer_rx->start();
+      if (receiver && cfg->observer.own_robot_id >= 0) tap_own_heading(*receiver, *observer_store);
+      spdlog::info("observer state on {}:{} (own robot id {})", cfg->observer.bind_address,
+                   observer_rx->local_endpoint().port(), cfg->observer.own_robot_id);
+    }
+    observer_store_ = observer_store.get();
+    observer_rx_ = observer_rx.get();
     // Pose output: the team key must be private to us (refused otherwise).
     std::unique_ptr<pose::PoseSender> sender;
     if (cfg->pose_output.enabled) {
@@ -219,19 +234,15 @@ class Daemon {
     live_view_ = view.get();
 
     Pipeline pipeline(cfg, handover_.generation());
-    add_default_stages(pipeline, *cfg, receiver.get());
+    add_default_stages(pipeline, *cfg, receiver.get(), observer_store.get());
     if (view) pipeline.add_stage(make_live_view_stage(*view));
     pose::PoseSender* out = sender.get();
-    pipeline.set_output([this, out, observer_heading = cfg->camera.observer_heading_rad](
-                            const FrameResult& result) {
+    pipeline.set_output([this, out](const FrameResult& result) {
       if (out == nullptr) {
         record_latency(result.captured_ns, monotonic_now());  // output off: the pipeline's end
         return;
       }
-      pipeline::ObserverPose observer;
-      observer.heading_known = true;  // fixed camera: camera.observer_heading_rad
-      observer.heading_rad = observer_heading;
-      if (out->send(pipeline::build_pose_packet(result.out, observer)) ==
+      if (out->send(pipeline::build_pose_packet(result.out, result.observer.observer)) ==
           pose::SendResult::kQueued) {
         packets_out_.fetch_add(1, std::memory_order_relaxed);
         record_latency(result.captured_ns, 0);  // stamped once the datagram is on the socket
@@ -265,6 +276,9 @@ class Daemon {
     pipeline_thread.join();
     log_final_status();
     if (receiver) receiver->stop();
+    if (observer_rx) observer_rx->stop();
+    observer_rx_ = nullptr;
+    observer_store_ = nullptr;
     if (recorder) recorder->stop();  // the network thread has stopped: no more datagrams
     recorder_ = nullptr;
     receiver_ = nullptr;
@@ -400,6 +414,12 @@ class Daemon {
       t.packets_bad = c.bad_header + c.unknown_topic + c.bad_type + c.bad_fragment + c.too_large +
                       c.bad_payload + c.bad_message + c.inbox_overflow;
     }
+    if (observer_rx_ != nullptr) {
+      const net::ObserverReceiverCounters c = observer_rx_->counters();
+      t.packets_in += c.datagrams;
+      t.packets_unknown += c.unknown_sender;
+      t.packets_bad += c.bad_total();
+    }
     if (sender_ != nullptr) t.packets_bad += sender_->counters().send_errors;
     return t;
   }
@@ -453,6 +473,7 @@ class Daemon {
           receiver_->streams(now.at_ns, handover_.current()->heading_store.stale_after_ms);
     }
     if (sender_ != nullptr) s.send_errors_total = sender_->counters().send_errors;
+    s.observer = observer_status();
     s.latency_total = summarize(latency_total_);
     s.latency = kind == StatusKind::kFinal ? s.latency_total : summarize(latency_period_);
     return s;
@@ -518,6 +539,40 @@ class Daemon {
         c.dropped_stale_counter, c.dropped_incomplete_evicted, c.counter_resets, c.bad_header,
         c.unknown_topic, c.bad_type, c.bad_fragment, c.too_large, c.bad_payload, c.bad_message,
         c.inbox_overflow, c.socket_errors);
+  }
+
+  /// The observer's own heading stream (heading_receiver, own_robot_id) into its store, on
+  /// the network thread.
+  void tap_own_heading(net::HeadingReceiver& rx, net::ObserverStore& store) {
+    rx.set_heading_tap(handover_.current()->observer.own_robot_id,
+                       [&store](const net::HeadingUpdate& u) {
+                         net::ObserverValues v;
+                         v.heading_rad = u.heading_rad;
+                         (void)store.add(net::ObserverInput::kHeading, u.recv_ns,
+                                         u.sender_stamp_ns, v);
+                       });
+  }
+
+  /// The observer's inputs since start (Asio thread; the store and receiver are thread-safe).
+  ObserverStatus observer_status() const {
+    ObserverStatus o;
+    if (observer_store_ == nullptr) return o;
+    o.mode = ObserverStatus::Mode::kState;
+    const net::ObserverStoreCounters c = observer_store_->counters();
+    o.frames = c.samples;
+    for (std::size_t i = 0; i < net::kObserverInputs; ++i) {
+      o.last[i] = c.inputs[i].last_status;
+      o.stale_frames[i] = c.inputs[i].frames_stale;
+      o.missing_frames[i] = c.inputs[i].frames_missing;
+      o.samples[i] = c.inputs[i].added;
+    }
+    if (observer_rx_ != nullptr) {
+      const net::ObserverReceiverCounters r = observer_rx_->counters();
+      o.datagrams = r.datagrams;
+      o.bad = r.bad_total();
+      o.unknown_sender = r.unknown_sender;
+    }
+    return o;
   }
 
   /// Pipeline thread: hands one frame's capture-to-output latency to the Asio thread, which
@@ -591,6 +646,8 @@ class Daemon {
   std::atomic<std::uint64_t> packets_out_{0};  // written by the pipeline thread's output
   io::CaptureThread* capture_ = nullptr;
   net::HeadingReceiver* receiver_ = nullptr;       // null when no robots are configured
+  net::ObserverStore* observer_store_ = nullptr;   // null unless observer.mode is state
+  net::ObserverReceiver* observer_rx_ = nullptr;   // ditto
   pose::PoseSender* sender_ = nullptr;             // null when pose_output is disabled
   liveview::LiveViewServer* live_view_ = nullptr;  // null when live_view is disabled
   record::Recorder* recorder_ = nullptr;           // null when recording is disabled

@@ -11,13 +11,15 @@ namespace {
 
 /// State shared by the stages; pipeline thread only.
 struct Chain {
-  Chain(const AppConfig& cfg, net::HeadingReceiver* rx)
+  Chain(const AppConfig& cfg, net::HeadingReceiver* rx, net::ObserverStore* obs)
       : config(cfg.processor()),
+        kinematics(cfg.kinematics),
         size(cfg.source.width_px, cfg.source.height_px),
         proc(std::make_unique<pipeline::FrameProcessor>(config, size)),
         store(cfg.heading_store),
         lookup(store, cfg.identifier.robot_ids),
-        receiver(rx) {}
+        receiver(rx),
+        observer(obs) {}
 
   /// Frames of another size than configured: rebuild (C_max, tracker image size).
   void ensure_size(cv::Size s) {
@@ -29,11 +31,13 @@ struct Chain {
   }
 
   pipeline::ProcessorConfig config;
+  geometry::KinematicChainConfig kinematics;
   cv::Size size;
   std::unique_ptr<pipeline::FrameProcessor> proc;
   net::HeadingStore store;
   pipeline::StoreLookup lookup;
   net::HeadingReceiver* receiver;
+  net::ObserverStore* observer;  // null: a fixed camera
 };
 
 template <typename F>
@@ -66,11 +70,21 @@ class ConfigureStage final : public Stage {
   [[nodiscard]] const char* name() const override { return "config"; }
   void configure(const AppConfig& cfg) override {
     chain_->config = cfg.processor();
+    chain_->kinematics = cfg.kinematics;
     chain_->proc->set_tunables(chain_->config);
   }
-  Status run(const Frame& frame, FrameResult& /*result*/) override {
+  Status run(const Frame& frame, FrameResult& result) override {
     chain_->ensure_size(frame.bgr.size());
     if (chain_->receiver != nullptr) chain_->receiver->drain(chain_->store);
+    // The camera pose at this frame's capture stamp; stale or missing inputs are flagged in
+    // result.observer (and counted by the store), never silently replaced.
+    const geometry::CameraConfig& cam = chain_->config.camera;
+    result.observer = chain_->observer == nullptr
+                          ? pipeline::static_observer_frame(cam)
+                          : pipeline::resolve_observer_frame(
+                                chain_->observer->sample_at(frame.stamp_ns), cam,
+                                chain_->kinematics);
+    chain_->proc->set_camera_pose(result.observer.camera, result.observer.heading_rad);
     return Status::ok();
   }
 
@@ -80,8 +94,9 @@ class ConfigureStage final : public Stage {
 
 }  // namespace
 
-void add_default_stages(Pipeline& pipeline, const AppConfig& cfg, net::HeadingReceiver* receiver) {
-  auto chain = std::make_shared<Chain>(cfg, receiver);
+void add_default_stages(Pipeline& pipeline, const AppConfig& cfg, net::HeadingReceiver* receiver,
+                        net::ObserverStore* observer) {
+  auto chain = std::make_shared<Chain>(cfg, receiver, observer);
   pipeline.add_stage(std::make_unique<ConfigureStage>(chain));
   pipeline.add_stage(make_stage("detect", chain, [](Chain& c, const Frame& f, pipeline::FrameOutput& o) {
     c.proc->detect(f.bgr, o);

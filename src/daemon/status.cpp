@@ -37,6 +37,31 @@ std::string format_heading_streams(const std::vector<net::HeadingStream>& stream
   return out + "] stale=" + (stale.empty() ? std::string("none") : "[" + stale + "]");
 }
 
+std::string format_observer_status(const ObserverStatus& o) {
+  if (o.mode == ObserverStatus::Mode::kStatic) return {};
+  std::string out = " observer[";
+  for (std::size_t i = 0; i < net::kObserverInputs; ++i) {
+    if (i > 0) out += ' ';
+    out += net::to_string(static_cast<net::ObserverInput>(i));
+    out += '=';
+    out += net::to_string(o.last[i]);
+  }
+  const auto append_list = [&out](const char* name,
+                                  const std::array<std::uint64_t, net::kObserverInputs>& a) {
+    out += name;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (i > 0) out += '/';
+      out += std::to_string(a[i]);
+    }
+  };
+  append_list(" stale_frames=", o.stale_frames);
+  append_list(" missing_frames=", o.missing_frames);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, " frames=%llu datagrams=%llu bad=%llu unknown=%llu]",
+                ull(o.frames), ull(o.datagrams), ull(o.bad), ull(o.unknown_sender));
+  return out + buf;
+}
+
 std::string format_status(const StatusSample& s) {
   char buf[320];
   std::snprintf(buf, sizeof buf,
@@ -63,7 +88,7 @@ std::string format_status(const StatusSample& s) {
   std::snprintf(buf, sizeof buf, " faults[reopens=%llu unknown_sender=%llu send_errors=%llu]",
                 ull(s.source_reopens_total), ull(s.unknown_senders_total),
                 ull(s.send_errors_total));
-  return out + buf + format_heading_streams(s.heading_streams);
+  return out + buf + format_heading_streams(s.heading_streams) + format_observer_status(s.observer);
 }
 
 std::string format_systemd_status(const StatusSample& s) {
@@ -77,6 +102,11 @@ std::string format_systemd_status(const StatusSample& s) {
     if (h.state != net::StreamState::kFresh) ++stale;
   }
   if (stale > 0) out += ", " + std::to_string(stale) + " heading streams stale";
+  if (s.observer.mode == ObserverStatus::Mode::kState &&
+      s.observer.last[static_cast<std::size_t>(net::ObserverInput::kHeadJoints)] !=
+          net::InputStatus::kFresh) {
+    out += ", static camera (head joints not fresh)";
+  }
   return out;
 }
 
@@ -101,7 +131,21 @@ std::string format_status_json(const StatusSample& s) {
                   ull(h.headings));
     out += buf;
   }
-  return out + "]}";
+  out += "],\"observer\":{\"mode\":\"";
+  const ObserverStatus& o = s.observer;
+  out += o.mode == ObserverStatus::Mode::kStatic ? "static\"" : "state\"";
+  for (std::size_t i = 0; i < net::kObserverInputs; ++i) {
+    std::snprintf(buf, sizeof buf,
+                  ",\"%s\":{\"status\":\"%s\",\"stale_frames\":%llu,\"missing_frames\":%llu,"
+                  "\"samples\":%llu}",
+                  net::to_string(static_cast<net::ObserverInput>(i)), net::to_string(o.last[i]),
+                  ull(o.stale_frames[i]), ull(o.missing_frames[i]), ull(o.samples[i]));
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf,
+                ",\"frames\":%llu,\"datagrams\":%llu,\"bad\":%llu,\"unknown_sender\":%llu}}",
+                ull(o.frames), ull(o.datagrams), ull(o.bad), ull(o.unknown_sender));
+  return out + buf;
 }
 
 }  // namespace twinsight::daemon

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -33,6 +35,27 @@ TEST(AppConfig, DefaultParses) {
   EXPECT_EQ(c.logging.level, "info");
   EXPECT_EQ(c.pipeline.queue_capacity_frames, 2);
   EXPECT_EQ(c.file, kEmbeddedConfigName);
+}
+
+TEST(AppConfig, ObserverAndKinematicsSections) {
+  const AppConfig d = load_app_config_text(embedded_default_config(), kEmbeddedConfigName);
+  EXPECT_EQ(d.observer.mode, net::ObserverMode::kStatic);  // the shipped default: fixed camera
+  EXPECT_EQ(d.kinematics.trunk_height_m, 0.562);
+  EXPECT_EQ(d.kinematics.camera.xyz_m, geometry::KinematicChainConfig{}.camera.xyz_m);
+  const AppConfig c = load_app_config_text(
+      "observer: {mode: state, own_robot_id: 4, port: 0, senders: [{address: 10.0.0.5}],\n"
+      "           store: {stale_after_ms: 300}}\n"
+      "kinematics: {trunk_height_m: 0.5, trunk_pitch_rad: 0.1}\n",
+      "walk.yaml");
+  EXPECT_EQ(c.observer.mode, net::ObserverMode::kState);
+  EXPECT_EQ(c.observer.own_robot_id, 4);
+  ASSERT_EQ(c.observer.senders.size(), 1U);
+  EXPECT_EQ(c.observer.senders[0].address, "10.0.0.5");
+  EXPECT_EQ(c.observer.senders[0].port, 0);
+  EXPECT_EQ(c.observer.store.stale_after_ms, 300.0);
+  EXPECT_EQ(c.kinematics.trunk_pitch_rad, 0.1);
+  const auto& restart = restart_only_keys();
+  EXPECT_NE(std::find(restart.begin(), restart.end(), "observer"), restart.end());
 }
 
 TEST(AppConfig, EmptyDocumentGivesDefaults) {
@@ -121,6 +144,15 @@ const Broken kBroken[] = {
     {"source: {uri: [a, b]}\n", "source.uri"},
     {"source: {\n  uri: x\n", "line"},            // YAML syntax error names the line
     {"- just\n- a list\n", "<top level>"},
+    {"observer: {mode: tripod}\n", "observer.mode"},
+    {"observer: {port: -1}\n", "observer.port"},
+    {"observer: {bind_address: here}\n", "observer.bind_address"},
+    {"observer: {senders: [{address: 127.0.0.1, port: 99999}]}\n", "observer.senders[0].port"},
+    {"observer: {store: {max_gap_ms: 0}}\n", "observer.store.max_gap_ms"},
+    {"observer: {store: {extrapolation: cubic}}\n", "observer.store.extrapolation"},
+    {"kinematics: {trunk_height_m: 5}\n", "kinematics.trunk_height_m"},
+    {"kinematics: {camera_xyz_m: [0, 0, 3]}\n", "kinematics.camera_xyz_m"},
+    {"kinematics: {neck_rpy_rad: 0.1}\n", "kinematics.neck_rpy_rad"},
 };
 INSTANTIATE_TEST_SUITE_P(Table, BrokenConfig, ::testing::ValuesIn(kBroken));
 

@@ -56,6 +56,49 @@ TEST(Pipeline, DefaultStagesMakeNothingUpFromAnEmptyFrame) {
   EXPECT_EQ(p.stats().stages[1].failures.load(), 1U);  // detect refused the empty frame
 }
 
+TEST(Pipeline, EachFrameTakesTheObserverStateAtItsCaptureStamp) {
+  Pipeline p(config("heading: {enabled: false}\nobserver: {mode: state}\n"
+                    "camera: {height_m: 1.5, yaw_rad: 0.0, observer_heading_rad: 0.25}\n"));
+  net::ObserverStore store(p.config().observer.store);
+  add_default_stages(p, p.config(), nullptr, &store);
+  std::vector<pipeline::ObserverFrame> seen;
+  p.set_output([&](const FrameResult& r) { seen.push_back(r.observer); });
+  constexpr TimeNs kMs = 1'000'000;
+  net::ObserverValues v;
+  v.pan_rad = 0.0;
+  (void)store.add(net::ObserverInput::kHeadJoints, 1000 * kMs, 1000 * kMs, v);
+  v.pan_rad = 0.4;
+  (void)store.add(net::ObserverInput::kHeadJoints, 1100 * kMs, 1100 * kMs, v);
+  Frame f;
+  for (TimeNs t : {1050 * kMs, 5000 * kMs}) {  // between the samples; then long after them
+    f.stamp_ns = t;
+    p.process(f);
+  }
+  ASSERT_EQ(seen.size(), 2U);
+  const geometry::KinematicChainConfig chain;
+  EXPECT_NEAR(seen[0].camera.yaw_rad, 0.2, 1e-9);  // interpolated pan, through the chain
+  EXPECT_NEAR(seen[0].camera.height_m,
+              geometry::camera_pose_from_chain(chain, geometry::nominal_input(chain, 0.2, 0.0))
+                  .camera.height_m,
+              1e-12);
+  EXPECT_EQ(pose::input_state(seen[0].observer.inputs, pose::ObserverInputBit::kHeadJoints),
+            pose::InputState::kFresh);
+  EXPECT_EQ(seen[0].observer.inputs & pose::kInputsStaticCamera, 0);
+  EXPECT_EQ(pose::input_state(seen[0].observer.inputs, pose::ObserverInputBit::kHeading),
+            pose::InputState::kMissing);
+  EXPECT_EQ(seen[0].heading_rad, 0.25);  // configured heading, flagged missing
+  // Long after the samples: the static camera, flagged.
+  EXPECT_EQ(seen[1].camera.height_m, 1.5);
+  EXPECT_NE(seen[1].observer.inputs & pose::kInputsStaticCamera, 0);
+  EXPECT_EQ(pose::input_state(seen[1].observer.inputs, pose::ObserverInputBit::kHeadJoints),
+            pose::InputState::kStale);
+  const net::ObserverStoreCounters c = store.counters();
+  EXPECT_EQ(c.samples, 2U);
+  EXPECT_EQ(c.of(net::ObserverInput::kHeadJoints).frames_fresh, 1U);
+  EXPECT_EQ(c.of(net::ObserverInput::kHeadJoints).frames_stale, 1U);
+  EXPECT_EQ(c.of(net::ObserverInput::kHeading).frames_missing, 2U);
+}
+
 TEST(Pipeline, RunsStagesInOrderCountsAndReconfigures) {
   std::vector<std::string> log;
   Pipeline p(config("logging: {level: info}"));
@@ -166,6 +209,37 @@ TEST(Status, NamesEachHeadingStreamAndTheStaleOnes) {
             std::string::npos)
       << json;
   EXPECT_NE(json.find(R"({"robot_id":3,"state":"never")"), std::string::npos) << json;
+}
+
+TEST(Status, ObserverInputsAndTheirFallbacksAreShown) {
+  StatusSample s;
+  s.source = "sim:walk";
+  s.capture_state = "streaming";
+  EXPECT_EQ(format_observer_status(s.observer), "");  // a fixed camera: no field
+  EXPECT_NE(format_status_json(s).find(R"("observer":{"mode":"static")"), std::string::npos);
+  s.observer.mode = ObserverStatus::Mode::kState;
+  s.observer.last = {net::InputStatus::kFresh, net::InputStatus::kStale,
+                     net::InputStatus::kMissing, net::InputStatus::kMissing};
+  s.observer.frames = 52;
+  s.observer.stale_frames = {0, 12, 0, 0};
+  s.observer.missing_frames = {0, 0, 52, 52};
+  s.observer.samples = {60, 40, 0, 0};
+  s.observer.datagrams = 100;
+  s.observer.bad = 2;
+  const std::string line = format_status(s);
+  EXPECT_TRUE(line.ends_with(
+      " observer[heading=fresh head_joints=stale trunk=missing field_pose=missing "
+      "stale_frames=0/12/0/0 missing_frames=0/0/52/52 frames=52 datagrams=100 bad=2 unknown=0]"))
+      << line;
+  EXPECT_TRUE(format_systemd_status(s).ends_with(", static camera (head joints not fresh)"))
+      << format_systemd_status(s);
+  const std::string json = format_status_json(s);
+  EXPECT_NE(json.find(R"("observer":{"mode":"state","heading":{"status":"fresh","stale_frames":0,)"
+                      R"("missing_frames":0,"samples":60},"head_joints":{"status":"stale",)"
+                      R"("stale_frames":12,)"),
+            std::string::npos)
+      << json;
+  EXPECT_TRUE(json.ends_with(R"("frames":52,"datagrams":100,"bad":2,"unknown_sender":0}})")) << json;
 }
 
 TEST(Status, TheFinalLineSaysItCoversTheWholeRun) {

@@ -17,11 +17,13 @@
 #include "twinsight/detect/detector.hpp"
 #include "twinsight/foot/foot.hpp"
 #include "twinsight/geometry/camera.hpp"
+#include "twinsight/geometry/kinematics.hpp"
 #include "twinsight/ident/identifier.hpp"
 #include "twinsight/io/source_config.hpp"
 #include "twinsight/liveview/config.hpp"
 #include "twinsight/net/heading_receiver.hpp"
 #include "twinsight/net/heading_store.hpp"
+#include "twinsight/net/observer_receiver.hpp"
 #include "twinsight/pipeline/frame_processor.hpp"
 #include "twinsight/pose/pose_sender.hpp"
 #include "twinsight/record/recording_config.hpp"
@@ -67,6 +69,8 @@ PipelineConfig parse_pipeline_config(const config::Map& m);
   X(identifier, ::twinsight::ident::IdentifierConfig, ::twinsight::ident::parse_identifier_config) \
   X(heading_store, ::twinsight::net::HeadingStoreConfig, ::twinsight::net::parse_heading_store_config) \
   X(heading_receiver, ::twinsight::net::HeadingReceiverConfig, ::twinsight::net::parse_heading_receiver_config) \
+  X(observer, ::twinsight::net::ObserverConfig, ::twinsight::net::parse_observer_config) \
+  X(kinematics, ::twinsight::geometry::KinematicChainConfig, ::twinsight::geometry::parse_kinematic_chain_config) \
   X(pose_output, ::twinsight::pose::PoseOutputConfig, ::twinsight::pose::parse_pose_output_config) \
   X(live_view, ::twinsight::liveview::LiveViewConfig, ::twinsight::liveview::parse_live_view_config) \
   X(recording, ::twinsight::record::RecordingConfig, ::twinsight::record::parse_recording_config)

@@ -21,7 +21,9 @@
 #include "twinsight/core/status.hpp"
 #include "twinsight/daemon/app_config.hpp"
 #include "twinsight/net/heading_receiver.hpp"
+#include "twinsight/net/observer_state.hpp"
 #include "twinsight/pipeline/frame_processor.hpp"
+#include "twinsight/pipeline/observer_frame.hpp"
 
 namespace twinsight::daemon {
 
@@ -34,6 +36,9 @@ struct FrameResult {
   std::uint64_t config_generation = 0;
   /// detector -> heading -> foot -> ground -> tracklets -> identified robots.
   pipeline::FrameOutput out;
+  /// The camera pose and observer state this frame used (the "config" stage sets it from
+  /// the observer's state at stamp_ns, or the static camera), with its input flags.
+  pipeline::ObserverFrame observer;
 };
 
 /// One processing step. Runs on the pipeline thread only.
@@ -97,7 +102,10 @@ class Pipeline {
 /// running one pipeline::FrameProcessor (the same code as the offline tools).
 /// Loads the models and the calibration now (throws std::runtime_error naming
 /// the file: a start-up failure). `receiver` (may be null) is drained into the
-/// pipeline's heading store once per frame; it must outlive the pipeline.
-void add_default_stages(Pipeline& pipeline, const AppConfig& cfg, net::HeadingReceiver* receiver);
+/// pipeline's heading store once per frame; it must outlive the pipeline. `observer` (may be
+/// null: observer.mode static) is sampled at each frame's stamp for the camera pose and the
+/// observer's heading (pipeline::resolve_observer_frame); it must outlive the pipeline.
+void add_default_stages(Pipeline& pipeline, const AppConfig& cfg, net::HeadingReceiver* receiver,
+                        net::ObserverStore* observer = nullptr);
 
 }  // namespace twinsight::daemon

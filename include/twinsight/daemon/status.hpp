@@ -2,11 +2,13 @@
 // final one at stop. Plain data and pure formatters (thread-compatible); the daemon fills a
 // StatusSample on its Asio thread.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "twinsight/net/observer_state.hpp"
 #include "twinsight/net/stream_rate.hpp"
 
 namespace twinsight::daemon {
@@ -14,6 +16,23 @@ namespace twinsight::daemon {
 enum class StatusKind : std::uint8_t {
   kPeriodic,  ///< One status period: "status: ...".
   kFinal,     ///< The whole run, at stop: "final status (S s): ...".
+};
+
+/// The observer's own inputs since start (observer.mode state), for the status line.
+struct ObserverStatus {
+  enum class Mode : std::uint8_t { kStatic, kState };
+  Mode mode = Mode::kStatic;  ///< kStatic: a fixed camera, nothing below is used.
+  std::uint64_t frames = 0;   ///< Frames that sampled the observer's state.
+  /// Per net::ObserverInput: status at the latest frame, frames it was stale / missing
+  /// (the frames that fell back: static camera, nominal trunk, configured heading, egocentric
+  /// only), samples stored.
+  std::array<net::InputStatus, net::kObserverInputs> last{
+      net::InputStatus::kMissing, net::InputStatus::kMissing, net::InputStatus::kMissing,
+      net::InputStatus::kMissing};
+  std::array<std::uint64_t, net::kObserverInputs> stale_frames{}, missing_frames{}, samples{};
+  std::uint64_t datagrams = 0;       ///< Observer-state datagrams received.
+  std::uint64_t bad = 0;             ///< ... malformed or rejected (receiver's bad_total()).
+  std::uint64_t unknown_sender = 0;  ///< ... from senders not in observer.senders.
 };
 
 /// One status period's figures (or the whole run's, kFinal).
@@ -52,6 +71,7 @@ struct StatusSample {
   /// Each configured robot's heading stream at the end of the period (rate over
   /// heading_receiver.rate_window_ms, stale after heading_store.stale_after_ms).
   std::vector<net::HeadingStream> heading_streams;
+  ObserverStatus observer;  ///< Since start.
 };
 
 /// "status: src=... state=streaming fps_in=30.0 fps_out=30.0 drops=0 (total 0) src_gaps=0 ...
@@ -63,10 +83,18 @@ struct StatusSample {
 std::string format_status(const StatusSample& s);
 /// " headings[...] stale=[...]" of format_status (empty without streams).
 std::string format_heading_streams(const std::vector<net::HeadingStream>& streams);
+/// " observer[heading=fresh head_joints=stale trunk=missing field_pose=missing
+///  stale_frames=0/12/0/0 missing_frames=0/0/40/40 frames=52 datagrams=30 bad=2 unknown=0]"
+/// (empty for a fixed camera). The frames counted stale or missing are the frames that fell
+/// back: the static camera (head_joints), the nominal trunk, the configured heading, no field
+/// frame (field_pose).
+std::string format_observer_status(const ObserverStatus& o);
 /// Shorter text for sd_notify STATUS=.
 std::string format_systemd_status(const StatusSample& s);
 /// The sample as one JSON object (the live view's /status.json "daemon" member): fps, drops,
-/// packets and each robot's heading stream {robot_id, state, rate_hz, age_ms, headings}.
+/// packets, each robot's heading stream {robot_id, state, rate_hz, age_ms, headings} and
+/// "observer": {"mode", per input {"status", "stale_frames", "missing_frames", "samples"},
+/// "frames", "datagrams", "bad", "unknown_sender"}.
 std::string format_status_json(const StatusSample& s);
 
 }  // namespace twinsight::daemon
