@@ -101,12 +101,30 @@ PipelineConfig parse_pipeline_config(const config::Map& m) {
   return c;
 }
 
+namespace {
+/// observer.own_robot_id must name a robot the heading receiver accepts, and not one the
+/// identifier looks for (the observer never sees itself).
+void check_own_robot_id(const AppConfig& c, const config::Map& root) {
+  const int id = c.observer.own_robot_id;
+  if (id < 0) return;
+  bool received = false;
+  for (const net::RobotEndpoint& r : c.heading_receiver.robots) received |= r.id == id;
+  if (!received) root.map("observer").fail("own_robot_id", "an id of heading_receiver.robots");
+  for (int r : c.identifier.robot_ids) {
+    if (r == id) {
+      root.map("observer").fail("own_robot_id", "an id not in identifier.robot_ids");
+    }
+  }
+}
+}  // namespace
+
 AppConfig parse_app_config(const config::Map& root) {
   AppConfig c;
 #define TWINSIGHT_APP_PARSE(key, Type, parse) c.key = parse(root.map(#key));
   TWINSIGHT_APP_SECTIONS(TWINSIGHT_APP_PARSE)
 #undef TWINSIGHT_APP_PARSE
   root.finish();
+  check_own_robot_id(c, root);
   c.file = root.file();
   return c;
 }

@@ -1,17 +1,37 @@
 // `twinsight nimbro-dump FILE.jsonl`: decodes a NimbRo v1 capture (one JSON object per line;
 // only its "hex" datagram, plus "t_recv" seconds when present) and prints every reassembled
-// message, RobotHeading fields decoded, then the reassembly counters.
+// message, RobotHeading and JointState fields decoded, then the reassembly counters.
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "twinsight/net/capture.hpp"
+#include "twinsight/net/joint_state.hpp"
 #include "twinsight/net/reassembler.hpp"
 #include "twinsight/net/robot_heading.hpp"
 
 namespace twinsight::tools {
+namespace {
+
+/// " seq=.. stamp=.. frame_id=.. neck_yaw=0.100000,..." (positions by name) or why it is bad.
+void print_joint_state(const std::vector<std::uint8_t>& payload) {
+  net::JointStateMsg js;
+  const net::JointStateResult r = net::deserialize(payload, js);
+  if (r != net::JointStateResult::kOk) {
+    std::printf(" bad JointState: %s", net::to_string(r));
+    return;
+  }
+  std::printf(" seq=%u stamp=%u.%09u frame_id=%s joints=%zu", js.seq, js.stamp_sec,
+              js.stamp_nsec, js.frame_id.c_str(), js.name.size());
+  for (std::size_t i = 0; i < js.name.size() && i < js.position.size(); ++i) {
+    std::printf(" %s=%.6f", js.name[i].c_str(), js.position[i]);
+  }
+}
+
+}  // namespace
 
 int cmd_nimbro_dump(int argc, char** argv) {
   bool quiet = false;
@@ -75,6 +95,8 @@ int cmd_nimbro_dump(int argc, char** argv) {
       } else {
         std::printf(" bad RobotHeading: %s", net::to_string(hr));
       }
+    } else if (m.type == net::kJointStateType) {
+      print_joint_state(m.payload);
     }
     std::printf("\n");
   }

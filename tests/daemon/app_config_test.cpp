@@ -43,6 +43,9 @@ TEST(AppConfig, ObserverAndKinematicsSections) {
   EXPECT_EQ(d.kinematics.trunk_height_m, 0.562);
   EXPECT_EQ(d.kinematics.camera.xyz_m, geometry::KinematicChainConfig{}.camera.xyz_m);
   const AppConfig c = load_app_config_text(
+      "heading_receiver: {robots: [{id: 1, address: 127.0.0.1}, {id: 4, address: 127.0.0.1, "
+      "port: 17104}]}\n"
+      "identifier: {robot_ids: [1]}\n"
       "observer: {mode: state, own_robot_id: 4, port: 0, senders: [{address: 10.0.0.5}],\n"
       "           store: {stale_after_ms: 300}}\n"
       "kinematics: {trunk_height_m: 0.5, trunk_pitch_rad: 0.1}\n",
@@ -153,6 +156,8 @@ const Broken kBroken[] = {
     {"kinematics: {trunk_height_m: 5}\n", "kinematics.trunk_height_m"},
     {"kinematics: {camera_xyz_m: [0, 0, 3]}\n", "kinematics.camera_xyz_m"},
     {"kinematics: {neck_rpy_rad: 0.1}\n", "kinematics.neck_rpy_rad"},
+    {"observer: {own_robot_id: 9}\n", "observer.own_robot_id"},  // not a received robot
+    {"observer: {own_robot_id: 2}\n", "observer.own_robot_id"},  // one to identify
 };
 INSTANTIATE_TEST_SUITE_P(Table, BrokenConfig, ::testing::ValuesIn(kBroken));
 
