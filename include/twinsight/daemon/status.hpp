@@ -50,10 +50,11 @@ struct StatusSample {
   std::uint64_t source_failures_total = 0;  ///< Read + open failures since start.
   std::vector<std::pair<std::string, double>> stage_ms;  ///< Mean ms per frame, per stage.
   double total_ms = 0.0;            ///< Mean pipeline ms per frame (all stages + output).
-  // Datagrams in the period. in: heading datagrams received (every sender); out: pose
-  // datagrams queued; bad: heading datagrams from configured senders that were malformed
-  // (header, topic, type, fragment, size, payload, RobotHeading) or found the inbox full, plus
-  // pose datagrams the socket refused; unknown: heading datagrams from unconfigured senders.
+  // Datagrams in the period. in: heading and observer-state datagrams received (every
+  // sender); out: pose datagrams queued; bad: heading datagrams from configured senders that
+  // were malformed (header, topic, type, fragment, size, payload, RobotHeading) or found the
+  // inbox full, observer-state datagrams that were malformed or rejected, plus pose datagrams
+  // the socket refused; unknown: datagrams of either input from unconfigured senders.
   std::uint64_t packets_in = 0, packets_out = 0, packets_bad = 0, packets_unknown = 0;
   std::uint64_t config_generation = 1;
   /// Capture-to-output latency: from the capture thread getting the frame to its pose packet
