@@ -194,18 +194,7 @@ class Daemon {
     }
     receiver_ = receiver.get();
     // Observer state (observer.mode state): a walking robot's heading, head and field pose.
-    std::unique_ptr<net::ObserverStore> observer_store;
-    std::unique_ptr<net::ObserverReceiver> observer_rx;
-    if (cfg->observer.mode == net::ObserverMode::kState) {
-      observer_store = std::make_unique<net::ObserverStore>(cfg->observer.store);
-      observer_rx = std::make_unique<net::ObserverReceiver>(io_, cfg->observer, *observer_store);
-      observer_rx->start();
-      if (receiver && cfg->observer.own_robot_id >= 0) tap_own_heading(*receiver, *observer_store);
-      spdlog::info("observer state on {}:{} (own robot id {})", cfg->observer.bind_address,
-                   observer_rx->local_endpoint().port(), cfg->observer.own_robot_id);
-    }
-    observer_store_ = observer_store.get();
-    observer_rx_ = observer_rx.get();
+    const ObserverInputs observer = start_observer(*cfg, receiver.get());
     // Pose output: the team key must be private to us (refused otherwise).
     std::unique_ptr<pose::PoseSender> sender;
     if (cfg->pose_output.enabled) {
@@ -234,7 +223,7 @@ class Daemon {
     live_view_ = view.get();
 
     Pipeline pipeline(cfg, handover_.generation());
-    add_default_stages(pipeline, *cfg, receiver.get(), observer_store.get());
+    add_default_stages(pipeline, *cfg, receiver.get(), observer.store.get());
     if (view) pipeline.add_stage(make_live_view_stage(*view));
     pose::PoseSender* out = sender.get();
     pipeline.set_output([this, out](const FrameResult& result) {
@@ -276,7 +265,7 @@ class Daemon {
     pipeline_thread.join();
     log_final_status();
     if (receiver) receiver->stop();
-    if (observer_rx) observer_rx->stop();
+    if (observer.receiver) observer.receiver->stop();
     observer_rx_ = nullptr;
     observer_store_ = nullptr;
     if (recorder) recorder->stop();  // the network thread has stopped: no more datagrams
@@ -539,6 +528,29 @@ class Daemon {
         c.dropped_stale_counter, c.dropped_incomplete_evicted, c.counter_resets, c.bad_header,
         c.unknown_topic, c.bad_type, c.bad_fragment, c.too_large, c.bad_payload, c.bad_message,
         c.inbox_overflow, c.socket_errors);
+  }
+
+  /// A walking observer's store and receiver (both null with observer.mode static).
+  struct ObserverInputs {
+    std::unique_ptr<net::ObserverStore> store;
+    std::unique_ptr<net::ObserverReceiver> receiver;
+  };
+  /// Start-up: binds the observer socket (throws naming address and port) and taps the
+  /// observer's own heading stream; before io_.run(), so no handler runs yet.
+  ObserverInputs start_observer(const AppConfig& cfg, net::HeadingReceiver* heading_rx) {
+    ObserverInputs in;
+    if (cfg.observer.mode != net::ObserverMode::kState) return in;
+    in.store = std::make_unique<net::ObserverStore>(cfg.observer.store);
+    in.receiver = std::make_unique<net::ObserverReceiver>(io_, cfg.observer, *in.store);
+    in.receiver->start();
+    if (heading_rx != nullptr && cfg.observer.own_robot_id >= 0) {
+      tap_own_heading(*heading_rx, *in.store);
+    }
+    spdlog::info("observer state on {}:{} (own robot id {})", cfg.observer.bind_address,
+                 in.receiver->local_endpoint().port(), cfg.observer.own_robot_id);
+    observer_store_ = in.store.get();
+    observer_rx_ = in.receiver.get();
+    return in;
   }
 
   /// The observer's own heading stream (heading_receiver, own_robot_id) into its store, on
