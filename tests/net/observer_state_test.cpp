@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -202,6 +203,36 @@ TEST(ObserverStore, ConcurrentWriterAndReaderSeeConsistentSamples) {
   }
   writer.join();
   EXPECT_EQ(s.counters().of(ObserverInput::kHeadJoints).added, 2000U);
+}
+
+TEST(ObserverStore, TwentyPercentLossAndHundredMsLatencyKeepThePanWithinInterpolationError) {
+  // A 0.2 Hz +-0.8 rad head scan at 30 Hz, every 5th sample lost, 100 ms latency with a
+  // deterministic 0..20 ms jitter; frames at 30 Hz in between, each sampled at its stamp.
+  ObserverStore s;
+  const auto pan = [](TimeNs t) { return 0.8 * std::sin(2 * kPi * 0.2 * to_seconds(t)); };
+  const TimeNs period = 33'333'333;
+  double worst = 0.0;
+  int fresh = 0;
+  for (int i = 0; i < 300; ++i) {
+    const TimeNs stamp = i * period;
+    if (i % 5 != 4) {
+      const TimeNs latency = 100 * kMs + (i * 7 % 21) * kMs;
+      ASSERT_EQ(s.add(ObserverInput::kHeadJoints, stamp + kOffset + latency, stamp,
+                      joints(pan(stamp), 0.3)),
+                ObserverAddResult::kOk);
+    }
+    // The frame exposed 150 ms ago, processed now: its stamp, on the local clock.
+    const TimeNs frame = stamp - 150 * kMs + period / 2;
+    if (frame < 0) continue;
+    const ObserverSample got = s.sample_at(frame + kOffset + 100 * kMs);
+    if (got.of(ObserverInput::kHeadJoints) != InputStatus::kFresh) continue;
+    ++fresh;
+    worst = std::max(worst, std::abs(got.values.pan_rad - pan(frame)));
+  }
+  EXPECT_GE(fresh, 290);
+  // Linear interpolation over <= 67 ms of a 0.2 Hz scan: error <= 0.8 (2 pi 0.2)^2 dt^2 / 8
+  // = 0.7e-3 rad.
+  EXPECT_LT(worst, 2e-3);
 }
 
 TEST(ObserverStore, BadConfigThrowsAtStartUp) {
