@@ -4,6 +4,8 @@
 # a target not listed here links the whole library.
 set(nimbro_fuzz_LIBS twinsight_net)
 set(robot_heading_fuzz_LIBS twinsight_net)
+set(joint_state_fuzz_LIBS twinsight_net)
+set(observer_datagram_fuzz_LIBS twinsight_net)
 set(pose_packet_fuzz_LIBS twinsight_pose)
 set(config_fuzz_LIBS twinsight_daemon)
 file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)

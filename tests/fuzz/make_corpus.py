@@ -12,6 +12,7 @@ import json
 import os
 import shutil
 import struct
+import zlib
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 CORPUS = os.path.join(ROOT, "tests", "fuzz", "corpus")
@@ -78,10 +79,14 @@ def robot_heading():
     write("robot_heading_fuzz", "short", msgs[2][:47])
 
 
-def pose_packet(robots, team=1, observer=2, seq=7, stamp=123_456_789, flags=0, obs=(0, 0, 0)):
-    """Bytes exactly as pose::encode() writes them (docs/pose_packet.md)."""
-    b = b"TWSP" + struct.pack("<BBHHHIQq3f", 1, len(robots), team, observer, 0, flags, seq,
-                              stamp, *obs)
+def pose_packet(robots, team=1, observer=2, seq=7, stamp=123_456_789, flags=0, obs=(0, 0, 0),
+                v2=None):
+    """Bytes exactly as pose::encode() writes them (docs/pose_packet.md); v2 = (frame,
+    inputs, cov_xx, cov_xy, cov_yy, cov_theta) for wire version 2, None for version 1."""
+    b = b"TWSP" + struct.pack("<BBHHHIQq3f", 1 if v2 is None else 2, len(robots), team,
+                              observer, 0, flags, seq, stamp, *obs)
+    if v2 is not None:
+        b += struct.pack("<BBH4f", v2[0], 0, v2[1], *v2[2:])
     for r in robots:
         b += struct.pack("<BBH11fI", r["id"], 0, r["state"], *r["f"], r["age"])
     return b + hmac.new(KEY, b, hashlib.sha256).digest()[:16]
@@ -100,6 +105,38 @@ def pose():
     write("pose_packet_fuzz", "packet_16_robots", pose_packet([robot(i) for i in range(16)],
                                                               team=0xFFFF, seq=2**64 - 1))
     write("pose_packet_fuzz", "key_hex", b"00112233445566778899aabbccddeeff\n")
+    write("pose_packet_fuzz", "packet_v2_1_robot",
+          pose_packet([robot(1)], flags=3, obs=(-2.0, 1.0, 0.5),
+                      v2=(1, 0xDF, 0.04, 0.0, 0.09, 0.01)))
+    write("pose_packet_fuzz", "packet_v2_static_camera",
+          pose_packet([robot(i) for i in range(3)], v2=(0, 0x100 | 0x19, 0, 0, 0, 0)))
+
+
+def joint_state():
+    """The real sender's JointState payloads (2 and 20 joints) and broken variants."""
+    for name, idx in (("joint_state_plain", (0, 75)), ("joint_state_full", (0,))):
+        msgs = published(name)
+        for i in idx:
+            write("joint_state_fuzz", "%s_%d" % (name, i), msgs[i])
+    msgs = published("joint_state_plain")
+    write("joint_state_fuzz", "truncated", msgs[0][:-3])
+    write("joint_state_fuzz", "trailing", msgs[0] + b"\0")
+
+
+def twos(flags, *values):
+    """An observer-state datagram exactly as encode_observer_datagram() writes it."""
+    n = 32 + (8 if flags & 1 else 0) + (12 if flags & 2 else 0) + (24 if flags & 4 else 0)
+    body = struct.pack("<4sBBHIQ", b"TWOS", 1, flags, n, 1, 10**9)
+    body += struct.pack("<%df" % len(values), *values)
+    return body + struct.pack("<I", zlib.crc32(body))
+
+
+def observer_datagram():
+    write("observer_datagram_fuzz", "head", twos(0, 0.5, 0.25))
+    write("observer_datagram_fuzz", "trunk", twos(1, 0.5, 0.25, 0.1, -0.05))
+    write("observer_datagram_fuzz", "field", twos(2, 0.5, 0.25, 1.5, -2.0, 0.75))
+    write("observer_datagram_fuzz", "all", twos(7, 0.5, 0.25, 0.1, -0.05, 1.5, -2.0, 0.75,
+                                                0.04, 0.0, 0.0, 0.09, 0.0, 0.01))
 
 
 def configs():
@@ -114,11 +151,14 @@ def configs():
 
 
 def main():
-    for t in ("nimbro_fuzz", "robot_heading_fuzz", "pose_packet_fuzz", "config_fuzz"):
+    for t in ("nimbro_fuzz", "robot_heading_fuzz", "pose_packet_fuzz", "config_fuzz",
+              "joint_state_fuzz", "observer_datagram_fuzz"):
         os.makedirs(os.path.join(CORPUS, t), exist_ok=True)
     nimbro()
     robot_heading()
     pose()
+    joint_state()
+    observer_datagram()
     configs()
 
 

@@ -36,10 +36,15 @@ source:                       # [restart] the whole section
     first_source_port: 17101  # robot i (from 0) sends from this port + i, [0, 65000]; 0 = ephemeral
     paced: true               # true: real time; false: as fast as rendered
     seed: -1                  # world seed, [-1, 2^30]; -1 = the scenario's seed
+  fault:                      # fault injection (tests, soak): the source vanishes and comes back
+    vanish_after_frames: 0    # good frames before read() fails as if unplugged, frames, [0, 1e9]; 0 = off
+    vanish_for_ms: 2000       # then open() fails for this long, ms, [0, 600000]; the capture thread reopens with backoff
+    repeat: false             # true: vanish again every vanish_after_frames frames after each return
 
 logging:
   level: info                 # trace | debug | info | warn | error | critical | off (--log-level wins)
   status_period_s: 5          # period of the one-line status log and systemd STATUS=, s, [0.05, 3600]
+  latency_histogram_path: ""  # at exit: capture-to-output latency histogram as CSV (0.1 ms bins); "" = off
 
 pipeline:
   queue_capacity_frames: 2    # [restart] frame queue length, frames, [1, 64]; newest frame wins
@@ -53,15 +58,25 @@ detector:                     # HOG-feature AdaBoost cascade (docs/detector.md)
   scale_factor: 1.2           # ratio between scanned window heights, [1.01, 4]
   stride_px: 2                # window step of the fine scan, base-window pixels, [1, 64]
   coarse_stride_px: 8         # coarse scan step for the first refine_stages stages, pixels, [0, 64]; 0 = off
-  refine_stages: 3            # stages run on the coarse grid before refining around hits, [1, 1000]
+  refine_stages: 5            # stages run on the coarse grid before refining around hits, [1, 1000]
   roi_v_min_px: 0             # rows above are not scanned, pixels, [0, 100000]
   nms_iou: 0.4                # windows grouped / boxes suppressed above this IoU, [0, 1]
-  min_neighbors: 3            # raw windows needed for a detection, [1, 1000]
+  min_neighbors: 2            # raw windows needed for a detection, [1, 1000]
   min_score: 0                # detections with a lower score are dropped, [-1e9, 1e9]
 
 heading:                      # heading SVM (docs/heading_foot_geometry.md)
   enabled: true               # [restart] false: no heading estimation (identification by position only)
   model_path: data/models/heading  # [restart] prefix of PREFIX.svm + PREFIX.yaml
+  filter:                     # per-tracklet temporal heading filter (heading/filter.hpp; docs/heading_foot_geometry.md "Heading, session 3")
+    enabled: true             # [restart] report the filtered heading per detection (raw kept in raw_headings()); false: raw per-frame heading
+    bins: 72                  # [restart] absolute-heading bins, [12, 360]
+    turn_rate_std_rad_s: 2.0  # [restart] heading change std per second of dt, [0, 50]
+    reset_rate_per_s: 0.5     # [restart] uniform mixed in per second, [0, 10]
+    likelihood_floor: 0.1     # [restart] outlier floor of the per-frame likelihood, [0, 1]
+    class_kernel_std_rad: 0.45  # [restart] von Mises kernel width per class, [0.05, 2]
+    half_window_rad: 0.8      # [restart] mode neighbourhood of the estimate, [0.01, pi]
+    max_dt_s: 1.0             # [restart] longer gaps restart the filter, [0.01, 60]
+    raw_gate_rad: 0.3         # [restart] report the raw heading when within this of the filtered one; 0 = always filtered, [0, pi]
 
 foot:                         # field-green segmentation and foot scan
   hue_min: 30                 # static field green, OpenCV hue, [0, 179]
@@ -72,7 +87,24 @@ foot:                         # field-green segmentation and foot scan
   auto_green: true            # estimate the field green from each frame
   auto_hue_halfwidth: 14      # green = estimated hue +- this, OpenCV hue, [1, 60]
   auto_update_rate: 0.05      # weight of each new frame in the estimate, [0, 1]
+  auto_sat_fraction: 0.55     # green's saturation floor, fraction of the field's median S, [0, 1]
   min_roi_green_fraction: 0.15  # less green around a box: unreliable, fall back to the box bottom, [0, 1]
+  min_row_fraction: 0.2       # robot pixels the foot row needs, fraction of box width, [0, 1]
+  knee_gap_fraction: 0.06     # parts this far below the legs still count (knee gap), of box height, [0, 0.5]
+  knee_part_min_height_fraction: 0.12  # ... if this tall (a shin, not a field line), of box height, [0, 1]
+  knee_link_below: true       # ... and straight under the kept legs (false: bounding boxes overlapping)
+  u_from_lowest_row: true     # foot u = mean column of the lowest robot row reached
+  mark_tail_fraction: 0.03    # non-green going on this far below the sole = a field mark, of box height, [0, 0.5]
+  follow_overhang_fraction: 0.05  # a run below the sole reaching this far past it = a field line, of box width, [-1 off, 1]
+  border_run_is_line: true    # a run of the foot rows reaching the ROI's side border = a field line
+  nearer_margin_fraction: 0.1  # another box hides this robot's pixels if its bottom is this much lower, of box height, [0, 1]
+  max_rise_fraction: 0.2      # a foot row this far above the box bottom is no foot: box bottom, of box height, [0, 1]
+  exg_lowest_row: true        # lowest row and u by excess green (2G-R-B) around the mask's row: shadowed grass is not sole, a blurred last sole row is
+  exg_sole_fraction: 0.65     # ... a sole pixel is this far from the grass level (just below) to the sole level, [0, 1]
+  exg_rows_up: 2              # ... rows above the mask's row looked at, [0, 20]
+  exg_rows_down: 1            # ... rows below it, [0, 20]
+  exg_grass_below_rows: 3     # ... grass level of a row from the 2 rows this far below, [1, 20]
+  exg_line_margin: 10         # ... brighter (max of B,G,R) than that grass by this: a field line (the soles are dark), [0, 255]
 
 camera:                       # the observer's camera (here: the sim scenario's camera)
   calibration_file: data/camera/sim_1280x720.yaml  # [restart] OpenCV FileStorage calibration
@@ -81,7 +113,9 @@ camera:                       # the observer's camera (here: the sim scenario's 
   roll_rad: 0.0               # rad, [-pi, pi]
   yaw_rad: 0.0                # > 0 looks left of the observer's x axis, rad, [-pi, pi]
   observer_heading_rad: 0.0   # fixed camera: its absolute heading psi_obs, rad, [-pi, pi]
-  foot_to_centre_m: 0.12      # lowest visible pixel -> robot centre along the ray, m, [0, 1]
+  foot_to_centre_m: 0.115     # lowest visible pixel -> robot centre along the ray, m, [0, 1]
+  foot_to_centre_cos_m: 0.04  # ... minus this x cos(relative heading) when the heading is known, m, [-0.5, 0.5]
+  ground_column: box_centre   # bearing of the ground point from: foot (lowest row) | box_centre (body axis)
 
 tracker:                      # Kalman + Hungarian tracklets (docs/tracking.md)
   cost: centre                # centre (the paper) | centre_iou
@@ -101,6 +135,13 @@ identifier:                   # heading matching (docs/identification.md)
   robot_ids: [1, 2, 3]        # [restart] the team (ids as in heading_receiver.robots)
   label_memory_s: 10          # a robot unseen this long is lost, s, [0, 3600]
   position_time_constant_s: 0.2  # low-pass of ground positions, s, [0, 100]
+  # improved mode, tuned for the issue-6 bar's network (docs/identification.md)
+  stream_lag_ms: 300          # a live stream not covering the frame yet counts with its heading this much earlier, ms, [0, 10000]
+  evidence_time_constant_s: 3 # long-term heading evidence per tracklet and robot, s, [0, 3600]; 0 off
+  bind_confirm_frames: 3      # a new binding must win this many frames in a row, frames, [1, 1000]
+  stale_heading_gate_rad: 1.0 # stale stream: refuse hold/rebind when seen headings differ this much from the last broadcast, rad, [0, pi]
+  max_mean_heading_error_rad: 0.6  # heading gate: a pair whose mean seen-vs-broadcast heading error exceeds this is not labelled, rad, [0, pi]
+  encounter_overlap: 0.3      # overlapping tracklets withhold labels until headings confirm them, share of the smaller box, [0, 1]; 0 off
 
 heading_store:                # received headings per robot (docs/nimbro.md)
   stale_after_ms: 500         # no heading for this long: stream stale, ms, [1, 3.6e6]
@@ -111,10 +152,37 @@ heading_store:                # received headings per robot (docs/nimbro.md)
 heading_receiver:             # [restart] NimbRo topic transport v1 input (UDP)
   bind_address: 0.0.0.0       # local address
   port: 17001                 # UDP port, [0, 65535] (the robots' launch files use 17001)
+  rate_window_ms: 2000        # window of the per-robot heading rate in the status line, ms, [100, 600000]
   robots:                     # only these senders are accepted; none: no receiver
     - {id: 1, address: 127.0.0.1, port: 17101}
     - {id: 2, address: 127.0.0.1, port: 17102}
     - {id: 3, address: 127.0.0.1, port: 17103}
+
+observer:                     # the observer's own state (docs/observer_state.md)
+  mode: static                # [restart] static (fixed camera: the camera section) | state (walking robot: received per frame)
+  own_robot_id: -1            # [restart] its RobotHeading stream in heading_receiver.robots is its heading too; -1 none, [-1, 1e6]
+  bind_address: 127.0.0.1     # [restart] local address of the observer-state socket (mode state)
+  port: 17002                 # [restart] UDP port: JointState / RobotHeading over NimbRo, or the TWOS datagram, [0, 65535]
+  senders:                    # [restart] only these senders are accepted (port 0: any port)
+    - {address: 127.0.0.1, port: 0}
+  pan_joint: neck_yaw         # [restart] JointState name of the head pan joint
+  tilt_joint: head_pitch      # [restart] JointState name of the head tilt joint
+  store:                      # [restart] same tolerance as heading_store (keys and ranges as there)
+    stale_after_ms: 500       # no sample for this long before the frame: stale, ms, [1, 3.6e6]
+    max_gap_ms: 250           # interpolate only between samples this close, ms, [1, 60000]
+    max_extrapolation_ms: 100 # beyond the newest sample by at most this, ms, [0, 60000]
+    offset_window_ms: 10000   # sliding window of the clock offset estimate, ms, [1, 3.6e6]
+
+kinematics:                   # camera chain trunk -> neck_yaw -> head_pitch -> camera (igus Humanoid Open Platform URDF)
+  neck_xyz_m: [-0.0284999999999998, 0.0, 0.1365]       # neck_yaw origin in trunk_link, m, each [-2, 2]
+  neck_rpy_rad: [0.0, 0.0, -0.145633370434016]         # ... its roll, pitch, yaw, rad, each [-2 pi, 2 pi]
+  head_xyz_m: [0.0, 0.0, 0.0504999999999999]           # head_pitch origin in neck_link, m
+  head_rpy_rad: [0.0, 0.0, 0.145633370434016]          # ... rad
+  camera_xyz_m: [0.0735836299363487, -0.0320999963345818, 0.070595781755363]  # camera_joint origin in head_link, m
+  camera_rpy_rad: [-1.60399263964928, 0.0, -1.57079632679489]                 # ... rad (optical frame: z forward, x right, y down)
+  trunk_height_m: 0.562       # trunk_link origin above the ground, standing (sole at -0.562 in the URDF), m, [0.05, 3]
+  trunk_pitch_rad: 0.0        # nominal posture when the trunk angles are not received (flagged), > 0 leans forward, rad, [-pi/2, pi/2]
+  trunk_roll_rad: 0.0         # ... > 0 leans right, rad, [-pi/2, pi/2]
 
 pose_output:                  # [restart] fused poses, UDP multicast (docs/pose_packet.md)
   enabled: false              # true needs key_file (mode 0600; refused if group/others can read it)
@@ -126,3 +194,27 @@ pose_output:                  # [restart] fused poses, UDP multicast (docs/pose_
   key_file: /etc/twinsight/team.key  # team HMAC key, hex or raw, >= 16 bytes
   team_id: 1                  # [0, 65535]
   observer_id: 1              # [0, 65535]
+  fault_fail_every_n_sends: 0 # fault injection: every Nth datagram goes to port 0 and fails in the socket (counted), [0, 1e6]; 0 = off
+
+live_view:                    # [restart] annotated MJPEG view over HTTP (docs/live_view.md)
+  enabled: false              # off by default; true serves http://bind_address:port/
+  bind_address: 127.0.0.1     # IPv4/IPv6 literal; 127.0.0.1 = this machine only (0.0.0.0: every interface)
+  port: 8765                  # TCP port, [0, 65535]; 0 = any free port (logged)
+  max_fps: 10                 # frames taken from the pipeline at most, per s, [0.01, 60]
+  jpeg_quality: 75            # JPEG quality, [1, 100]
+  max_width_px: 1280          # wider frames are downscaled before annotation, px, [64, 8192]
+  max_clients: 4              # open connections at most (more get 503), [1, 64]
+  client_timeout_s: 10        # a request or a write stuck this long drops the client, s, [0.1, 3600]
+  frame_wait_s: 5             # GET /frame.jpg waits this long for a frame (then 503), s, [0.1, 600]
+  thread_nice: 10             # added to the view thread's nice value (annotate + encode + serve), [0, 19]
+  map_range_m: 8              # forward extent of the inset top-down map, m, [1, 100]
+  map_size_px: 240            # side of the inset map, px, [0, 2000]; 0 = no map
+
+recording:                    # [restart] record frames + heading datagrams (docs/recording.md)
+  enabled: false              # true: each start records into dir/rec-YYYYMMDD-HHMMSS (UTC)
+  dir: /var/lib/twinsight/recordings  # parent folder (created)
+  max_size_mb: 2048           # stop recording (state full) before the folder exceeds this, MiB, [1, 1e7]
+  every_nth_frame: 1          # record every n-th processed frame, [1, 10000]
+  queue_capacity_frames: 8    # frames waiting for the writer thread; newer ones dropped, [1, 1024]
+  queue_capacity_datagrams: 4096  # datagrams waiting for the writer; newer ones dropped, [1, 1e6]
+  png_compression: 1          # PNG level, 0 (fast) .. 9 (small); always lossless
