@@ -65,7 +65,7 @@ detector:                     # HOG-feature AdaBoost cascade (docs/detector.md)
   min_score: 0                # detections with a lower score are dropped, [-1e9, 1e9]
 
 size_gate:                    # size plausibility from the camera pose (detect/size_gate.hpp, docs/detector.md)
-  enabled: false              # drop boxes too short or too tall for where they stand
+  enabled: true               # drop boxes too short or too tall for where they stand
   min_height_m: 0.6           # an upright robot's box reaches at least this high, m, [0, 10] (the igus robot: 0.88 m)
   max_height_m: 1.2           # ... and at most this, m, [0, 10], > min_height_m
   border_px: 2                # boxes this close to the image's top or bottom edge are not judged, px, [0, 1000]
@@ -147,6 +147,7 @@ identifier:                   # heading matching (docs/identification.md)
   bind_confirm_frames: 3      # a new binding must win this many frames in a row, frames, [1, 1000]
   stale_heading_gate_rad: 1.0 # stale stream: refuse hold/rebind when seen headings differ this much from the last broadcast, rad, [0, pi]
   max_mean_heading_error_rad: 0.6  # heading gate: a pair whose mean seen-vs-broadcast heading error exceeds this is not labelled, rad, [0, pi]
+  max_robot_speed_mps: 0.6    # reachability gate: a remembered robot is no tracklet farther than it could have walked since last seen, m/s, [0, 20]; 0 off
   encounter_overlap: 0.3      # overlapping tracklets withhold labels until headings confirm them, share of the smaller box, [0, 1]; 0 off
 
 heading_store:                # received headings per robot (docs/nimbro.md)

@@ -1,13 +1,14 @@
--- Wireshark dissector: twinsight's fused-pose packet, wire version 1
+-- Wireshark dissector: twinsight's fused-pose packet, wire versions 2 and 1
 -- (docs/pose_packet.md, include/twinsight/pose/pose_wire.hpp). Fields under
 -- "twinsight_pose.". The MAC is shown, not checked (that needs the team key).
 -- Use: tshark -X lua_script:twinsight_pose.lua ... or copy to ~/.local/lib/wireshark/plugins/.
 -- Decodes UDP port 17010 (the default) and, heuristically, any UDP datagram that
--- starts with "TWSP" and version 1.
+-- starts with "TWSP" and version 1 or 2.
 
 local p = Proto("twinsight_pose", "twinsight fused-pose packet")
 
-local HEADER = 44
+local HEADER_V1 = 44
+local HEADER_V2 = 64
 local RECORD = 52
 local MAC = 16
 local MAX_ROBOTS = 16
@@ -27,6 +28,22 @@ f.stamp_ns = ProtoField.int64("twinsight_pose.stamp_ns", "Frame time (ns, observ
 f.obs_x = ProtoField.float("twinsight_pose.observer_field_x_m", "Observer field x (m)")
 f.obs_y = ProtoField.float("twinsight_pose.observer_field_y_m", "Observer field y (m)")
 f.obs_heading = ProtoField.float("twinsight_pose.observer_field_heading_rad", "Observer field heading (rad)")
+f.frame = ProtoField.uint8("twinsight_pose.frame", "Frame", base.DEC, { [0] = "egocentric", [1] = "field" })
+f.reserved2 = ProtoField.uint8("twinsight_pose.reserved2", "Reserved", base.HEX)
+f.inputs = ProtoField.uint16("twinsight_pose.inputs", "Observer inputs", base.HEX)
+local input_states = { [0] = "not_used", [1] = "missing", [2] = "stale", [3] = "fresh" }
+local input_names = { "heading", "head_joints", "trunk", "field_pose" }
+local input_fields = {}
+for i, name in ipairs(input_names) do
+  input_fields[i] = ProtoField.uint16("twinsight_pose.inputs." .. name, name, base.DEC, input_states,
+                                      3 * 4 ^ (i - 1))
+  f["input_" .. name] = input_fields[i]
+end
+f.static_camera = ProtoField.bool("twinsight_pose.inputs.static_camera", "static_camera", 16, nil, 0x100)
+f.obs_cov_xx = ProtoField.float("twinsight_pose.observer_cov_xx_m2", "Observer covariance xx (m^2)")
+f.obs_cov_xy = ProtoField.float("twinsight_pose.observer_cov_xy_m2", "Observer covariance xy (m^2)")
+f.obs_cov_yy = ProtoField.float("twinsight_pose.observer_cov_yy_m2", "Observer covariance yy (m^2)")
+f.obs_cov_theta = ProtoField.float("twinsight_pose.observer_cov_theta_rad2", "Observer heading variance (rad^2)")
 f.robot = ProtoField.none("twinsight_pose.robot", "Robot")
 f.robot_id = ProtoField.uint8("twinsight_pose.robot.id", "Robot id", base.DEC, { [255] = "unidentified" })
 f.robot_reserved = ProtoField.uint8("twinsight_pose.robot.reserved", "Reserved", base.HEX)
@@ -54,18 +71,22 @@ end
 f.age_ms = ProtoField.uint32("twinsight_pose.robot.age_ms", "Age (ms)", base.DEC)
 f.mac = ProtoField.bytes("twinsight_pose.mac", "MAC (HMAC-SHA256, first 16 bytes)")
 
-local e_short = ProtoExpert.new("twinsight_pose.too_short", "Shorter than 60 bytes",
+local e_short = ProtoExpert.new("twinsight_pose.too_short", "Shorter than 60 bytes (80 for version 2)",
                                 expert.group.MALFORMED, expert.severity.ERROR)
 local e_count = ProtoExpert.new("twinsight_pose.too_many_robots", "More than 16 robots",
                                 expert.group.MALFORMED, expert.severity.ERROR)
+local e_version = ProtoExpert.new("twinsight_pose.bad_version", "Unknown wire version",
+                                  expert.group.MALFORMED, expert.severity.ERROR)
 local e_length = ProtoExpert.new("twinsight_pose.bad_length", "Size does not match robot_count",
                                  expert.group.MALFORMED, expert.severity.ERROR)
-p.experts = { e_short, e_count, e_length }
+p.experts = { e_short, e_count, e_version, e_length }
 
 p.prefs.port = Pref.uint("UDP port", 17010, "UDP port of the pose multicast")
 
 local function looks_like_pose(tvb)
-  return tvb:captured_len() >= 5 and tvb(0, 4):string() == "TWSP" and tvb(4, 1):uint() == 1
+  if tvb:captured_len() < 5 or tvb(0, 4):string() ~= "TWSP" then return false end
+  local v = tvb(4, 1):uint()
+  return v == 1 or v == 2
 end
 
 function p.dissector(tvb, pinfo, tree)
@@ -74,9 +95,15 @@ function p.dissector(tvb, pinfo, tree)
   pinfo.cols.protocol = "TWSP"
   local t = tree:add(p, tvb(), "twinsight fused-pose packet")
   t:add(f.magic, tvb(0, 4))
-  t:add(f.version, tvb(4, 1))
+  local vt = t:add(f.version, tvb(4, 1))
+  local version = tvb(4, 1):uint()
   local count = tvb(5, 1):uint()
   local ct = t:add(f.robot_count, tvb(5, 1))
+  if version ~= 1 and version ~= 2 then
+    vt:add_proto_expert_info(e_version)
+    return len
+  end
+  local HEADER = version == 2 and HEADER_V2 or HEADER_V1
   if len < HEADER + MAC then
     t:add_proto_expert_info(e_short)
     return len
@@ -100,6 +127,17 @@ function p.dissector(tvb, pinfo, tree)
   t:add_le(f.obs_x, tvb(32, 4))
   t:add_le(f.obs_y, tvb(36, 4))
   t:add_le(f.obs_heading, tvb(40, 4))
+  if version == 2 then
+    t:add(f.frame, tvb(44, 1))
+    t:add(f.reserved2, tvb(45, 1))
+    local it = t:add_le(f.inputs, tvb(46, 2))
+    for _, inf in ipairs(input_fields) do it:add_le(inf, tvb(46, 2)) end
+    it:add_le(f.static_camera, tvb(46, 2))
+    t:add_le(f.obs_cov_xx, tvb(48, 4))
+    t:add_le(f.obs_cov_xy, tvb(52, 4))
+    t:add_le(f.obs_cov_yy, tvb(56, 4))
+    t:add_le(f.obs_cov_theta, tvb(60, 4))
+  end
   for r = 0, count - 1 do
     local off = HEADER + RECORD * r
     local id = tvb(off, 1):uint()

@@ -132,6 +132,20 @@ Fields expect_pose(const std::vector<std::uint8_t>& d, const std::vector<std::ui
   f["twinsight_pose.observer_field_x_m"] = f32(p.observer_field_x_m);
   f["twinsight_pose.observer_field_y_m"] = f32(p.observer_field_y_m);
   f["twinsight_pose.observer_field_heading_rad"] = f32(p.observer_field_heading_rad);
+  if (p.version >= 2) {
+    f["twinsight_pose.frame"] = std::to_string(static_cast<int>(p.frame));
+    f["twinsight_pose.reserved2"] = "0x00";
+    f["twinsight_pose.inputs"] = hex_u(p.inputs, 4);
+    const char* const kInputs[] = {"heading", "head_joints", "trunk", "field_pose"};
+    for (int i = 0; i < 4; ++i) {
+      f[std::string("twinsight_pose.inputs.") + kInputs[i]] = std::to_string((p.inputs >> (2 * i)) & 3U);
+    }
+    f["twinsight_pose.inputs.static_camera"] = (p.inputs & pose::kInputsStaticCamera) ? "1" : "0";
+    f["twinsight_pose.observer_cov_xx_m2"] = f32(p.observer_cov_xx_m2);
+    f["twinsight_pose.observer_cov_xy_m2"] = f32(p.observer_cov_xy_m2);
+    f["twinsight_pose.observer_cov_yy_m2"] = f32(p.observer_cov_yy_m2);
+    f["twinsight_pose.observer_cov_theta_rad2"] = f32(p.observer_cov_theta_rad2);
+  }
   f["twinsight_pose.mac"] = hex(std::span(d).subspan(d.size() - pose::kMacSize));
   static const char* const kStates[] = {"visible",        "predicted", "heading_identified",
                                         "position_only",  "fallen",    "field_position",
@@ -313,7 +327,7 @@ TEST_F(Dissectors, NimbroAndPoseFieldsEqualTheDecoders) {
   ASSERT_EQ(one.size(), 1U);
   pcap.add_udp(t + 1, 1, robot, observer, one[0]);
   expected.push_back(expect_nimbro(one[0]));
-  // Pose packets with 0, 1, 3 and 16 robots.
+  // Pose packets with 0, 1, 3 (wire version 1) and 16 robots (field frame).
   std::uint64_t seq = 1'766'000'000'000'000ULL;
   for (std::size_t n : {0U, 1U, 3U, 16U}) {
     pose::PosePacket p;
@@ -325,6 +339,16 @@ TEST_F(Dissectors, NimbroAndPoseFieldsEqualTheDecoders) {
     p.observer_field_x_m = u(rng);
     p.observer_field_y_m = u(rng);
     p.observer_field_heading_rad = u(rng) / 3.0F;
+    if (n == 3) {
+      p.version = pose::kWireVersionV1;  // the older receivers' layout
+    } else {
+      p.frame = n == 16 ? pose::PoseFrame::kField : pose::PoseFrame::kEgocentric;
+      p.inputs = static_cast<std::uint16_t>(rng() & 0x1ff);
+      p.observer_cov_xx_m2 = std::abs(u(rng)) / 10.0F;
+      p.observer_cov_xy_m2 = u(rng) / 100.0F;
+      p.observer_cov_yy_m2 = std::abs(u(rng)) / 10.0F;
+      p.observer_cov_theta_rad2 = std::abs(u(rng)) / 50.0F;
+    }
     for (std::size_t r = 0; r < n; ++r) {
       pose::RobotPose rp;
       rp.robot_id = r % 4 == 3 ? pose::kUnidentifiedRobot : static_cast<std::uint8_t>(r + 1);
