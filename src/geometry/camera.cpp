@@ -7,6 +7,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "twinsight/core/angle.hpp"
+#include "twinsight/geometry/rotation.hpp"
 
 namespace twinsight::geometry {
 namespace {
@@ -42,19 +43,6 @@ int read_int(const cv::FileStorage& fs, const std::string& path, const char* key
                            ", expected a positive image size in pixels");
   }
   return v;
-}
-
-cv::Matx33d rot_x(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {1, 0, 0, 0, c, -s, 0, s, c};
-}
-cv::Matx33d rot_y(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {c, 0, s, 0, 1, 0, -s, 0, c};
-}
-cv::Matx33d rot_z(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {c, -s, 0, s, c, 0, 0, 0, 1};
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "twinsight/core/angle.hpp"
+#include "twinsight/geometry/rotation.hpp"
 
 namespace twinsight::geometry {
 namespace {
@@ -15,19 +16,6 @@ struct Rigid {
   cv::Vec3d t{0.0, 0.0, 0.0};
   Rigid operator*(const Rigid& o) const { return {r * o.r, r * o.t + t}; }
 };
-
-cv::Matx33d rot_x(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {1, 0, 0, 0, c, -s, 0, s, c};
-}
-cv::Matx33d rot_y(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {c, 0, s, 0, 1, 0, -s, 0, c};
-}
-cv::Matx33d rot_z(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {c, -s, 0, s, c, 0, 0, 0, 1};
-}
 
 Rigid from_origin(const Origin& o) {
   return {rot_z(o.rpy_rad[2]) * rot_y(o.rpy_rad[1]) * rot_x(o.rpy_rad[0]),

@@ -2,10 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include <boost/asio/buffer.hpp>
-#include <boost/asio/post.hpp>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 
 #include "twinsight/net/robot_heading.hpp"
@@ -16,17 +15,10 @@ namespace asio = boost::asio;
 using asio::ip::udp;
 
 namespace {
-constexpr std::size_t kRecvBufferBytes = 65536;  // > any UDP datagram: oversize is detectable
+constexpr std::string_view kLogWho = "heading receiver";
 // Stamps kept per robot stream: a 30 Hz robot fills 60 in a 2 s window; a configured sender
 // flooding at 10 kHz keeps its memory bounded (window_rate_hz is told what was let go of).
 constexpr std::size_t kMaxStreamStamps = 4096;
-
-asio::ip::address normalise(const asio::ip::address& a) {
-  if (a.is_v6() && a.to_v6().is_v4_mapped()) {
-    return asio::ip::make_address_v4(asio::ip::v4_mapped, a.to_v6());
-  }
-  return a;
-}
 }  // namespace
 
 struct HeadingReceiver::AtomicCounters {
@@ -64,7 +56,7 @@ HeadingReceiverConfig parse_heading_receiver_config(const config::Map& m) {
     const auto a = asio::ip::make_address(e.address, ec);
     if (ec) r.fail("address", "an IPv4 or IPv6 address");
     if (!ids.insert(e.id).second) r.fail("id", "an id not used by another robot");
-    if (!endpoints.insert({normalise(a).to_string(), e.port}).second) {
+    if (!endpoints.insert({normalise_address(a).to_string(), e.port}).second) {
       r.fail("port", "an address/port pair not used by another robot");
     }
     r.finish();
@@ -74,15 +66,12 @@ HeadingReceiverConfig parse_heading_receiver_config(const config::Map& m) {
   return c;
 }
 
-HeadingReceiver::HeadingReceiver(asio::io_context& io, HeadingReceiverConfig cfg, Clock clock)
-    : cfg_(std::move(cfg)),
-      clock_(std::move(clock)),
-      socket_(io),
-      buf_(kRecvBufferBytes),
-      c_(std::make_unique<AtomicCounters>()) {
+std::vector<HeadingReceiver::Sender> HeadingReceiver::make_senders(
+    const HeadingReceiverConfig& cfg) {
   const std::vector<TopicSpec> topics = {
       {std::string(kRobotHeadingTopic), std::string(kRobotHeadingType), kRobotHeadingMd5}};
-  for (const RobotEndpoint& r : cfg_.robots) {
+  std::vector<Sender> senders;
+  for (const RobotEndpoint& r : cfg.robots) {
     boost::system::error_code ec;
     const auto a = asio::ip::make_address(r.address, ec);
     if (ec) throw std::invalid_argument("net::HeadingReceiver: robot " + std::to_string(r.id) +
@@ -91,97 +80,57 @@ HeadingReceiver::HeadingReceiver(asio::io_context& io, HeadingReceiverConfig cfg
       throw std::invalid_argument("net::HeadingReceiver: robot " + std::to_string(r.id) +
                                   ": bad port " + std::to_string(r.port));
     }
-    senders_.push_back(
-        {r.id, normalise(a), static_cast<std::uint16_t>(r.port),
-         Reassembler(cfg_.reassembly, topics), 0,
-         StreamWindow(static_cast<TimeNs>(cfg_.rate_window_ms * 1e6), kMaxStreamStamps)});
+    senders.push_back(
+        {r.id, normalise_address(a), static_cast<std::uint16_t>(r.port),
+         Reassembler(cfg.reassembly, topics), 0,
+         StreamWindow(static_cast<TimeNs>(cfg.rate_window_ms * 1e6), kMaxStreamStamps)});
   }
-  boost::system::error_code ec;
-  const auto bind_addr = asio::ip::make_address(cfg_.bind_address, ec);
-  const std::string where = cfg_.bind_address + ":" + std::to_string(cfg_.port);
-  if (ec) throw std::runtime_error("net::HeadingReceiver: bad bind address " + where);
-  const udp::endpoint ep(bind_addr, static_cast<std::uint16_t>(cfg_.port));
-  socket_.open(ep.protocol(), ec);
-  if (!ec) socket_.set_option(asio::socket_base::reuse_address(true), ec);
-  if (!ec && cfg_.receive_buffer_bytes > 0) {
-    socket_.set_option(asio::socket_base::receive_buffer_size(cfg_.receive_buffer_bytes), ec);
-  }
-  if (!ec) socket_.bind(ep, ec);
-  if (ec) throw std::runtime_error("net::HeadingReceiver: cannot bind " + where + ": " + ec.message());
-  local_ = socket_.local_endpoint(ec);
+  return senders;
 }
 
-HeadingReceiver::~HeadingReceiver() {
-  boost::system::error_code ec;
-  socket_.close(ec);
+HeadingReceiver::HeadingReceiver(asio::io_context& io, HeadingReceiverConfig cfg, Clock clock)
+    : cfg_(std::move(cfg)),
+      senders_(make_senders(cfg_)),
+      c_(std::make_unique<AtomicCounters>()),
+      socket_(
+          io,
+          {"net::HeadingReceiver", cfg_.bind_address, cfg_.port, cfg_.receive_buffer_bytes},
+          std::move(clock),
+          [this](std::span<const std::uint8_t> bytes, const udp::endpoint& from, TimeNs now) {
+            handle_datagram(bytes, from, now);
+          },
+          [this](const std::string& what, TimeNs now) { on_socket_error(what, now); }) {}
+
+HeadingReceiver::~HeadingReceiver() = default;
+
+void HeadingReceiver::start() { socket_.start(); }
+
+void HeadingReceiver::stop() { socket_.stop(); }
+
+void HeadingReceiver::on_socket_error(const std::string& what, TimeNs now) {
+  c_->socket_errors.fetch_add(1, std::memory_order_relaxed);
+  log_limited(kLogSocket, now, what);
 }
 
-void HeadingReceiver::start() {
-  asio::post(socket_.get_executor(), [this] { arm(); });
-}
-
-void HeadingReceiver::stop() {
-  asio::post(socket_.get_executor(), [this] {
-    boost::system::error_code ec;
-    socket_.close(ec);
-  });
-}
-
-void HeadingReceiver::arm() {
-  if (!socket_.is_open()) return;
-  socket_.async_receive_from(asio::buffer(buf_), from_,
-                             [this](const boost::system::error_code& ec, std::size_t n) {
-                               on_receive(ec, n);
-                             });
-}
-
-void HeadingReceiver::on_receive(const boost::system::error_code& ec, std::size_t n) {
-  if (ec == asio::error::operation_aborted || !socket_.is_open()) return;
-  const TimeNs now = clock_();
-  if (ec) {
-    c_->socket_errors.fetch_add(1, std::memory_order_relaxed);
-    log_limited(kLogSocket, now, "receive error: " + ec.message());
-  } else {
-    try {
-      handle_datagram(n, now);
-    } catch (const std::exception& e) {  // only std::bad_alloc is possible; never escape
-      c_->socket_errors.fetch_add(1, std::memory_order_relaxed);
-      log_limited(kLogSocket, now, std::string("datagram handling failed: ") + e.what());
-    }
-  }
-  arm();
-}
-
-HeadingReceiver::Sender* HeadingReceiver::find_sender(const udp::endpoint& from) {
-  const auto addr = normalise(from.address());
-  Sender* any_port = nullptr;
-  for (Sender& s : senders_) {
-    if (s.address != addr) continue;
-    if (s.port == from.port()) return &s;
-    if (s.port == 0 && any_port == nullptr) any_port = &s;
-  }
-  return any_port;
-}
-
-void HeadingReceiver::handle_datagram(std::size_t n, TimeNs now) {
+void HeadingReceiver::handle_datagram(std::span<const std::uint8_t> bytes,
+                                      const udp::endpoint& from, TimeNs now) {
   c_->datagrams.fetch_add(1, std::memory_order_relaxed);
-  Sender* s = find_sender(from_);
-  if (tap_) tap_(std::span<const std::uint8_t>(buf_.data(), n), now, from_, s ? s->robot_id : -1);
+  Sender* s = match_sender(senders_, from);
+  if (tap_) tap_(bytes, now, from, s ? s->robot_id : -1);
   if (s == nullptr) {
     c_->unknown_sender.fetch_add(1, std::memory_order_relaxed);
     log_limited(kLogUnknownSender, now,
-                "datagram from unknown sender " + from_.address().to_string() + ":" +
-                    std::to_string(from_.port()));
+                "datagram from unknown sender " + from.address().to_string() + ":" +
+                    std::to_string(from.port()));
     return;
   }
   if (++s->datagrams == 1) {
     spdlog::debug("heading receiver: robot {}: first datagram, from {}:{}", s->robot_id,
-                  from_.address().to_string(), from_.port());
+                  from.address().to_string(), from.port());
   }
   const ReassemblerCounters before = s->reassembler.counters();
   CompletedMessage msg;
-  const PushResult r =
-      s->reassembler.push(std::span<const std::uint8_t>(buf_.data(), n), now, msg);
+  const PushResult r = s->reassembler.push(bytes, now, msg);
   c_->push[static_cast<std::size_t>(r)].fetch_add(1, std::memory_order_relaxed);
   const ReassemblerCounters& after = s->reassembler.counters();
   if (after.dropped_incomplete_evicted != before.dropped_incomplete_evicted) {
@@ -243,19 +192,7 @@ void HeadingReceiver::deliver(Sender& s, const HeadingUpdate& u, TimeNs now) {
 }
 
 void HeadingReceiver::log_limited(LogKind kind, TimeNs now, const std::string& what) {
-  const TimeNs interval = static_cast<TimeNs>(cfg_.log_interval_ms * 1e6);
-  if (last_log_ns_[kind] != 0 && now - last_log_ns_[kind] < interval) {
-    ++suppressed_[kind];
-    return;
-  }
-  if (suppressed_[kind] > 0) {
-    spdlog::warn("heading receiver: {} (and {} similar since the last report)", what,
-                 suppressed_[kind]);
-  } else {
-    spdlog::warn("heading receiver: {}", what);
-  }
-  suppressed_[kind] = 0;
-  last_log_ns_[kind] = now == 0 ? 1 : now;
+  warn_limited(logs_[kind], now, static_cast<TimeNs>(cfg_.log_interval_ms * 1e6), kLogWho, what);
 }
 
 std::size_t HeadingReceiver::drain(std::vector<HeadingUpdate>& out) {

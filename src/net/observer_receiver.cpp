@@ -1,10 +1,7 @@
 #include "twinsight/net/observer_receiver.hpp"
 
-#include <spdlog/spdlog.h>
-
-#include <boost/asio/buffer.hpp>
-#include <boost/asio/post.hpp>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 
 #include "twinsight/net/joint_state.hpp"
@@ -17,14 +14,7 @@ namespace asio = boost::asio;
 using asio::ip::udp;
 
 namespace {
-constexpr std::size_t kRecvBufferBytes = 65536;
-
-asio::ip::address normalise(const asio::ip::address& a) {
-  if (a.is_v6() && a.to_v6().is_v4_mapped()) {
-    return asio::ip::make_address_v4(asio::ip::v4_mapped, a.to_v6());
-  }
-  return a;
-}
+constexpr std::string_view kLogWho = "observer receiver";
 
 std::string endpoint_text(const udp::endpoint& e) {
   return e.address().to_string() + ":" + std::to_string(e.port());
@@ -75,97 +65,52 @@ ObserverConfig parse_observer_config(const config::Map& m) {
   return c;
 }
 
-ObserverReceiver::ObserverReceiver(asio::io_context& io, ObserverConfig cfg, ObserverStore& store,
-                                   Clock clock)
-    : cfg_(std::move(cfg)),
-      store_(store),
-      clock_(std::move(clock)),
-      socket_(io),
-      buf_(kRecvBufferBytes),
-      c_(std::make_unique<AtomicCounters>()) {
+std::vector<ObserverReceiver::Sender> ObserverReceiver::make_senders(const ObserverConfig& cfg) {
   const std::vector<TopicSpec> topics = {
       {std::string(kJointStateTopic), std::string(kJointStateType), kJointStateMd5},
       {std::string(kRobotHeadingTopic), std::string(kRobotHeadingType), kRobotHeadingMd5}};
-  for (const ObserverSenderEndpoint& s : cfg_.senders) {
+  std::vector<Sender> senders;
+  for (const ObserverSenderEndpoint& s : cfg.senders) {
     boost::system::error_code ec;
     const auto a = asio::ip::make_address(s.address, ec);
     if (ec || s.port < 0 || s.port > 65535) {
       throw std::invalid_argument("net::ObserverReceiver: bad sender '" + s.address + ":" +
                                   std::to_string(s.port) + "'");
     }
-    senders_.push_back({normalise(a), static_cast<std::uint16_t>(s.port),
-                        Reassembler(cfg_.reassembly, topics)});
+    senders.push_back({normalise_address(a), static_cast<std::uint16_t>(s.port),
+                       Reassembler(cfg.reassembly, topics)});
   }
-  boost::system::error_code ec;
-  const std::string where = cfg_.bind_address + ":" + std::to_string(cfg_.port);
-  const auto bind_addr = asio::ip::make_address(cfg_.bind_address, ec);
-  if (ec) throw std::runtime_error("net::ObserverReceiver: bad bind address " + where);
-  const udp::endpoint ep(bind_addr, static_cast<std::uint16_t>(cfg_.port));
-  socket_.open(ep.protocol(), ec);
-  if (!ec) socket_.set_option(asio::socket_base::reuse_address(true), ec);
-  if (!ec) socket_.bind(ep, ec);
-  if (ec) {
-    throw std::runtime_error("net::ObserverReceiver: cannot bind " + where + ": " + ec.message());
-  }
-  local_ = socket_.local_endpoint(ec);
+  return senders;
 }
 
-ObserverReceiver::~ObserverReceiver() {
-  boost::system::error_code ec;
-  socket_.close(ec);
-}
+ObserverReceiver::ObserverReceiver(asio::io_context& io, ObserverConfig cfg, ObserverStore& store,
+                                   Clock clock)
+    : cfg_(std::move(cfg)),
+      store_(store),
+      senders_(make_senders(cfg_)),
+      c_(std::make_unique<AtomicCounters>()),
+      socket_(
+          io, {"net::ObserverReceiver", cfg_.bind_address, cfg_.port, 0}, std::move(clock),
+          [this](std::span<const std::uint8_t> bytes, const udp::endpoint& from, TimeNs now) {
+            handle(bytes, from, now);
+          },
+          [this](const std::string& what, TimeNs now) { on_socket_error(what, now); }) {}
 
-void ObserverReceiver::start() {
-  asio::post(socket_.get_executor(), [this] { arm(); });
-}
+ObserverReceiver::~ObserverReceiver() = default;
 
-void ObserverReceiver::stop() {
-  asio::post(socket_.get_executor(), [this] {
-    boost::system::error_code ec;
-    socket_.close(ec);
-  });
-}
+void ObserverReceiver::start() { socket_.start(); }
 
-void ObserverReceiver::arm() {
-  if (!socket_.is_open()) return;
-  socket_.async_receive_from(asio::buffer(buf_), from_,
-                             [this](const boost::system::error_code& ec, std::size_t n) {
-                               on_receive(ec, n);
-                             });
-}
+void ObserverReceiver::stop() { socket_.stop(); }
 
-void ObserverReceiver::on_receive(const boost::system::error_code& ec, std::size_t n) {
-  if (ec == asio::error::operation_aborted || !socket_.is_open()) return;
-  const TimeNs now = clock_();
-  if (ec) {
-    c_->socket_errors.fetch_add(1, std::memory_order_relaxed);
-    log_limited(kLogSocket, now, "receive error: " + ec.message());
-  } else {
-    try {
-      handle(std::span<const std::uint8_t>(buf_.data(), n), from_, now);
-    } catch (const std::exception& e) {  // only std::bad_alloc is possible; never escape
-      c_->socket_errors.fetch_add(1, std::memory_order_relaxed);
-      log_limited(kLogSocket, now, std::string("datagram handling failed: ") + e.what());
-    }
-  }
-  arm();
-}
-
-ObserverReceiver::Sender* ObserverReceiver::find_sender(const udp::endpoint& from) {
-  const auto addr = normalise(from.address());
-  Sender* any_port = nullptr;
-  for (Sender& s : senders_) {
-    if (s.address != addr) continue;
-    if (s.port == from.port()) return &s;
-    if (s.port == 0 && any_port == nullptr) any_port = &s;
-  }
-  return any_port;
+void ObserverReceiver::on_socket_error(const std::string& what, TimeNs now) {
+  c_->socket_errors.fetch_add(1, std::memory_order_relaxed);
+  log_limited(kLogSocket, now, what);
 }
 
 void ObserverReceiver::handle(std::span<const std::uint8_t> bytes, const udp::endpoint& from,
                               TimeNs now) {
   c_->datagrams.fetch_add(1, std::memory_order_relaxed);
-  Sender* s = find_sender(from);
+  Sender* s = match_sender(senders_, from);
   const std::string who = endpoint_text(from);
   if (s == nullptr) {
     c_->unknown_sender.fetch_add(1, std::memory_order_relaxed);
@@ -269,19 +214,7 @@ void ObserverReceiver::add(ObserverInput input, TimeNs now, TimeNs stamp, const 
 }
 
 void ObserverReceiver::log_limited(LogKind kind, TimeNs now, const std::string& what) {
-  const TimeNs interval = static_cast<TimeNs>(cfg_.log_interval_ms * 1e6);
-  if (last_log_ns_[kind] != 0 && now - last_log_ns_[kind] < interval) {
-    ++suppressed_[kind];
-    return;
-  }
-  if (suppressed_[kind] > 0) {
-    spdlog::warn("observer receiver: {} (and {} similar since the last report)", what,
-                 suppressed_[kind]);
-  } else {
-    spdlog::warn("observer receiver: {}", what);
-  }
-  suppressed_[kind] = 0;
-  last_log_ns_[kind] = now == 0 ? 1 : now;
+  warn_limited(logs_[kind], now, static_cast<TimeNs>(cfg_.log_interval_ms * 1e6), kLogWho, what);
 }
 
 ObserverReceiverCounters ObserverReceiver::counters() const {

@@ -3,11 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <boost/asio/executor_work_guard.hpp>
-#include <chrono>
-#include <thread>
 
 #include "net/fixtures.hpp"
+#include "net/udp_test_util.hpp"
 #include "twinsight/net/nimbro_sender.hpp"
 #include "twinsight/net/robot_heading.hpp"
 
@@ -15,39 +13,8 @@ namespace twinsight::net {
 namespace {
 
 namespace asio = boost::asio;
-
-// Runs an io_context on its own thread (the daemon's network thread) for one test.
-class NetworkThread {
- public:
-  NetworkThread() : guard_(asio::make_work_guard(io_)) {}
-  void start() {
-    thread_ = std::thread([this] { io_.run(); });
-  }
-  void finish() {
-    guard_.reset();
-    if (thread_.joinable()) thread_.join();
-  }
-  ~NetworkThread() {
-    io_.stop();
-    finish();
-  }
-  asio::io_context& io() { return io_; }
-
- private:
-  asio::io_context io_;
-  asio::executor_work_guard<asio::io_context::executor_type> guard_;
-  std::thread thread_;
-};
-
-// Polls `done` until it holds or 20 s pass (a guard against hangs, not a timing check).
-template <typename F>
-bool wait_for(F done) {
-  for (int i = 0; i < 2000; ++i) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return done();
-}
+using testing::NetworkThread;
+using testing::wait_for;
 
 TEST(HeadingReceiver, LoopbackFixtureHeadingsAndUnknownSender) {
   NetworkThread net;

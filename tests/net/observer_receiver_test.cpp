@@ -4,11 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include <boost/asio/executor_work_guard.hpp>
-#include <chrono>
-#include <thread>
 
 #include "net/fixtures.hpp"
+#include "net/udp_test_util.hpp"
 #include "twinsight/net/joint_state.hpp"
 #include "twinsight/net/nimbro_sender.hpp"
 #include "twinsight/net/observer_datagram.hpp"
@@ -18,32 +16,8 @@ namespace twinsight::net {
 namespace {
 
 namespace asio = boost::asio;
-
-class NetworkThread {
- public:
-  NetworkThread() : guard_(asio::make_work_guard(io_)) { thread_ = std::thread([this] { io_.run(); }); }
-  ~NetworkThread() {
-    guard_.reset();
-    io_.stop();
-    thread_.join();
-  }
-  asio::io_context& io() { return io_; }
-
- private:
-  asio::io_context io_;
-  asio::executor_work_guard<asio::io_context::executor_type> guard_;
-  std::thread thread_;
-};
-
-// Polls `done` until it holds or 20 s pass (a hang guard, not a timing check).
-template <typename F>
-bool wait_for(F done) {
-  for (int i = 0; i < 2000; ++i) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return done();
-}
+using testing::NetworkThread;
+using testing::wait_for;
 
 ObserverConfig loopback_config(int sender_port) {
   ObserverConfig c;
@@ -60,6 +34,7 @@ TEST(ObserverReceiver, RealJointStateCapturesOverLoopbackFillTheStore) {
   NimbroSender stranger(send_io, "127.0.0.1", 0);
   ObserverStore store;
   NetworkThread net;
+  net.start();
   ObserverConfig cfg = loopback_config(plain.local_endpoint().port());
   cfg.senders.push_back({"127.0.0.1", bz2.local_endpoint().port()});
   ObserverReceiver rx(net.io(), cfg, store);
@@ -94,6 +69,7 @@ TEST(ObserverReceiver, TwosDatagramFeedsJointsTrunkAndFieldPose) {
   NimbroSender motion(send_io, "127.0.0.1", 0);
   ObserverStore store;
   NetworkThread net;
+  net.start();
   ObserverReceiver rx(net.io(), loopback_config(0), store);  // port 0: any port
   rx.start();
   ObserverDatagram d;
@@ -130,6 +106,7 @@ TEST(ObserverReceiver, RobotHeadingAndMalformedNimbroAreHandledApart) {
   NimbroSender motion(send_io, "127.0.0.1", 0);
   ObserverStore store;
   NetworkThread net;
+  net.start();
   ObserverConfig cfg = loopback_config(0);
   cfg.pan_joint = "head_yaw";  // the captures call it neck_yaw: counted as missing_joint
   ObserverReceiver rx(net.io(), cfg, store);

@@ -26,6 +26,7 @@
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/core/time.hpp"
+#include "twinsight/net/datagram_socket.hpp"
 #include "twinsight/net/heading_store.hpp"
 #include "twinsight/net/reassembler.hpp"
 #include "twinsight/net/stream_rate.hpp"
@@ -126,7 +127,9 @@ class HeadingReceiver {
   void stop();
 
   /// The bound endpoint (port resolved when config port was 0). Thread-safe.
-  [[nodiscard]] boost::asio::ip::udp::endpoint local_endpoint() const { return local_; }
+  [[nodiscard]] boost::asio::ip::udp::endpoint local_endpoint() const {
+    return socket_.local_endpoint();
+  }
 
   /// Moves every heading received since the last drain into `store`; returns how many it
   /// accepted (AddResult kOk or kClockReset). Thread-safe; meant for the pipeline thread.
@@ -153,27 +156,21 @@ class HeadingReceiver {
   };
   enum LogKind : std::size_t { kLogSocket, kLogUnknownSender, kLogBadData, kLogOverflow, kLogKinds };
 
-  void arm();
-  void on_receive(const boost::system::error_code& ec, std::size_t n);
-  void handle_datagram(std::size_t n, TimeNs now);
+  static std::vector<Sender> make_senders(const HeadingReceiverConfig& cfg);
+  void on_socket_error(const std::string& what, TimeNs now);
+  void handle_datagram(std::span<const std::uint8_t> bytes,
+                       const boost::asio::ip::udp::endpoint& from, TimeNs now);
   /// A valid heading: into its robot's stream and the inbox (network thread).
   void deliver(Sender& s, const HeadingUpdate& u, TimeNs now);
-  Sender* find_sender(const boost::asio::ip::udp::endpoint& from);
   void log_limited(LogKind kind, TimeNs now, const std::string& what);
 
   HeadingReceiverConfig cfg_;
-  Clock clock_;
   DatagramTap tap_;
   int heading_tap_id_ = -1;
   HeadingTap heading_tap_;
-  boost::asio::ip::udp::socket socket_;
-  boost::asio::ip::udp::endpoint local_;
   // Network thread only:
-  boost::asio::ip::udp::endpoint from_;
-  std::vector<std::uint8_t> buf_;
   std::vector<Sender> senders_;
-  std::array<TimeNs, kLogKinds> last_log_ns_{};
-  std::array<std::uint64_t, kLogKinds> suppressed_{};
+  std::array<LogLimit, kLogKinds> logs_{};
   mutable std::mutex streams_mutex_;  // guards each Sender::stream
   // Inbox (guarded by inbox_mutex_):
   std::mutex inbox_mutex_;
@@ -181,6 +178,7 @@ class HeadingReceiver {
   // Counters: written on the network thread, read anywhere.
   struct AtomicCounters;
   std::unique_ptr<AtomicCounters> c_;
+  DatagramSocket socket_;  // last: destroyed (closed) first
 };
 
 }  // namespace twinsight::net

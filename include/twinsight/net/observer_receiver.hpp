@@ -24,6 +24,7 @@
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/core/time.hpp"
+#include "twinsight/net/datagram_socket.hpp"
 #include "twinsight/net/heading_store.hpp"
 #include "twinsight/net/observer_state.hpp"
 #include "twinsight/net/reassembler.hpp"
@@ -97,7 +98,9 @@ class ObserverReceiver {
   void start();
   /// Closes the socket on the network thread.
   void stop();
-  [[nodiscard]] boost::asio::ip::udp::endpoint local_endpoint() const { return local_; }
+  [[nodiscard]] boost::asio::ip::udp::endpoint local_endpoint() const {
+    return socket_.local_endpoint();
+  }
   /// Thread-safe.
   [[nodiscard]] ObserverReceiverCounters counters() const;
 
@@ -115,9 +118,8 @@ class ObserverReceiver {
   enum LogKind : std::size_t { kLogSocket, kLogUnknown, kLogBad, kLogKinds };
   struct AtomicCounters;
 
-  void arm();
-  void on_receive(const boost::system::error_code& ec, std::size_t n);
-  Sender* find_sender(const boost::asio::ip::udp::endpoint& from);
+  static std::vector<Sender> make_senders(const ObserverConfig& cfg);
+  void on_socket_error(const std::string& what, TimeNs now);
   void handle_observer_datagram(std::span<const std::uint8_t> bytes, const std::string& who,
                                 TimeNs now);
   void handle_message(const CompletedMessage& msg, const std::string& who, TimeNs now);
@@ -127,15 +129,10 @@ class ObserverReceiver {
 
   ObserverConfig cfg_;
   ObserverStore& store_;
-  Clock clock_;
-  boost::asio::ip::udp::socket socket_;
-  boost::asio::ip::udp::endpoint local_;
-  boost::asio::ip::udp::endpoint from_;  // network thread only
-  std::vector<std::uint8_t> buf_;
-  std::vector<Sender> senders_;
-  std::array<TimeNs, kLogKinds> last_log_ns_{};
-  std::array<std::uint64_t, kLogKinds> suppressed_{};
+  std::vector<Sender> senders_;             // network thread only
+  std::array<LogLimit, kLogKinds> logs_{};  // network thread only
   std::unique_ptr<AtomicCounters> c_;
+  DatagramSocket socket_;  // last: destroyed (closed) first
 };
 
 }  // namespace twinsight::net
