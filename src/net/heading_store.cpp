@@ -38,13 +38,6 @@ HeadingStore::HeadingStore(HeadingStoreConfig cfg) : cfg_(cfg) {
   }
 }
 
-void HeadingStore::restart(Robot& r) {
-  r.history.clear();
-  r.min_q.clear();
-  r.suspect_run = 0;
-  ++counters_.clock_resets;
-}
-
 AddResult HeadingStore::add(int robot_id, TimeNs recv_ns, TimeNs sender_stamp_ns,
                             double heading_rad) {
   if (!std::isfinite(heading_rad)) {
@@ -55,35 +48,28 @@ AddResult HeadingStore::add(int robot_id, TimeNs recv_ns, TimeNs sender_stamp_ns
     ++counters_.rejected_out_of_range;
     return AddResult::kOutOfRange;
   }
-  Robot& r = robots_[robot_id];
+  Robot& r = robots_
+                 .try_emplace(robot_id,
+                              Robot{{}, ClockOffset(ms_to_ns(cfg_.offset_window_ms),
+                                                    ms_to_ns(cfg_.clock_jump_ms),
+                                                    cfg_.clock_jump_samples,
+                                                    ms_to_ns(cfg_.assumed_min_latency_ms)),
+                                    0})
+                 .first->second;
   r.last_recv_ns = std::max(r.last_recv_ns, recv_ns);
-  const TimeNs delay = recv_ns - sender_stamp_ns;
   AddResult result = AddResult::kOk;
-
-  // Clock-jump check against the current window minimum.
-  if (!r.min_q.empty()) {
-    const TimeNs d_min = r.min_q.front().delay_ns;
-    const TimeNs jump = ms_to_ns(cfg_.clock_jump_ms);
-    if (delay < d_min - jump) {
-      restart(r);  // sender clock jumped forward (or restarted ahead)
+  switch (r.clock.observe(recv_ns, recv_ns - sender_stamp_ns)) {
+    case ClockCheck::kSuspect:
+      ++counters_.clock_suspect;
+      return AddResult::kClockSuspect;
+    case ClockCheck::kJumped:  // the sender's clock jumped: its old samples are void
+      r.history.clear();
+      ++counters_.clock_resets;
       result = AddResult::kClockReset;
-    } else if (delay > d_min + jump) {
-      if (++r.suspect_run < cfg_.clock_jump_samples) {
-        ++counters_.clock_suspect;
-        return AddResult::kClockSuspect;
-      }
-      restart(r);  // sender clock jumped backwards
-      result = AddResult::kClockReset;
-    } else {
-      r.suspect_run = 0;
-    }
+      break;
+    case ClockCheck::kOk:
+      break;
   }
-
-  // Sliding-window minimum of the delay.
-  while (!r.min_q.empty() && r.min_q.back().delay_ns >= delay) r.min_q.pop_back();
-  r.min_q.push_back({recv_ns, delay});
-  const TimeNs window = ms_to_ns(cfg_.offset_window_ms);
-  while (r.min_q.size() > 1 && recv_ns - r.min_q.front().recv_ns > window) r.min_q.pop_front();
 
   // Sorted insert by sender stamp.
   const Sample s{sender_stamp_ns, wrap_angle(heading_rad)};
@@ -109,11 +95,11 @@ AddResult HeadingStore::add(int robot_id, TimeNs recv_ns, TimeNs sender_stamp_ns
 
 std::optional<double> HeadingStore::heading_at(int robot_id, TimeNs t_local) const {
   const auto rit = robots_.find(robot_id);
-  if (rit == robots_.end() || rit->second.history.empty() || rit->second.min_q.empty()) {
+  if (rit == robots_.end() || rit->second.history.empty() || rit->second.clock.empty()) {
     return std::nullopt;
   }
   const Robot& r = rit->second;
-  const TimeNs offset = r.min_q.front().delay_ns - ms_to_ns(cfg_.assumed_min_latency_ms);
+  const TimeNs offset = *r.clock.offset_ns();
   const TimeNs s = t_local - offset;  // sender time
   const TimeNs max_gap = ms_to_ns(cfg_.max_gap_ms);
   const TimeNs max_ex = ms_to_ns(cfg_.max_extrapolation_ms);
@@ -169,8 +155,8 @@ std::vector<int> HeadingStore::robots() const {
 
 std::optional<TimeNs> HeadingStore::offset_estimate_ns(int robot_id) const {
   const auto it = robots_.find(robot_id);
-  if (it == robots_.end() || it->second.min_q.empty()) return std::nullopt;
-  return it->second.min_q.front().delay_ns - ms_to_ns(cfg_.assumed_min_latency_ms);
+  if (it == robots_.end()) return std::nullopt;
+  return it->second.clock.offset_ns();
 }
 
 std::optional<TimeNs> HeadingStore::last_recv_ns(int robot_id) const {

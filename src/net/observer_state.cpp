@@ -102,33 +102,10 @@ ObserverStore::ObserverStore(HeadingStoreConfig cfg) : cfg_(cfg) {
       cfg_.clock_jump_samples < 1) {
     throw std::invalid_argument("net::ObserverStore: config value out of range");
   }
-}
-
-ObserverAddResult ObserverStore::check_clock(Channel& c, ObserverInputCounters& k, TimeNs recv_ns,
-                                             TimeNs delay) {
-  ObserverAddResult result = ObserverAddResult::kOk;
-  if (!c.min_q.empty()) {
-    const TimeNs d_min = c.min_q.front().delay_ns;
-    const TimeNs jump = ms_to_ns(cfg_.clock_jump_ms);
-    const bool below = delay < d_min - jump;
-    const bool above = delay > d_min + jump;
-    if (above && ++c.suspect_run < cfg_.clock_jump_samples) {
-      ++k.clock_suspect;
-      return ObserverAddResult::kClockSuspect;
-    }
-    if (below || above) {  // the sender's clock jumped: restart the channel
-      c.history.clear();
-      c.min_q.clear();
-      ++k.clock_resets;
-      result = ObserverAddResult::kClockReset;
-    }
-    c.suspect_run = 0;
+  for (Channel& c : channels_) {
+    c.clock = ClockOffset(ms_to_ns(cfg_.offset_window_ms), ms_to_ns(cfg_.clock_jump_ms),
+                          cfg_.clock_jump_samples, ms_to_ns(cfg_.assumed_min_latency_ms));
   }
-  while (!c.min_q.empty() && c.min_q.back().delay_ns >= delay) c.min_q.pop_back();
-  c.min_q.push_back({recv_ns, delay});
-  const TimeNs window = ms_to_ns(cfg_.offset_window_ms);
-  while (c.min_q.size() > 1 && recv_ns - c.min_q.front().recv_ns > window) c.min_q.pop_front();
-  return result;
 }
 
 ObserverAddResult ObserverStore::add(ObserverInput input, TimeNs recv_ns, TimeNs sender_stamp_ns,
@@ -158,8 +135,19 @@ ObserverAddResult ObserverStore::add(ObserverInput input, TimeNs recv_ns, TimeNs
   }
   Channel& c = channels_[idx];
   k.last_recv_ns = std::max(k.last_recv_ns, recv_ns);
-  const ObserverAddResult result = check_clock(c, k, recv_ns, recv_ns - sender_stamp_ns);
-  if (result == ObserverAddResult::kClockSuspect) return result;
+  ObserverAddResult result = ObserverAddResult::kOk;
+  switch (c.clock.observe(recv_ns, recv_ns - sender_stamp_ns)) {
+    case ClockCheck::kSuspect:
+      ++k.clock_suspect;
+      return ObserverAddResult::kClockSuspect;
+    case ClockCheck::kJumped:  // the sender's clock jumped: restart the channel
+      c.history.clear();
+      ++k.clock_resets;
+      result = ObserverAddResult::kClockReset;
+      break;
+    case ClockCheck::kOk:
+      break;
+  }
   if (c.history.empty() || c.history.back().stamp_ns < sender_stamp_ns) {
     c.history.push_back(s);
   } else {
@@ -180,11 +168,11 @@ ObserverAddResult ObserverStore::add(ObserverInput input, TimeNs recv_ns, TimeNs
 InputStatus ObserverStore::value_at(ObserverInput input, TimeNs t_local, Sample& out) const {
   const std::size_t idx = static_cast<std::size_t>(input);
   const Channel& c = channels_[idx];
-  if (c.history.empty() || c.min_q.empty()) return InputStatus::kMissing;
+  if (c.history.empty() || c.clock.empty()) return InputStatus::kMissing;
   if (t_local - counters_.inputs[idx].last_recv_ns > ms_to_ns(cfg_.stale_after_ms)) {
     return InputStatus::kStale;
   }
-  const TimeNs offset = c.min_q.front().delay_ns - ms_to_ns(cfg_.assumed_min_latency_ms);
+  const TimeNs offset = *c.clock.offset_ns();
   const TimeNs s = t_local - offset;
   const TimeNs max_gap = ms_to_ns(cfg_.max_gap_ms);
   const TimeNs max_ex = ms_to_ns(cfg_.max_extrapolation_ms);

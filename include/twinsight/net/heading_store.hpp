@@ -19,6 +19,7 @@
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/core/time.hpp"
+#include "twinsight/net/clock_offset.hpp"
 
 namespace twinsight::net {
 
@@ -100,18 +101,11 @@ class HeadingStore {
     TimeNs stamp_ns;  ///< Sender clock.
     double heading_rad;
   };
-  struct DelaySample {
-    TimeNs recv_ns;
-    TimeNs delay_ns;  ///< recv - stamp.
-  };
   struct Robot {
-    std::deque<Sample> history;       ///< Ascending stamp.
-    std::deque<DelaySample> min_q;    ///< Monotonic deque: ascending delay, ascending recv.
+    std::deque<Sample> history;  ///< Ascending stamp.
+    ClockOffset clock;
     TimeNs last_recv_ns = 0;
-    int suspect_run = 0;
   };
-
-  void restart(Robot& r);
 
   HeadingStoreConfig cfg_;
   std::map<int, Robot> robots_;

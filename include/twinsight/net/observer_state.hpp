@@ -31,6 +31,7 @@
 #include <mutex>
 
 #include "twinsight/core/time.hpp"
+#include "twinsight/net/clock_offset.hpp"
 #include "twinsight/net/heading_store.hpp"
 
 namespace twinsight::net {
@@ -122,17 +123,11 @@ class ObserverStore {
     bool has_cov;
     std::array<double, 6> cov;
   };
-  struct DelaySample {
-    TimeNs recv_ns, delay_ns;
-  };
   struct Channel {
-    std::deque<Sample> history;     ///< Ascending sender stamp.
-    std::deque<DelaySample> min_q;  ///< Monotonic: ascending delay and recv.
-    int suspect_run = 0;
+    std::deque<Sample> history;  ///< Ascending sender stamp.
+    ClockOffset clock;
   };
 
-  [[nodiscard]] ObserverAddResult check_clock(Channel& c, ObserverInputCounters& k,
-                                              TimeNs recv_ns, TimeNs delay);
   [[nodiscard]] InputStatus value_at(ObserverInput input, TimeNs t_local, Sample& out) const;
 
   HeadingStoreConfig cfg_;
