@@ -1,7 +1,6 @@
 #include "twinsight/pipeline/frame_processor.hpp"
 
 #include <algorithm>
-
 #include <cmath>
 #include <stdexcept>
 
