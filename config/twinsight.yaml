@@ -112,6 +112,23 @@ foot:                         # field-green segmentation and foot scan
   exg_grass_below_rows: 3     # ... grass level of a row from the 2 rows this far below, [1, 20]
   exg_line_margin: 10         # ... brighter (max of B,G,R) than that grass by this: a field line (the soles are dark), [0, 255]
 
+team:                         # team colour marker on the upper arms (team/marker.hpp, docs/identification.md "Team marker")
+  enabled: true               # false: no marker reading; every tracklet may carry a teammate's label
+  band_top_fraction: 0.15     # shoulder band starts this far down the box, of box height, [0, 1]
+  band_bottom_fraction: 0.45  # ... and ends here, [0, 1], > band_top_fraction
+  band_side_fraction: 0       # box width left out each side, [0, 0.45]
+  min_saturation: 0.6         # HSV saturation of a marker pixel, [0, 1]
+  min_value: 0.2              # HSV value of a marker pixel, [0, 1]
+  field_hue_halfwidth_deg: 40 # hues this near the estimated field green are grass, deg, [0, 180]
+  own_marker_hue_deg: -1      # our own marker's hue, deg, [-1, 360]; -1: we wear none
+  own_hue_halfwidth_deg: 25   # hues this near our own marker are ours, deg, [0, 180]
+  min_marker_fraction: 0.05   # band share of marker pixels that makes a view "marked", [0, 1]
+  min_band_px: 60             # smaller bands are not judged, px, [1, 1000000]
+  min_views: 5                # judged views before a tracklet's verdict, [1, 100000]
+  window_views: 30            # the evidence's memory (running mean, then exponential), views, [1, 100000]
+  opponent_share: 0.6         # marked share that makes the tracklet an opponent (never a teammate's label), [0, 1]
+  own_share: 0.25             # marked share at most for "own", [0, 1], < opponent_share
+
 camera:                       # the observer's camera (here: the sim scenario's camera)
   calibration_file: data/camera/sim_1280x720.yaml  # [restart] OpenCV FileStorage calibration
   height_m: 1.0               # optical centre above the ground, m, [0, 100]

@@ -359,6 +359,10 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
         ++stats_.unreachable_pairs;
         g = kNoEvidenceCost;
       }
+      if (improved && g < kNoEvidenceCost && t.team == TeamVerdict::kOpponent) {
+        ++stats_.opponent_pairs;  // the other team's colour: never a teammate's label
+        g = kNoEvidenceCost;
+      }
       raw(i, j) = g;
       by_heading[static_cast<std::size_t>(i) * r_all + j] = evidence && g < kNoEvidenceCost;
       if (improved && bound && g < kNoEvidenceCost) g = std::max(0.0, g - config_.bound_bonus);

@@ -49,6 +49,7 @@ const char* to_string(Step s) {
     case Step::kDetect: return "detect";
     case Step::kHeading: return "heading";
     case Step::kFoot: return "foot";
+    case Step::kTeam: return "team";
     case Step::kGround: return "ground";
     case Step::kTrack: return "track";
     case Step::kIdentify: return "identify";
@@ -72,6 +73,7 @@ ProcessorConfig parse_processor_config(const config::Map& root) {
   c.size_gate = detect::parse_size_gate_config(root.map("size_gate"));
   c.heading = parse_heading_stage_config(root.map("heading"));
   c.foot = foot::parse_foot_config(root.map("foot"));
+  c.team = team::parse_team_config(root.map("team"));
   c.camera = geometry::parse_camera_config(root.map("camera"));
   c.tracker = track::parse_tracker_config(root.map("tracker"));
   c.identifier = ident::parse_identifier_config(root.map("identifier"));
@@ -91,6 +93,7 @@ FrameProcessor::FrameProcessor(const ProcessorConfig& cfg, cv::Size image_size)
       detector_(load_detector(cfg.detector)),
       heading_filters_(cfg.heading.filter),
       foot_(cfg.foot),
+      teams_(cfg.team),
       camera_(load_camera(cfg.camera)),
       observer_heading_rad_(cfg.camera.observer_heading_rad),
       tracker_(cfg.tracker, image_size),
@@ -107,6 +110,7 @@ void FrameProcessor::process(const cv::Mat& bgr, TimeNs stamp,
   detect(bgr, out);
   estimate_headings(bgr, out);
   refine_feet(bgr, out);
+  read_team_markers(bgr, out);
   locate(out);
   track(stamp, out);
   identify(headings, stamp, out);
@@ -146,6 +150,31 @@ void FrameProcessor::refine_feet(const cv::Mat& bgr, FrameOutput& out) {
   for (Observation& obs : out.observations) foot_.refine(bgr, obs, boxes);
 }
 
+void FrameProcessor::read_team_markers(const cv::Mat& bgr, FrameOutput& out) {
+  Timer t(out, Step::kTeam);
+  if (!cfg_.team.enabled) return;
+  const double field_hue_deg = 2.0 * foot_.field().hue_centre;  // OpenCV hue units -> deg
+  for (Observation& obs : out.observations) {
+    const team::MarkerReading r = team::read_marker(bgr, obs.box, field_hue_deg, cfg_.team);
+    obs.marker_status = r.status;
+    obs.marker_fraction = static_cast<float>(r.marker_fraction);
+  }
+}
+
+void FrameProcessor::judge_teams(TimeNs stamp, FrameOutput& out) {
+  if (!cfg_.team.enabled) return;
+  std::vector<int> live;
+  live.reserve(out.tracklets.size());
+  for (track::Tracklet& t : out.tracklets) {
+    live.push_back(t.id);
+    if (!t.history.empty() && t.history.front().detected && t.history.front().stamp_ns == stamp) {
+      teams_.observe(t.id, t.history.front().obs.marker_status);
+    }
+    t.team = teams_.verdict(t.id);
+  }
+  teams_.retain(live);
+}
+
 void FrameProcessor::locate(FrameOutput& out) {
   Timer t(out, Step::kGround);
   for (Observation& obs : out.observations) {
@@ -158,6 +187,7 @@ void FrameProcessor::track(TimeNs stamp, FrameOutput& out) {
   Timer t(out, Step::kTrack);
   out.tracklets = tracker_.update(out.observations, stamp);
   filter_headings(stamp, out);
+  judge_teams(stamp, out);
 }
 
 void FrameProcessor::filter_headings(TimeNs stamp, FrameOutput& out) {
@@ -192,6 +222,7 @@ void FrameProcessor::identify(const ident::HeadingLookup& headings, TimeNs stamp
 
 void FrameProcessor::set_tunables(const ProcessorConfig& cfg) {
   foot_ = foot::FootDetector(cfg.foot);
+  teams_.set_config(cfg.team);
   tracker_.set_config(cfg.tracker);
   cfg_ = cfg;
 }

@@ -469,5 +469,34 @@ TEST(Identifier, OpponentFarFromAHiddenRobotDoesNotTakeItsLabel) {
   EXPECT_EQ(tracklet_of(gated[110], 1), 9) << "the robot itself, back near its place";
 }
 
+// ---- team marker ------------------------------------------------------------------
+
+// The only robot in view (tracklet 5) faces exactly as teammate 1 broadcasts; from
+// frame 30 it wears the other team's marker (Tracklet::team).
+std::vector<std::vector<RobotEstimate>> run_marked_lookalike(TeamVerdict from_frame_30) {
+  ScriptedLookup lookup;
+  lookup.listed = {1};
+  lookup.streams[1] = [](int) { return 0.8; };
+  Identifier ident;
+  ScriptedTracks tracks(3);
+  std::vector<std::vector<RobotEstimate>> frames;
+  for (int f = 0; f < 90; ++f) {
+    tracks.see(5, f, {3.0, 0.5}, 0.8);
+    if (f >= 30) tracks.set_team(5, from_frame_30);
+    frames.push_back(ident.update(tracks.list(), lookup, stamp_of(f)));
+  }
+  return frames;
+}
+
+TEST(Identifier, TrackletWearingTheOtherTeamsMarkerNeverCarriesATeammatesLabel) {
+  const auto unknown = run_marked_lookalike(TeamVerdict::kUnknown);
+  EXPECT_EQ(tracklet_of(unknown[89], 1), 5) << "an unjudged look-alike takes the label";
+  const auto own = run_marked_lookalike(TeamVerdict::kOwn);
+  EXPECT_EQ(tracklet_of(own[89], 1), 5);
+  const auto marked = run_marked_lookalike(TeamVerdict::kOpponent);
+  EXPECT_EQ(tracklet_of(marked[29], 1), 5) << "before the verdict";
+  for (int f = 30; f < 90; ++f) EXPECT_NE(tracklet_of(marked[f], 1), 5) << "frame " << f;
+}
+
 }  // namespace
 }  // namespace twinsight::ident

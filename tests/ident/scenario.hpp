@@ -89,6 +89,7 @@ class ScriptedTracks {
     ++t.misses;
   }
   void remove(int id) { tracks_.erase(id); }
+  void set_team(int id, TeamVerdict v) { tracks_.at(id).team = v; }
   std::vector<track::Tracklet> list() const {
     std::vector<track::Tracklet> v;
     for (const auto& [id, t] : tracks_) v.push_back(t);

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <opencv2/core/types.hpp>
 
+#include "twinsight/core/team.hpp"
+
 namespace twinsight {
 
 enum class FootStatus : std::uint8_t {
@@ -36,6 +38,9 @@ struct Observation {
   /// psi-hat = wrap(rho + psi_obs + bearing), field frame; valid when
   /// has_heading and ground_status == kValid.
   double abs_heading_rad = 0.0;
+  // Team colour marker of the shoulder band (team/marker.hpp).
+  MarkerStatus marker_status = MarkerStatus::kNotMeasured;
+  float marker_fraction = 0.0F;  ///< Band share of marker-coloured pixels, [0, 1].
 };
 
 }  // namespace twinsight

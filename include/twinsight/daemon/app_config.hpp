@@ -55,9 +55,8 @@ struct PipelineConfig {
 };
 PipelineConfig parse_pipeline_config(const config::Map& m);
 
-// X(yaml_key, Type, parse_function). The lead adds, one line each:
-//   X(detector, detect::DetectorConfig, detect::parse_detector_config) ... heading, foot,
-//   camera, tracker, identifier, network, pose_output.
+// X(yaml_key, Type, parse_function): every section of the daemon's YAML file, one line
+// each, in the order of config/twinsight.yaml.
 #define TWINSIGHT_APP_SECTIONS(X)                                         \
   X(source, ::twinsight::io::SourceConfig, ::twinsight::io::parse_source_config) \
   X(logging, ::twinsight::daemon::LoggingConfig, ::twinsight::daemon::parse_logging_config) \
@@ -66,6 +65,7 @@ PipelineConfig parse_pipeline_config(const config::Map& m);
   X(size_gate, ::twinsight::detect::SizeGateConfig, ::twinsight::detect::parse_size_gate_config) \
   X(heading, ::twinsight::pipeline::HeadingStageConfig, ::twinsight::pipeline::parse_heading_stage_config) \
   X(foot, ::twinsight::foot::FootConfig, ::twinsight::foot::parse_foot_config) \
+  X(team, ::twinsight::team::TeamConfig, ::twinsight::team::parse_team_config) \
   X(camera, ::twinsight::geometry::CameraConfig, ::twinsight::geometry::parse_camera_config) \
   X(tracker, ::twinsight::track::TrackerConfig, ::twinsight::track::parse_tracker_config) \
   X(identifier, ::twinsight::ident::IdentifierConfig, ::twinsight::ident::parse_identifier_config) \
@@ -83,7 +83,7 @@ struct AppConfig {
 #undef TWINSIGHT_APP_MEMBER
   /// The processor's sections as one struct (detector .. identifier).
   [[nodiscard]] pipeline::ProcessorConfig processor() const {
-    return {detector, size_gate, heading, foot, camera, tracker, identifier};
+    return {detector, size_gate, heading, foot, team, camera, tracker, identifier};
   }
   std::string file;           ///< Where it came from ("<embedded default>" for the built-in one).
   std::string document_yaml;  ///< The document as parsed (for reload diffs).

@@ -193,6 +193,8 @@ struct IdentifierStats {
   std::uint64_t lost_events = 0;        ///< Robots turning kLost.
   std::uint64_t ignored_robot_ids = 0;  ///< Lookup ids outside robot_ids (per id per update).
   std::uint64_t unreachable_pairs = 0;  ///< Pairs refused by the reachability gate.
+  std::uint64_t opponent_pairs = 0;     ///< Pairs refused: the tracklet wears the other
+                                        ///< team's marker (Tracklet::team, improved mode).
 };
 
 class Identifier {

@@ -27,6 +27,8 @@
 #include "twinsight/ident/heading_lookup.hpp"
 #include "twinsight/ident/identifier.hpp"
 #include "twinsight/net/heading_store.hpp"
+#include "twinsight/team/marker.hpp"
+#include "twinsight/team/team_bank.hpp"
 #include "twinsight/track/tracker.hpp"
 
 namespace twinsight::pipeline {
@@ -46,12 +48,15 @@ struct ProcessorConfig {
   detect::SizeGateConfig size_gate;
   HeadingStageConfig heading;
   foot::FootConfig foot;
+  team::TeamConfig team;
   geometry::CameraConfig camera;
   track::TrackerConfig tracker;
   ident::IdentifierConfig identifier;
 };
 
-enum class Step : std::uint8_t { kDetect, kHeading, kFoot, kGround, kTrack, kIdentify, kCount };
+enum class Step : std::uint8_t {
+  kDetect, kHeading, kFoot, kTeam, kGround, kTrack, kIdentify, kCount
+};
 const char* to_string(Step s);
 
 /// What the chain made of one frame. Plain data.
@@ -95,12 +100,16 @@ class FrameProcessor {
   void detect(const cv::Mat& bgr, FrameOutput& out);
   void estimate_headings(const cv::Mat& bgr, FrameOutput& out);
   void refine_feet(const cv::Mat& bgr, FrameOutput& out);
+  /// team.enabled: each observation's shoulder band read for the other team's colour
+  /// (team::read_marker, with the field hue the foot stage estimated).
+  void read_team_markers(const cv::Mat& bgr, FrameOutput& out);
   void locate(FrameOutput& out);
   /// Tracker update, then (heading.filter.enabled) the per-tracklet heading
   /// filter: each associated observation's rel/abs heading and confidence are
   /// replaced by the filtered ones, in out.observations and in the tracklets'
   /// history (the raw per-frame estimates stay in raw_headings()). The tracker
   /// keeps the filtered heading of each newest sample (Tracker::amend_newest_heading).
+  /// Then each tracklet's team verdict (Tracklet::team) from its marker views.
   void track(TimeNs stamp, FrameOutput& out);
   void identify(const ident::HeadingLookup& headings, TimeNs stamp, FrameOutput& out);
 
@@ -128,6 +137,7 @@ class FrameProcessor {
   std::vector<heading::HeadingPrediction> raw_headings_;
   heading::HeadingFilterBank heading_filters_;
   foot::FootDetector foot_;
+  team::TeamBank teams_;
   geometry::CameraModel camera_;
   double observer_heading_rad_;
   track::Tracker tracker_;
@@ -135,9 +145,10 @@ class FrameProcessor {
   std::uint64_t size_rejected_total_ = 0;
 
   void filter_headings(TimeNs stamp, FrameOutput& out);
+  void judge_teams(TimeNs stamp, FrameOutput& out);
 };
 
-/// Reads the processor's sections (`detector`, `size_gate`, `heading`, `foot`, `camera`,
+/// Reads the processor's sections (`detector`, `size_gate`, `heading`, `foot`, `team`, `camera`,
 /// `tracker`, `identifier`) from `root`; other keys are left for the caller.
 ProcessorConfig parse_processor_config(const config::Map& root);
 

@@ -37,6 +37,9 @@ struct Tracklet {
   int age_frames = 0;      ///< Frames since creation.
   /// Index 0 is the newest slot (the paper's index 1); at most buffer_length_frames.
   std::deque<TrackletSample> history;
+  /// Its team by colour marker, set by the chain after each tracker update
+  /// (pipeline::FrameProcessor, team::TeamBank); kUnknown from the tracker itself.
+  TeamVerdict team = TeamVerdict::kUnknown;
 };
 
 }  // namespace twinsight::track
