@@ -44,6 +44,19 @@ double low_pass_gain(double dt_s, double time_constant_s) {
   return 1.0 - std::exp(-dt_s / time_constant_s);
 }
 
+/// The row of tracklet `tracklet_id` when no robot took it and it may be robot column
+/// `j`'s (g < kNoEvidenceCost); marks it taken. -1 otherwise.
+int keep_current_if_free(const std::vector<const track::Tracklet*>& rows, int tracklet_id, int j,
+                         const Eigen::MatrixXd& g, std::vector<std::uint8_t>& row_taken) {
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (rows[k]->id != tracklet_id || row_taken[k] != 0) continue;
+    if (g(static_cast<Eigen::Index>(k), j) >= kNoEvidenceCost) return -1;
+    row_taken[k] = 1;
+    return static_cast<int>(k);
+  }
+  return -1;
+}
+
 }  // namespace
 
 bool reachable(const cv::Point2d& predicted_m, const cv::Point2d& seen_m, double unseen_s,
@@ -53,6 +66,18 @@ bool reachable(const cv::Point2d& predicted_m, const cv::Point2d& seen_m, double
   const double reach_m =
       max_speed_mps * std::max(0.0, unseen_s) + margin_m + margin_fraction * range_m;
   return cv::norm(seen_m - predicted_m) <= reach_m;
+}
+
+bool unambiguous(const Eigen::MatrixXd& g, int i, int j, double margin) {
+  if (margin <= 0.0) return true;
+  const double limit = g(i, j) + margin;
+  for (int k = 0; k < g.cols(); ++k) {
+    if (k != j && g(i, k) < limit) return false;
+  }
+  for (int l = 0; l < g.rows(); ++l) {
+    if (l != i && g(l, j) < limit) return false;
+  }
+  return true;
 }
 
 double heading_gamma(const std::vector<double>& newest_headings_rad) {
@@ -124,6 +149,28 @@ void Identifier::accumulate(Evidence& e, const track::Tracklet& t, int robot_id,
     e.sum_wd = e.sum_wd * decay + w * d;
     e.count = e.count * decay + 1.0;
     e.last_ns = s.stamp_ns;
+  }
+}
+
+void Identifier::refuse_ambiguous(const std::vector<const track::Tracklet*>& rows,
+                                  const std::vector<int>& robots, const Eigen::MatrixXd& raw,
+                                  const std::vector<std::uint8_t>& by_heading,
+                                  std::vector<int>& tracklet_of_robot) {
+  if (config_.ambiguity_margin <= 0.0) return;
+  const int r_all = static_cast<int>(robots.size());
+  const int n = static_cast<int>(rows.size());
+  std::vector<std::uint8_t> row_taken(static_cast<std::size_t>(n), 0);
+  for (const int i : tracklet_of_robot) {
+    if (i >= 0) row_taken[static_cast<std::size_t>(i)] = 1;
+  }
+  for (int j = 0; j < r_all; ++j) {
+    const int i = tracklet_of_robot[j];
+    const Memory& mem = memory_[robots[j]];
+    if (i < 0 || rows[i]->id == mem.tracklet_id) continue;  // no new binding
+    if (by_heading[static_cast<std::size_t>(i) * r_all + j] == 0) continue;
+    if (unambiguous(raw, i, j, config_.ambiguity_margin)) continue;
+    ++stats_.ambiguous_bindings;
+    tracklet_of_robot[j] = keep_current_if_free(rows, mem.tracklet_id, j, raw, row_taken);
   }
 }
 
@@ -380,6 +427,8 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
     }
   }
 
+  if (improved) refuse_ambiguous(rows, robots, raw, by_heading, tracklet_of_robot);
+
   // ---- confirmation of new bindings (improved) ----
   if (improved && config_.bind_confirm_frames > 1) {
     std::vector<std::uint8_t> row_taken(static_cast<std::size_t>(n), 0);
@@ -401,14 +450,7 @@ const std::vector<RobotEstimate>& Identifier::update(const std::vector<track::Tr
         continue;
       }
       // Not confirmed yet: no new label; the current tracklet if it is still free.
-      tracklet_of_robot[j] = -1;
-      for (int k = 0; k < n; ++k) {
-        if (rows[k]->id == mem.tracklet_id && row_taken[static_cast<std::size_t>(k)] == 0 &&
-            cost_(k, j) < kNoEvidenceCost) {
-          tracklet_of_robot[j] = k;
-          row_taken[static_cast<std::size_t>(k)] = 1;
-        }
-      }
+      tracklet_of_robot[j] = keep_current_if_free(rows, mem.tracklet_id, j, cost_, row_taken);
     }
   }
 

@@ -45,6 +45,7 @@ IdentifierConfig parse_identifier_config(const config::Map& m) {
   m.read("evidence_delay_ms", c.evidence_delay_ms, 0.0, 10000.0);
   m.read("heading_error_cap_rad", c.heading_error_cap_rad, 0.0, kPi);
   m.read("bind_confirm_frames", c.bind_confirm_frames, 1, 1000);
+  m.read("ambiguity_margin", c.ambiguity_margin, 0.0, 10.0);
   m.read("min_heading_weight", c.min_heading_weight, 0.0, 1.0);
   m.read("stale_heading_gate_rad", c.stale_heading_gate_rad, 0.0, kPi);
   m.read("encounter_overlap", c.encounter_overlap, 0.0, 1.0);

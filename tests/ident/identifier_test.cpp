@@ -469,6 +469,49 @@ TEST(Identifier, OpponentFarFromAHiddenRobotDoesNotTakeItsLabel) {
   EXPECT_EQ(tracklet_of(gated[110], 1), 9) << "the robot itself, back near its place";
 }
 
+// ---- ambiguity rule ---------------------------------------------------------------
+
+TEST(Unambiguous, MarginAgainstTheRowAndTheColumn) {
+  Eigen::MatrixXd g(2, 3);
+  g << 0.10, 0.32, 0.18,  //
+      0.40, 0.20, 0.50;
+  EXPECT_TRUE(unambiguous(g, 0, 0, 0.05));
+  EXPECT_FALSE(unambiguous(g, 0, 0, 0.1)) << "robot 2 fits tracklet 0 within 0.08";
+  EXPECT_TRUE(unambiguous(g, 1, 1, 0.1));
+  EXPECT_FALSE(unambiguous(g, 1, 1, 0.2)) << "tracklet 0 fits robot 1 within 0.12";
+  EXPECT_TRUE(unambiguous(g, 0, 1, 0.0)) << "margin 0: off";
+}
+
+// One tracklet in view; teammates 1 and 2 broadcast headings `h1` and `h2` and the
+// tracklet faces as robot 1.
+std::vector<std::vector<RobotEstimate>> run_one_in_view(double h2, double margin) {
+  ScriptedLookup lookup = two_robot_lookup(0.8, h2);
+  IdentifierConfig cfg;
+  cfg.ambiguity_margin = margin;
+  Identifier ident(cfg);
+  ScriptedTracks tracks(5);
+  std::vector<std::vector<RobotEstimate>> frames;
+  for (int f = 0; f < 60; ++f) {
+    tracks.see(3, f, {3.0, 0.5}, 0.8, 0.05);
+    frames.push_back(ident.update(tracks.list(), lookup, stamp_of(f)));
+  }
+  return frames;
+}
+
+TEST(Identifier, AmbiguousHeadingEvidenceBindsNoOne) {
+  const auto off = run_one_in_view(0.85, 0.0);
+  EXPECT_TRUE(tracklet_of(off[59], 1) == 3 || tracklet_of(off[59], 2) == 3)
+      << "margin off: one of the two look-alikes takes the tracklet";
+  const auto refused = run_one_in_view(0.85, 0.1);
+  for (int f = 0; f < 60; ++f) {
+    EXPECT_EQ(tracklet_of(refused[f], 1), -1) << "frame " << f;
+    EXPECT_EQ(tracklet_of(refused[f], 2), -1) << "frame " << f;
+  }
+  const auto clear = run_one_in_view(-2.0, 0.1);
+  EXPECT_EQ(tracklet_of(clear[59], 1), 3) << "robot 2 faces elsewhere: robot 1";
+  EXPECT_EQ(tracklet_of(clear[59], 2), -1);
+}
+
 // ---- team marker ------------------------------------------------------------------
 
 // The only robot in view (tracklet 5) faces exactly as teammate 1 broadcasts; from

@@ -121,6 +121,12 @@ struct IdentifierConfig {
   /// are in the observer frame, so a moving observer needs its ego-motion in this speed.
   /// 0 disables.
   double max_robot_speed_mps = 0.0;
+  /// `ambiguity_margin`: a new binding by heading evidence is made only when its G (before
+  /// the bound bonus) is lower by at least this than G of the same tracklet with every
+  /// other robot and of the same robot with every other tracklet (two teammates facing
+  /// alike, a robot out of view whose stream fits as well): meanwhile the robot keeps its
+  /// current tracklet if free, else carries no label. 0 disables.
+  double ambiguity_margin = 0.0;
   /// `reach_margin_m`: the gate's constant slack, m.
   double reach_margin_m = 0.5;
   /// `reach_margin_fraction`: the gate's slack per metre of the tracklet's range.
@@ -184,6 +190,11 @@ double identification_cost(const std::vector<HeadingPair>& pairs, double gamma,
 bool reachable(const cv::Point2d& predicted_m, const cv::Point2d& seen_m, double unseen_s,
                double max_speed_mps, double margin_m, double margin_fraction);
 
+/// The ambiguity rule of IdentifierConfig::ambiguity_margin on the cost matrix `g`
+/// (rows tracklets, columns robots): true when g(i, j) + margin <= g(i, k) for every other
+/// column k and <= g(l, j) for every other row l. Always true for margin <= 0.
+bool unambiguous(const Eigen::MatrixXd& g, int i, int j, double margin);
+
 /// Failure and event counters (monotonic since construction).
 struct IdentifierStats {
   std::uint64_t updates = 0;
@@ -193,6 +204,7 @@ struct IdentifierStats {
   std::uint64_t lost_events = 0;        ///< Robots turning kLost.
   std::uint64_t ignored_robot_ids = 0;  ///< Lookup ids outside robot_ids (per id per update).
   std::uint64_t unreachable_pairs = 0;  ///< Pairs refused by the reachability gate.
+  std::uint64_t ambiguous_bindings = 0; ///< New heading bindings refused as ambiguous.
   std::uint64_t opponent_pairs = 0;     ///< Pairs refused: the tracklet wears the other
                                         ///< team's marker (Tracklet::team, improved mode).
 };
@@ -248,6 +260,13 @@ class Identifier {
   /// of `t` to `robot_id` (clears the encounter once they do).
   bool label_withheld(const track::Tracklet& t, int robot_id, bool fresh, const Memory& mem,
                       const HeadingLookup& headings);
+  /// The ambiguity rule (unambiguous()) on the new heading bindings of the assignment
+  /// `tracklet_of_robot` (row per robot, -1 none): a refused robot keeps its current
+  /// tracklet when no other robot took it, else gets none. Counts ambiguous_bindings.
+  void refuse_ambiguous(const std::vector<const track::Tracklet*>& rows,
+                        const std::vector<int>& robots, const Eigen::MatrixXd& raw,
+                        const std::vector<std::uint8_t>& by_heading,
+                        std::vector<int>& tracklet_of_robot);
   [[nodiscard]] cv::Point2d predict(const Memory& m, TimeNs stamp) const;
   /// The reachability gate for robot memory `m` and a tracklet's ground point `seen_m`
   /// (true when the gate is off, the robot has no remembered position or none is seen).
