@@ -19,7 +19,11 @@ TimeNs next_outage(std::mt19937_64& rng, const NetworkConfig& c, TimeNs after) {
 
 HeadingChannel::HeadingChannel(int robot_id, const NetworkConfig& config, std::uint64_t seed,
                                TimeNs start_ns)
-    : id_(robot_id), c_(config), rng_(seed), start_ns_(start_ns) {
+    : id_(robot_id),
+      c_(config),
+      rng_(seed),
+      start_ns_(start_ns),
+      limiter_(config.sender_rate_limit_hz) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   next_send_ns_ = start_ns + from_seconds(u(rng_) / c_.rate_hz);
   offset_ns_ = from_seconds((u(rng_) * 2.0 - 1.0) * c_.clock_offset_max_ms * 1e-3);
@@ -85,6 +89,9 @@ void HeadingChannel::generate(TimeNs t0, TimeNs t1, double yaw0, double yaw1, do
                                                    : c_.loss_prob;
     m.lost = u(rng_) < p;
     if (in_scripted_outage(ts)) m.lost = true;  // after the draw: the RNG stream is unchanged
+    // The sender's limiter acts before the wire (a lost message was still sent), after
+    // every draw (the random stream is the same with and without it).
+    if (limiter_.enabled() && limiter_.offer(ts) == RateVerdict::kDrop) continue;
     out.push_back(m);
   }
 }

@@ -178,6 +178,11 @@ std::string network_text(const RandomRanges& R, Draw& d, const std::vector<int>&
     if (!all) s << team[static_cast<std::size_t>(d.integer(Range{0, double(team.size() - 1)}))];
     s << "]}\n";
   }
+  // Last draw of the network stream, and only when asked for: the draws above stay as they
+  // were without the key.
+  if (R.sender_rate_limit_prob > 0.0 && d.chance(R.sender_rate_limit_prob)) {
+    s << "  sender_rate_limit_hz: " << num(NetworkConfig{}.rate_hz) << "\n";
+  }
   return s.str();
 }
 
@@ -313,6 +318,7 @@ constexpr RangeKey kRangeKeys[] = {
 RandomRanges parse_random_ranges(const config::Map& m) {
   RandomRanges r;
   m.read("duration_s", r.duration_s, 1.0, 600.0);
+  m.read("sender_rate_limit_prob", r.sender_rate_limit_prob, 0.0, 1.0);
   for (const RangeKey& k : kRangeKeys) r.*k.member = read_range(m, k.key, r.*k.member, k.lo, k.hi);
   m.finish();
   return r;

@@ -216,6 +216,7 @@ Scenario parse_scenario(const config::Map& m) {
     n.read("heading_bias_max_deg", N.heading_bias_max_deg, 0.0, 90.0);
     n.read("disturbance_deg", N.disturbance_deg, 0.0, 90.0);
     n.read("disturbance_scale_m", N.disturbance_scale_m, 0.1, 100.0);
+    n.read("sender_rate_limit_hz", N.sender_rate_limit_hz, 0.0, 1000.0);
     n.finish();
   }
   if (m.has("camera_motion")) s.camera_motion = parse_camera_motion(m.map("camera_motion"));

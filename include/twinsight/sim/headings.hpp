@@ -2,13 +2,16 @@
 // heading + white noise + per-robot bias + position-dependent disturbance)
 // sent at a fixed rate through a network model (latency with jitter,
 // Gilbert-Elliott random/burst loss, Poisson and scripted multi-second
-// outages, sender clock offset). Deterministic by seed; thread-compatible, owned by the World.
+// outages, sender clock offset), optionally behind the NimbRo sender's rate
+// limiter (network.sender_rate_limit_hz: a message it does not send is not
+// returned at all). Deterministic by seed; thread-compatible, owned by the World.
 #pragma once
 #include <cstdint>
 #include <random>
 #include <vector>
 
 #include "twinsight/core/time.hpp"
+#include "twinsight/sim/rate_limiter.hpp"
 #include "twinsight/sim/scenario.hpp"
 
 namespace twinsight::sim {
@@ -30,7 +33,10 @@ class HeadingChannel {
   HeadingChannel(int robot_id, const NetworkConfig& config, std::uint64_t seed, TimeNs start_ns);
 
   /// Messages whose send time lies in (t0, t1]; the robot's true heading and
-  /// position are interpolated linearly between the two instants.
+  /// position are interpolated linearly between the two instants. Messages the
+  /// rate limiter holds back are left out (counted by rate_limiter()); every
+  /// random draw is made for them too, so the other messages are those the
+  /// same channel without the limiter gives.
   void generate(TimeNs t0, TimeNs t1, double yaw0_rad, double yaw1_rad, double x0_m, double y0_m,
                 double x1_m, double y1_m, std::vector<HeadingMessage>& out);
 
@@ -38,6 +44,8 @@ class HeadingChannel {
   /// True when a scripted outage (NetworkConfig::outages) covers this robot at `send_ns`.
   [[nodiscard]] bool in_scripted_outage(TimeNs send_ns) const;
   [[nodiscard]] double bias_rad() const { return bias_rad_; }
+  /// The sender's rate limiter (off unless network.sender_rate_limit_hz > 0) and its counts.
+  [[nodiscard]] const SenderRateLimiter& rate_limiter() const { return limiter_; }
 
  private:
   int id_;
@@ -51,6 +59,7 @@ class HeadingChannel {
   LinkState state_ = LinkState::kGood;
   TimeNs outage_end_ns_ = 0;
   TimeNs next_outage_ns_;
+  SenderRateLimiter limiter_;
 };
 
 }  // namespace twinsight::sim

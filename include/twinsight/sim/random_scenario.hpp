@@ -48,10 +48,14 @@ struct RandomRanges {
   Range latency_ms{0.0, 250.0};
   Range outage_s{1.0, 5.0};
   Range clock_offset_ms{0.0, 1000.0};
+  /// Share of the draws whose robots send through the NimbRo sender's rate limiter at the
+  /// topic's rate (network.sender_rate_limit_hz = rate_hz), [0, 1]. 0 (the default) draws
+  /// nothing for it, so every seed's draw is what it was without the key.
+  double sender_rate_limit_prob = 0.0;
 };
 
 /// Reads a `random:` block (keys as the members above, each `[min, max]`,
-/// duration_s a number); throws config::ConfigError naming file and key.
+/// duration_s and sender_rate_limit_prob numbers); throws config::ConfigError naming file and key.
 RandomRanges parse_random_ranges(const config::Map& m);
 
 /// The scenario YAML drawn from `ranges` by `seed` (name "random_<seed>"). The

@@ -137,6 +137,9 @@ struct NetworkConfig {
   double heading_bias_max_deg = 4.0;   ///< Per-robot constant bias, uniform +-.
   double disturbance_deg = 6.0;        ///< Position-dependent magnetic disturbance amplitude.
   double disturbance_scale_m = 2.0;
+  /// The NimbRo udp_sender's per-topic `rate` (Hz): a message sent sooner than
+  /// 1 / sender_rate_limit_hz after the last one it sent is not sent. 0 = off (the default).
+  double sender_rate_limit_hz = 0.0;
 };
 
 enum class ScenarioUse : std::uint8_t { kTrain, kEval };
