@@ -216,6 +216,8 @@ live_view:                    # [restart] annotated MJPEG view over HTTP (docs/l
   thread_nice: 10             # added to the view thread's nice value (annotate + encode + serve), [0, 19]
   map_range_m: 8              # forward extent of the inset top-down map, m, [1, 100]
   map_size_px: 240            # side of the inset map, px, [0, 2000]; 0 = no map
+  access_token: ""            # every request must carry it (?token= or Authorization: Bearer), 16-128 of A-Za-z0-9._~-;
+                              # empty: none on a loopback bind_address, generated at start (logged) on any other
 
 recording:                    # [restart] record frames + heading datagrams (docs/recording.md)
   enabled: false              # true: each start records into dir/rec-YYYYMMDD-HHMMSS (UTC)

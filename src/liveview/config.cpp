@@ -2,6 +2,8 @@
 
 #include <boost/asio/ip/address.hpp>
 
+#include "twinsight/liveview/access.hpp"
+
 namespace twinsight::liveview {
 
 LiveViewConfig parse_live_view_config(const config::Map& m) {
@@ -18,6 +20,10 @@ LiveViewConfig parse_live_view_config(const config::Map& m) {
   m.read("thread_nice", c.thread_nice, 0, 19);
   m.read("map_range_m", c.map_range_m, 1.0, 100.0);
   m.read("map_size_px", c.map_size_px, 0, 2000);
+  m.read("access_token", c.access_token);
+  if (!c.access_token.empty() && !is_valid_token(c.access_token)) {
+    m.fail("access_token", "16 to 128 characters of A-Z a-z 0-9 . _ ~ - (or empty)");
+  }
   boost::system::error_code ec;
   (void)boost::asio::ip::make_address(c.bind_address, ec);
   if (ec) m.fail("bind_address", "an IPv4 or IPv6 address literal (127.0.0.1 = this machine only)");

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <atomic>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
@@ -16,6 +15,7 @@
 #include <boost/asio/write.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <list>
@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "twinsight/core/time.hpp"
+#include "twinsight/liveview/access.hpp"
 #include "twinsight/liveview/latest_slot.hpp"
 #include "twinsight/view/annotate.hpp"
 #include "twinsight/view/scene.hpp"
@@ -56,7 +57,7 @@ struct AtomicCounters {
   std::atomic<std::uint64_t> clients_now{0}, streams_now{0}, connections{0}, rejected_busy{0},
       requests{0}, bad_requests{0}, not_found{0}, client_timeouts{0}, offered{0},
       skipped_no_client{0}, skipped_rate{0}, accepted{0}, replaced{0}, rendered{0},
-      encode_failures{0}, parts_sent{0}, parts_skipped{0}, frame_timeouts{0};
+      encode_failures{0}, parts_sent{0}, parts_skipped{0}, frame_timeouts{0}, forbidden{0};
   std::atomic<double> render_ms_last{0.0};
 };
 
@@ -67,7 +68,10 @@ void bump(std::atomic<std::uint64_t>& c) { c.fetch_add(1, std::memory_order_rela
 class Session;
 
 struct LiveViewServer::Impl {
-  Impl(LiveViewConfig c, double obs) : cfg(std::move(c)), observer_heading_rad(obs) {}
+  Impl(LiveViewConfig c, double obs)
+      : cfg(std::move(c)),
+        observer_heading_rad(obs),
+        access(resolve_access_token(cfg.access_token, bind_scope(cfg.bind_address))) {}
 
   void render();
   void accept();
@@ -82,8 +86,13 @@ struct LiveViewServer::Impl {
     return daemon_json;
   }
 
+  /// A refused request: counted; logged at most once per 5 s (view thread).
+  void refuse(const std::string& peer, const std::string& target, AccessVerdict v);
+
   LiveViewConfig cfg;
   double observer_heading_rad;
+  AccessToken access;              ///< Fixed at construction.
+  TimeNs last_refusal_log_ns = 0;  ///< View thread only.
   asio::io_context io;
   std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
   tcp::acceptor acceptor{io};
@@ -222,6 +231,17 @@ class Session : public std::enable_shared_from_this<Session> {
                        true);
     }
     std::string target(req.target());
+    if (const AccessVerdict v = check_access(
+            impl_.access.token, presented_token(target, authorization(req)));
+        v != AccessVerdict::kAllowed) {
+      impl_.refuse(peer(), target.substr(0, target.find('?')), v);
+      keep_alive_ = false;
+      return send_text(http::status::forbidden, "text/plain",
+                       std::string("forbidden: ") + to_string(v) +
+                           "; this live view needs its access token: open the URL the daemon "
+                           "logged at start (?token=...) or send Authorization: Bearer <token> "
+                           "(live_view.access_token)\n");
+    }
     if (const auto q = target.find('?'); q != std::string::npos) target.resize(q);
     if (target == "/" || target == "/index.html") {
       return send_text(http::status::ok, "text/html; charset=utf-8", index_html());
@@ -233,6 +253,20 @@ class Session : public std::enable_shared_from_this<Session> {
     if (target == "/stream.mjpg") return start_stream();
     bump(impl_.c.not_found);
     return send_text(http::status::not_found, "text/plain", "not found: " + target + "\n");
+  }
+
+  /// The request's Authorization header value (empty when absent).
+  static std::string_view authorization(const http::request<http::string_body>& req) {
+    const auto v = req[http::field::authorization];
+    return {v.data(), v.size()};
+  }
+
+  /// "address:port" of the client ("?" once the socket is gone).
+  std::string peer() {
+    beast::error_code ec;
+    const tcp::endpoint ep = stream_.socket().remote_endpoint(ec);
+    if (ec) return "?";
+    return ep.address().to_string() + ":" + std::to_string(ep.port());
   }
 
   void wait_frame() {
@@ -430,6 +464,16 @@ void LiveViewServer::Impl::render() {
   for (const auto& s : all) s->deliver(j);
 }
 
+void LiveViewServer::Impl::refuse(const std::string& peer, const std::string& target,
+                                  AccessVerdict v) {
+  bump(c.forbidden);
+  const TimeNs now = monotonic_now();
+  if (last_refusal_log_ns != 0 && now - last_refusal_log_ns < from_seconds(5.0)) return;
+  last_refusal_log_ns = now;
+  spdlog::warn("live_view: 403 for {} (GET {}): {}; {} refused since start", peer, target,
+               to_string(v), c.forbidden.load());
+}
+
 std::string LiveViewServer::Impl::status_json() const {
   std::string s = "{\"live_view\":{";
   auto field = [&s](const char* name, std::uint64_t v, bool last = false) {
@@ -454,7 +498,8 @@ std::string LiveViewServer::Impl::status_json() const {
   field("encode_failures", c.encode_failures.load());
   field("frames_served", c.parts_sent.load());
   field("frames_skipped_slow_client", c.parts_skipped.load());
-  field("frame_timeouts", c.frame_timeouts.load(), true);
+  field("frame_timeouts", c.frame_timeouts.load());
+  field("forbidden", c.forbidden.load(), true);
   char buf[64];
   std::snprintf(buf, sizeof buf, ",\"render_ms_last\":%.3f", c.render_ms_last.load());
   s += buf;
@@ -541,6 +586,8 @@ void LiveViewServer::stop() {
 
 int LiveViewServer::port() const { return impl_->bound_port; }
 
+const AccessToken& LiveViewServer::access() const { return impl_->access; }
+
 std::string LiveViewServer::url() const {
   const std::string& a = impl_->cfg.bind_address;
   const bool v6 = a.find(':') != std::string::npos;
@@ -599,6 +646,7 @@ LiveViewCounters LiveViewServer::counters() const {
   k.parts_sent = c.parts_sent.load();
   k.parts_skipped = c.parts_skipped.load();
   k.frame_timeouts = c.frame_timeouts.load();
+  k.forbidden = c.forbidden.load();
   k.render_ms_last = c.render_ms_last.load();
   return k;
 }

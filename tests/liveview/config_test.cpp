@@ -59,5 +59,14 @@ TEST(LiveViewConfig, ErrorsNameFileKeyAndValue) {
   EXPECT_NE(error_of("live_view:\n  fps: 3\n").find("live_view.fps"), std::string::npos);
 }
 
+TEST(LiveViewConfig, AccessTokenIsReadAndItsFormChecked) {
+  EXPECT_TRUE(parse("live_view: {}\n").access_token.empty());
+  EXPECT_EQ(parse("live_view: {access_token: our-team-live-view-1}\n").access_token,
+            "our-team-live-view-1");
+  const std::string e = error_of("live_view: {access_token: 'short'}\n");
+  EXPECT_NE(e.find("live_view.access_token"), std::string::npos) << e;
+  EXPECT_NE(e.find("16 to 128 characters"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace twinsight::liveview

@@ -89,9 +89,72 @@ TEST(LiveViewServer, IndexIsTheHtmlPageWithTheStream) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
   EXPECT_EQ(r->headers.at("content-type"), "text/html; charset=utf-8");
-  EXPECT_NE(r->body.find("<img id=\"view\" src=\"/stream.mjpg\""), std::string::npos);
-  EXPECT_NE(r->body.find("/status.json"), std::string::npos);
+  EXPECT_NE(r->body.find("<img id=\"view\""), std::string::npos);
+  EXPECT_NE(r->body.find("img.src = withToken(\"/stream.mjpg\")"), std::string::npos);
+  EXPECT_NE(r->body.find("withToken(\"/status.json\")"), std::string::npos);
+  EXPECT_NE(r->body.find("<table id=\"robots\">"), std::string::npos);  // the robot panel
   EXPECT_EQ(r->body, index_html());
+  EXPECT_EQ(s.access().source, TokenSource::kNone);  // loopback: open
+}
+
+// Bound beyond loopback (the wildcard; the test reaches it over loopback), every path wants
+// the token generated at start; real HTTP, each refusal counted.
+TEST(LiveViewServer, BeyondLoopbackEveryRequestNeedsTheGeneratedToken) {
+  LiveViewConfig c = test_config();
+  c.bind_address = "0.0.0.0";
+  c.frame_wait_s = 0.2;
+  LiveViewServer s(c, 0.0);
+  ASSERT_TRUE(s.start().is_ok());
+  ASSERT_EQ(s.access().source, TokenSource::kGenerated);
+  const std::string token = s.access().token;
+  ASSERT_TRUE(is_valid_token(token));
+  std::uint64_t refused = 0;
+  for (const char* path : {"/", "/status.json", "/frame.jpg", "/stream.mjpg", "/nope"}) {
+    const auto r = get(s.port(), path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 403) << path;
+    EXPECT_NE(r->body.find("forbidden: no access token"), std::string::npos) << r->body;
+    ++refused;
+  }
+  const auto wrong = get(s.port(), "/status.json?token=0123456789abcdef0123456789abcdef");
+  ASSERT_TRUE(wrong);
+  EXPECT_EQ(wrong->status, 403);
+  EXPECT_NE(wrong->body.find("wrong access token"), std::string::npos) << wrong->body;
+  ++refused;
+  const auto page = get(s.port(), "/?token=" + token);
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_EQ(page->body, index_html());
+  const auto status = get(s.port(), "/status.json?retry=1&token=" + token);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->status, 200);
+  EXPECT_NE(status->body.find("\"forbidden\":" + std::to_string(refused)), std::string::npos)
+      << status->body;
+  const auto bearer = raw_request(s.port(),
+                                  "GET /status.json HTTP/1.1\r\nHost: x\r\n"
+                                  "Authorization: Bearer " +
+                                      token + "\r\nConnection: close\r\n\r\n");
+  ASSERT_TRUE(bearer);
+  EXPECT_EQ(bearer->status, 200);
+  const auto nope = get(s.port(), "/nope?token=" + token);  // past the gate: the usual 404
+  ASSERT_TRUE(nope);
+  EXPECT_EQ(nope->status, 404);
+  EXPECT_EQ(s.counters().forbidden, refused);
+}
+
+TEST(LiveViewServer, AConfiguredTokenIsRequiredEvenOnLoopback) {
+  LiveViewConfig c = test_config();
+  c.access_token = "our-team-live-view-1";
+  LiveViewServer s(c, 0.0);
+  ASSERT_TRUE(s.start().is_ok());
+  EXPECT_EQ(s.access().source, TokenSource::kConfigured);
+  const auto no = get(s.port(), "/status.json");
+  ASSERT_TRUE(no);
+  EXPECT_EQ(no->status, 403);
+  const auto yes = get(s.port(), "/status.json?token=our-team-live-view-1");
+  ASSERT_TRUE(yes);
+  EXPECT_EQ(yes->status, 200);
+  EXPECT_EQ(s.counters().forbidden, 1U);
 }
 
 TEST(LiveViewServer, FrameJpgIsTheAnnotatedFrame) {

@@ -24,6 +24,10 @@ struct LiveViewConfig {
   int thread_nice = 10;      ///< `thread_nice`: added to the view thread's nice value, [0, 19].
   double map_range_m = 8.0;  ///< `map_range_m`: forward extent of the inset map, m, [1, 100].
   int map_size_px = 240;     ///< `map_size_px`: side of the inset map, px, [0, 2000]; 0 = none.
+  /// `access_token`: the token every request must carry (`?token=` or `Authorization: Bearer`),
+  /// 16-128 characters of A-Z a-z 0-9 . _ ~ -. Empty (the default): none on a loopback
+  /// bind_address, one generated at start (and logged) on any other (liveview/access.hpp).
+  std::string access_token;
 };
 
 /// Reads the `live_view:` mapping (range-checked, unknown keys rejected).

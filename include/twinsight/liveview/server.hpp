@@ -4,7 +4,10 @@
 //   GET /frame.jpg    the next rendered frame as one JPEG
 //   GET /status.json  counters, the daemon's last status line and its figures ("daemon")
 // Anything else: 404; methods other than GET: 405; malformed requests: 400;
-// over max_clients connections: 503.
+// over max_clients connections: 503. When the server has an access token (always when bound
+// beyond loopback, liveview/access.hpp) a GET without it, or with another, is 403 (counted as
+// `forbidden`, logged at most once per 5 s with the client's address); the page passes the
+// token of its own URL on to the stream and /status.json.
 //
 // Threads: the server owns one thread (the "view thread", niced to
 // LiveViewConfig::thread_nice) running its own io_context: it accepts and
@@ -27,6 +30,7 @@
 #include <string>
 
 #include "twinsight/core/status.hpp"
+#include "twinsight/liveview/access.hpp"
 #include "twinsight/liveview/config.hpp"
 #include "twinsight/pipeline/frame_processor.hpp"
 
@@ -60,6 +64,7 @@ struct LiveViewCounters {
   std::uint64_t parts_sent = 0;         ///< JPEGs written to clients (stream parts + frame.jpg).
   std::uint64_t parts_skipped = 0;      ///< Newer frames a busy (slow) client did not get.
   std::uint64_t frame_timeouts = 0;     ///< /frame.jpg answered 503 after frame_wait_s.
+  std::uint64_t forbidden = 0;          ///< 403: no access token or a wrong one.
   double render_ms_last = 0.0;          ///< Annotate + encode time of the last frame, ms.
 };
 
@@ -78,8 +83,10 @@ class LiveViewServer {
   void stop();
   /// The bound TCP port (after start(); useful with port 0).
   [[nodiscard]] int port() const;
-  /// "http://127.0.0.1:8765/" (after start()).
+  /// "http://127.0.0.1:8765/" (after start()); without the token.
   [[nodiscard]] std::string url() const;
+  /// The token requests must carry (empty: none) and where it came from; fixed at construction.
+  [[nodiscard]] const AccessToken& access() const;
 
   /// Pipeline thread, after each frame: `bgr` is the frame, `out` its results.
   /// Never blocks on clients; copies only when a client waits and max_fps allows.
