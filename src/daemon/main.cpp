@@ -33,6 +33,7 @@
 #include "twinsight/daemon/live_view_stage.hpp"
 #include "twinsight/daemon/pipeline.hpp"
 #include "twinsight/daemon/recording.hpp"
+#include "twinsight/daemon/robot_board.hpp"
 #include "twinsight/daemon/status.hpp"
 #include "twinsight/io/capture_thread.hpp"
 #include "twinsight/io/spsc_queue.hpp"
@@ -218,7 +219,7 @@ class Daemon {
         spdlog::error("{}", st.message);
         return 2;
       }
-      spdlog::info("live view on {}", view->url());
+      log_live_view_access(*view);
     }
     live_view_ = view.get();
 
@@ -227,6 +228,7 @@ class Daemon {
     if (view) pipeline.add_stage(make_live_view_stage(*view));
     pose::PoseSender* out = sender.get();
     pipeline.set_output([this, out](const FrameResult& result) {
+      robot_board_.publish(result.out.robots);
       if (out == nullptr) {
         record_latency(result.captured_ns, monotonic_now());  // output off: the pipeline's end
         return;
@@ -462,6 +464,8 @@ class Daemon {
           receiver_->streams(now.at_ns, handover_.current()->heading_store.stale_after_ms);
     }
     if (sender_ != nullptr) s.send_errors_total = sender_->counters().send_errors;
+    for (const RobotSighting& r : robot_board_.snapshot())
+      s.robots.push_back(seen_at(r, now.at_ns));
     s.observer = observer_status();
     s.latency_total = summarize(latency_total_);
     s.latency = kind == StatusKind::kFinal ? s.latency_total : summarize(latency_period_);
@@ -493,6 +497,27 @@ class Daemon {
   void log_final_status() {
     const StatusSample s = make_sample(start_, sample_totals(), StatusKind::kFinal);
     spdlog::info("{}{}", format_status(s), recording_status(recorder_));
+  }
+
+  /// Start-up: where the live view is and what a browser needs to open it.
+  static void log_live_view_access(const liveview::LiveViewServer& view) {
+    const liveview::AccessToken& a = view.access();
+    switch (a.source) {
+      case liveview::TokenSource::kNone:
+        spdlog::info("live view on {} (loopback only: no access token)", view.url());
+        break;
+      case liveview::TokenSource::kConfigured:
+        spdlog::info(
+            "live view on {} (access token from live_view.access_token: open {}?token=...)",
+            view.url(), view.url());
+        break;
+      case liveview::TokenSource::kGenerated:
+        spdlog::info(
+            "live view on {} beyond loopback; access token generated for this run: open "
+            "{}?token={}",
+            view.url(), view.url(), a.token);
+        break;
+    }
   }
 
   /// Debug, once per status period at most: robots whose stream went stale or fresh again.
@@ -668,6 +693,7 @@ class Daemon {
   Totals start_;  // at start: the final status covers the whole run
   Totals last_;
   std::map<int, net::StreamState> stream_states_;  // as of the last status (Asio thread only)
+  RobotBoard robot_board_;  // written by the pipeline thread, read by the Asio thread
   // Capture-to-output latency, ms, 0.1 ms bins up to 500 ms (Asio thread only).
   Histogram latency_period_{0.1, 5000};
   Histogram latency_total_{0.1, 5000};
@@ -722,6 +748,14 @@ int daemon_main(int argc, char** argv) {
   }
   spdlog::set_level(
       spdlog::level::from_str(opt.log_level.empty() ? cfg->logging.level : opt.log_level));
+  spdlog::debug(
+      "config loaded: {}: source {}, {} robots on the heading receiver, {} robot ids to identify, "
+      "observer {}, pose output {}, live view {}, status every {} s",
+      cfg->file, cfg->source.uri, cfg->heading_receiver.robots.size(),
+      cfg->identifier.robot_ids.size(),
+      cfg->observer.mode == net::ObserverMode::kState ? "state" : "static",
+      cfg->pose_output.enabled ? "on" : "off", cfg->live_view.enabled ? "on" : "off",
+      cfg->logging.status_period_s);
   try {
     Daemon d(opt, cfg);
     return d.run();

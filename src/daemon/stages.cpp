@@ -97,6 +97,12 @@ class ConfigureStage final : public Stage {
 void add_default_stages(Pipeline& pipeline, const AppConfig& cfg, net::HeadingReceiver* receiver,
                         net::ObserverStore* observer) {
   auto chain = std::make_shared<Chain>(cfg, receiver, observer);
+  const pipeline::ProcessorConfig& pc = chain->config;
+  spdlog::debug(
+      "models loaded: detector {}, heading {} ({}), calibration {}; {}x{} frames",
+      pc.detector.model_path.empty() ? detect::default_model_path() : pc.detector.model_path,
+      pc.heading.model_path, chain->proc->has_heading_model() ? "on" : "off",
+      pc.camera.calibration_file, chain->size.width, chain->size.height);
   pipeline.add_stage(std::make_unique<ConfigureStage>(chain));
   pipeline.add_stage(make_stage("detect", chain, [](Chain& c, const Frame& f, pipeline::FrameOutput& o) {
     c.proc->detect(f.bgr, o);

@@ -131,6 +131,17 @@ std::string format_status_json(const StatusSample& s) {
                   ull(h.headings));
     out += buf;
   }
+  out += "],\"robots\":[";
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const RobotSeen& r = s.robots[i];
+    char age[32] = "null";
+    if (r.seen_age_ms) std::snprintf(age, sizeof age, "%.1f", *r.seen_age_ms);
+    std::snprintf(buf, sizeof buf,
+                  "%s{\"robot_id\":%d,\"state\":\"%s\",\"seen_age_ms\":%s,\"x_m\":%.3f,"
+                  "\"y_m\":%.3f}",
+                  i ? "," : "", r.robot_id, ident::to_string(r.state), age, r.x_m, r.y_m);
+    out += buf;
+  }
   out += "],\"observer\":{\"mode\":\"";
   const ObserverStatus& o = s.observer;
   out += o.mode == ObserverStatus::Mode::kStatic ? "static\"" : "state\"";

@@ -211,6 +211,19 @@ TEST(Status, NamesEachHeadingStreamAndTheStaleOnes) {
   EXPECT_NE(json.find(R"({"robot_id":3,"state":"never")"), std::string::npos) << json;
 }
 
+TEST(Status, JsonListsWhatTheCameraLastMadeOfEachRobot) {
+  StatusSample s;
+  s.robots = {RobotSeen{1, ident::IdState::kIdentified, 33.0, 1.25, -0.5},
+              RobotSeen{3, ident::IdState::kLost, std::nullopt, 0.0, 0.0}};
+  const std::string json = format_status_json(s);
+  EXPECT_NE(json.find(R"("robots":[{"robot_id":1,"state":"identified","seen_age_ms":33.0,)"
+                      R"("x_m":1.250,"y_m":-0.500},{"robot_id":3,"state":"lost",)"
+                      R"("seen_age_ms":null,)"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(format_status_json(StatusSample{}).find(R"("robots":[])"), std::string::npos);
+}
+
 TEST(Status, ObserverInputsAndTheirFallbacksAreShown) {
   StatusSample s;
   s.source = "sim:walk";

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "twinsight/daemon/robot_board.hpp"
 #include "twinsight/net/observer_state.hpp"
 #include "twinsight/net/stream_rate.hpp"
 
@@ -72,6 +73,9 @@ struct StatusSample {
   /// Each configured robot's heading stream at the end of the period (rate over
   /// heading_receiver.rate_window_ms, stale after heading_store.stale_after_ms).
   std::vector<net::HeadingStream> heading_streams;
+  /// What the camera last made of each robot the identifier reported (RobotBoard), ages at
+  /// the end of the period.
+  std::vector<RobotSeen> robots;
   ObserverStatus observer;  ///< Since start.
 };
 
@@ -93,7 +97,9 @@ std::string format_observer_status(const ObserverStatus& o);
 /// Shorter text for sd_notify STATUS=.
 std::string format_systemd_status(const StatusSample& s);
 /// The sample as one JSON object (the live view's /status.json "daemon" member): fps, drops,
-/// packets, each robot's heading stream {robot_id, state, rate_hz, age_ms, headings} and
+/// packets, each robot's heading stream {robot_id, state, rate_hz, age_ms, headings}, each
+/// robot the camera reported {robot_id, state (ident::to_string), seen_age_ms (null: never),
+/// x_m, y_m} as "robots", and
 /// "observer": {"mode", per input {"status", "stale_frames", "missing_frames", "samples"},
 /// "frames", "datagrams", "bad", "unknown_sender"}.
 std::string format_status_json(const StatusSample& s);
