@@ -133,6 +133,12 @@ tracker:                      # Kalman + Hungarian tracklets (docs/tracking.md)
   buffer_length_frames: 30    # T_pos / T_rot length, frames, [1, 100000]
   measurement_noise_px: 4     # box centre noise, pixels, [1e-3, 1e4]
   jerk_psd_px2_s5: 20000      # process noise (white jerk PSD), px^2/s^5, [0, 1e12]
+  # Instead of a pixel key, its length in image heights (a fraction of the image
+  # height; not both): max_distance_image_heights [0, 100], lazy_init_radius_image_heights
+  # [0, 100], measurement_noise_image_heights [1e-6, 10], jerk_psd_image_heights2_s5 [0, 1e6],
+  # initial_velocity_std_image_heights_s [0, 1e3], initial_acceleration_std_image_heights_s2
+  # [0, 1e4]. Instead of max_misses_frames: max_lost_s, s, [0, 3600] (deleted when last
+  # associated longer ago than this). config/track_mot.yaml uses them.
 
 identifier:                   # heading matching (docs/identification.md)
   mode: improved              # paper (G exactly as published) | improved

@@ -137,33 +137,63 @@ std::vector<std::string> read_seqmap(const std::string& path) {
   return parse_seqmap(read_text(path), path);
 }
 
+namespace {
+
+/// The names of `seqmap_path` when not empty, else of every folder of `root`
+/// holding the file `inner` (e.g. gt/gt.txt), sorted.
+std::vector<std::string> sequence_names(const std::string& root, const std::string& seqmap_path,
+                                        const fs::path& inner) {
+  if (!seqmap_path.empty()) return read_seqmap(seqmap_path);
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(root, ec)) {
+    if (fs::is_regular_file(e.path() / inner)) names.push_back(e.path().filename().string());
+  }
+  if (ec) throw MotIoError(root + ": cannot list (" + ec.message() + ")");
+  std::sort(names.begin(), names.end());
+  if (names.empty()) throw MotIoError(root + ": no SEQ/" + inner.string() + " in it");
+  return names;
+}
+
+void require_file(const std::string& path, const std::string& what) {
+  if (!fs::is_regular_file(path)) throw MotIoError(path + ": no such file" + what);
+}
+
+}  // namespace
+
 std::vector<SequenceFiles> list_sequences(const std::string& gt_root, const std::string& res_root,
                                           const std::string& seqmap_path) {
-  std::vector<std::string> names;
-  if (!seqmap_path.empty()) {
-    names = read_seqmap(seqmap_path);
-  } else {
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(gt_root, ec)) {
-      if (fs::is_regular_file(e.path() / "gt" / "gt.txt")) {
-        names.push_back(e.path().filename().string());
-      }
-    }
-    if (ec) throw MotIoError(gt_root + ": cannot list (" + ec.message() + ")");
-    std::sort(names.begin(), names.end());
-    if (names.empty()) throw MotIoError(gt_root + ": no SEQ/gt/gt.txt in it");
-  }
   std::vector<SequenceFiles> out;
-  for (const std::string& n : names) {
+  for (const std::string& n : sequence_names(gt_root, seqmap_path, fs::path("gt") / "gt.txt")) {
     SequenceFiles f{n, (fs::path(gt_root) / n / "gt" / "gt.txt").string(),
                     (fs::path(res_root) / (n + ".txt")).string()};
-    if (!fs::is_regular_file(f.gt_path)) throw MotIoError(f.gt_path + ": no such file");
-    if (!fs::is_regular_file(f.result_path)) {
-      throw MotIoError(f.result_path + ": no such file (result of sequence " + n + ")");
-    }
+    require_file(f.gt_path, "");
+    require_file(f.result_path, " (result of sequence " + n + ")");
     out.push_back(std::move(f));
   }
   return out;
+}
+
+std::vector<TrackingFiles> list_tracking_sequences(const std::string& root,
+                                                   const std::string& res_root,
+                                                   const std::string& seqmap_path) {
+  std::vector<TrackingFiles> out;
+  for (const std::string& n : sequence_names(root, seqmap_path, fs::path("det") / "det.txt")) {
+    const fs::path seq = fs::path(root) / n;
+    TrackingFiles f{n, (seq / "det" / "det.txt").string(), (seq / "seqinfo.ini").string(),
+                    (fs::path(res_root) / (n + ".txt")).string()};
+    require_file(f.det_path, " (detections of sequence " + n + ")");
+    require_file(f.seqinfo_path, " (frame rate and image size of sequence " + n + ")");
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+std::string seqinfo_beside(const std::string& det_path) {
+  const fs::path det(det_path);
+  if (det.filename() != "det.txt" || det.parent_path().filename() != "det") return {};
+  const fs::path ini = det.parent_path().parent_path() / "seqinfo.ini";
+  return fs::is_regular_file(ini) ? ini.string() : std::string();
 }
 
 }  // namespace twinsight::metrics

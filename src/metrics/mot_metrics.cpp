@@ -294,23 +294,8 @@ void finish_hota(HotaResult& r) {
 
 }  // namespace
 
-MtConvention resolve_mt_convention(const MotEvalOptions& options, const std::vector<MotRow>& gt) {
-  if (options.mt_convention != MtConvention::kAuto) return options.mt_convention;
-  const GtFormat fmt =
-      options.gt_format == GtFormat::kAuto ? detect_gt_format(gt) : options.gt_format;
-  return fmt == GtFormat::kMot16 ? MtConvention::kDevkit : MtConvention::kMotmetrics;
-}
-
 const char* to_string(MtConvention convention) {
-  switch (convention) {
-    case MtConvention::kDevkit:
-      return "devkit";
-    case MtConvention::kMotmetrics:
-      return "motmetrics";
-    case MtConvention::kAuto:
-      break;
-  }
-  return "auto";
+  return convention == MtConvention::kDevkit ? "devkit" : "motmetrics";
 }
 
 TrackCoverage classify_track(int tracked_frames, int gt_frames, int last_result_frame,
@@ -409,7 +394,7 @@ MotCounts count_mot(const std::vector<MotRow>& gt, const std::vector<MotRow>& re
   for (const int frame : all_frames(gi, ri)) {
     count_frame(frame, rows_at(gi, frame), rows_at(ri, frame), 1.0 - options.iou_threshold, st, c);
   }
-  count_coverage(st, resolve_mt_convention(options, gt), last_result_frame_in_gt(gi, ri), c);
+  count_coverage(st, options.mt_convention, last_result_frame_in_gt(gi, ri), c);
   count_identity(st, c);
   return c;
 }
@@ -515,10 +500,8 @@ SequenceReport evaluate_sequence(const std::string& name, std::vector<MotRow> gt
   preprocess_mot16(gt, result, options);
   SequenceReport rep;
   rep.name = name;
-  MotEvalOptions resolved = options;
-  resolved.mt_convention = resolve_mt_convention(options, gt);
-  rep.mt_convention = resolved.mt_convention;
-  rep.mot = summarize(count_mot(gt, result, resolved));
+  rep.mt_convention = options.mt_convention;
+  rep.mot = summarize(count_mot(gt, result, options));
   rep.hota = compute_hota(gt, result);
   return rep;
 }

@@ -28,8 +28,8 @@ void eval_mot_usage(std::FILE* out) {
       "  --seqmap FILE   sequences to score (header 'name', one per line); default: all\n"
       "  --iou T         match threshold on IoU (default 0.5)\n"
       "  --min-visibility V  MOT16/17 ground truth below visibility V is ignored (default 0)\n"
-      "  --mt-convention devkit|motmetrics|auto  MT/PT/ML rule (default auto: devkit for\n"
-      "                  MOT16/17/20 ground truth, motmetrics for MOT15)\n"
+      "  --mt-convention devkit|motmetrics  MT/PT/ML rule (default devkit: the MOTChallenge\n"
+      "                  devkit's CLEAR_MOT_HUN.m; motmetrics: py-motmetrics)\n"
       "  --decimals N    digits after the percent point (default 1)\n"
       "  --json          print JSON (fractions, not percent) instead of the table\n");
 }
@@ -49,10 +49,8 @@ std::string seq_name(const std::string& gt_path) {
 }
 
 metrics::MtConvention parse_mt_convention(ArgReader& a) {
-  const std::string v = a.choice({"devkit", "motmetrics", "auto"});
-  if (v == "devkit") return metrics::MtConvention::kDevkit;
-  if (v == "motmetrics") return metrics::MtConvention::kMotmetrics;
-  return metrics::MtConvention::kAuto;
+  const std::string v = a.choice({"devkit", "motmetrics"});
+  return v == "motmetrics" ? metrics::MtConvention::kMotmetrics : metrics::MtConvention::kDevkit;
 }
 
 struct EvalMotArgs {

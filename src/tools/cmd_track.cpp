@@ -3,7 +3,8 @@
 // optional sections, `tracker:` (track::parse_tracker_config) and `mot:`
 // (track::parse_sequence_options). Frame rate and image size come from, in
 // rising precedence: the built-in defaults, the config's `mot:` section, the
-// sequence's seqinfo.ini (with --seq), --fps / --size.
+// sequence's seqinfo.ini (--seq, --mot-root, or --det SEQ/det/det.txt beside
+// SEQ/seqinfo.ini), --fps / --size.
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -21,16 +22,23 @@ namespace {
 
 void track_usage(std::FILE* out) {
   std::fprintf(out,
-               "usage: twinsight track (--det DET_FILE | --seq SEQ_DIR) --out RESULT_FILE\n"
-               "                       [--config FILE] [--fps N] [--size WxH]\n"
+               "usage: twinsight track (--det DET_FILE | --seq SEQ_DIR) --out RESULT_FILE [options]\n"
+               "       twinsight track --mot-root DIR [--seqmap FILE] --out-dir RES_DIR [options]\n"
                "  Tracks box centres of a MOTChallenge det.txt with the tracklet layer\n"
                "  (Kalman + Hungarian, lazy init/deletion) and writes MOTChallenge results.\n"
-               "  --seq SEQ_DIR  a MOTChallenge sequence folder: SEQ_DIR/det/det.txt, and\n"
-               "                 frameRate, imWidth, imHeight from SEQ_DIR/seqinfo.ini\n"
-               "  --config FILE  YAML with sections 'tracker:' and 'mot:' "
+               "  --det DET_FILE  detections; when it is SEQ/det/det.txt beside SEQ/seqinfo.ini,\n"
+               "                  frame rate and image size come from that file\n"
+               "  --seq SEQ_DIR   a MOTChallenge sequence folder: SEQ_DIR/det/det.txt, and\n"
+               "                  frameRate, imWidth, imHeight from SEQ_DIR/seqinfo.ini\n"
+               "  --mot-root DIR  every DIR/SEQ with det/det.txt and seqinfo.ini (or those of\n"
+               "                  --seqmap FILE), each written to RES_DIR/SEQ.txt\n"
+               "  --config FILE   YAML with sections 'tracker:' and 'mot:' "
                "(e.g. config/track_mot.yaml)\n"
-               "  --fps N        frame rate for the stamps (frame / N s); default 25 or mot.fps\n"
-               "  --size WxH     image size in px (C_max); default 640x480 or mot.image_*_px\n");
+               "  --fps N         frame rate for the stamps (frame / N s); overrides seqinfo.ini;\n"
+               "                  default 25 or mot.fps\n"
+               "  --size WxH      image size in px; overrides seqinfo.ini; default 640x480 or\n"
+               "                  mot.image_*_px\n"
+               "  Prints one line per sequence: detections, result rows, fps and image size used.\n");
 }
 
 /// "WxH" with both in [1, 100000].
@@ -47,26 +55,78 @@ struct TrackArgs {
   std::string det_path;
   std::string seq_dir;
   std::string out_path;
+  std::string mot_root;
+  std::string seqmap;
+  std::string out_dir;
   std::string config_path;
   double fps = 0.0;     ///< 0: not given.
   cv::Size size{0, 0};  ///< 0 x 0: not given.
 };
 
-/// The config file, then seqinfo.ini, then the flags.
-metrics::MotTrackingConfig tracking_config(const TrackArgs& args) {
-  metrics::MotTrackingConfig cfg;
-  if (!args.config_path.empty()) {
-    cfg = metrics::parse_mot_tracking_config(config::Map::load_file(args.config_path));
-  }
-  if (!args.seq_dir.empty()) {
-    const std::string ini = (std::filesystem::path(args.seq_dir) / "seqinfo.ini").string();
-    const metrics::SeqInfo info = metrics::read_seqinfo(ini);
+/// One sequence to track: detections, its seqinfo.ini (empty: none) and the result file.
+struct TrackJob {
+  std::string det_path;
+  std::string seqinfo_path;
+  std::string out_path;
+};
+
+/// The config file's sections, then seqinfo.ini, then the flags.
+metrics::MotTrackingConfig tracking_config(const metrics::MotTrackingConfig& file_cfg,
+                                           const TrackArgs& args, const std::string& seqinfo) {
+  metrics::MotTrackingConfig cfg = file_cfg;
+  if (!seqinfo.empty()) {
+    const metrics::SeqInfo info = metrics::read_seqinfo(seqinfo);
     cfg.sequence.fps = info.frame_rate_hz;
     cfg.sequence.image_size = {info.width_px, info.height_px};
   }
   if (args.fps > 0.0) cfg.sequence.fps = args.fps;
   if (args.size.width > 0) cfg.sequence.image_size = args.size;
   return cfg;
+}
+
+/// The jobs of --det, --seq or --mot-root.
+std::vector<TrackJob> track_jobs(const TrackArgs& args) {
+  if (!args.mot_root.empty()) {
+    std::vector<TrackJob> jobs;
+    for (const metrics::TrackingFiles& f :
+         metrics::list_tracking_sequences(args.mot_root, args.out_dir, args.seqmap)) {
+      jobs.push_back({f.det_path, f.seqinfo_path, f.result_path});
+    }
+    return jobs;
+  }
+  if (!args.seq_dir.empty()) {
+    const std::filesystem::path seq(args.seq_dir);
+    return {{(seq / "det" / "det.txt").string(), (seq / "seqinfo.ini").string(), args.out_path}};
+  }
+  return {{args.det_path, metrics::seqinfo_beside(args.det_path), args.out_path}};
+}
+
+void run_job(const TrackJob& job, const metrics::MotTrackingConfig& file_cfg,
+             const TrackArgs& args) {
+  const metrics::MotTrackingConfig cfg = tracking_config(file_cfg, args, job.seqinfo_path);
+  const std::vector<metrics::MotRow> dets = metrics::read_mot_file(job.det_path);
+  const std::vector<metrics::MotRow> rows = metrics::track_mot(dets, cfg.tracker, cfg.sequence);
+  metrics::write_mot_file(job.out_path, rows);
+  std::fprintf(stderr,
+               "twinsight track: %s: %zu detections -> %zu result rows in %s (%.6g fps, %dx%d%s)\n",
+               job.det_path.c_str(), dets.size(), rows.size(), job.out_path.c_str(),
+               cfg.sequence.fps, cfg.sequence.image_size.width, cfg.sequence.image_size.height,
+               job.seqinfo_path.empty() ? "" : ", seqinfo.ini");
+}
+
+/// Empty when the inputs are one of the three forms, else what is wrong.
+const char* check_inputs(const TrackArgs& a) {
+  const int forms = (a.det_path.empty() ? 0 : 1) + (a.seq_dir.empty() ? 0 : 1) +
+                    (a.mot_root.empty() ? 0 : 1);
+  if (forms != 1) return "give one of --det, --seq or --mot-root";
+  if (a.mot_root.empty()) {
+    if (a.out_path.empty() || !a.out_dir.empty() || !a.seqmap.empty()) {
+      return "--det and --seq take --out (not --out-dir or --seqmap)";
+    }
+  } else if (a.out_dir.empty() || !a.out_path.empty()) {
+    return "--mot-root takes --out-dir (not --out)";
+  }
+  return "";
 }
 
 }  // namespace
@@ -81,6 +141,12 @@ int cmd_track(int argc, char** argv) {
       args.seq_dir = a.value();
     } else if (a.is("--out")) {
       args.out_path = a.value();
+    } else if (a.is("--mot-root")) {
+      args.mot_root = a.value();
+    } else if (a.is("--seqmap")) {
+      args.seqmap = a.value();
+    } else if (a.is("--out-dir")) {
+      args.out_dir = a.value();
     } else if (a.is("--config")) {
       args.config_path = a.value();
     } else if (a.is("--fps")) {
@@ -93,21 +159,17 @@ int cmd_track(int argc, char** argv) {
     return true;
   });
   if (read != ArgsRead::kRun) return exit_code(read);
-  if (args.det_path.empty() == args.seq_dir.empty() || args.out_path.empty()) {
-    return usage_error(command, "give --det or --seq (one of them), and --out");
-  }
-  if (args.det_path.empty()) {
-    args.det_path = (std::filesystem::path(args.seq_dir) / "det" / "det.txt").string();
+  if (const std::string wrong = check_inputs(args); !wrong.empty()) {
+    return usage_error(command, wrong);
   }
   try {
-    const metrics::MotTrackingConfig cfg = tracking_config(args);
-    const std::vector<metrics::MotRow> dets = metrics::read_mot_file(args.det_path);
-    const std::vector<metrics::MotRow> rows = metrics::track_mot(dets, cfg.tracker, cfg.sequence);
-    metrics::write_mot_file(args.out_path, rows);
-    std::fprintf(stderr,
-                 "twinsight track: %zu detections -> %zu result rows in %s (%.6g fps, %dx%d)\n",
-                 dets.size(), rows.size(), args.out_path.c_str(), cfg.sequence.fps,
-                 cfg.sequence.image_size.width, cfg.sequence.image_size.height);
+    metrics::MotTrackingConfig file_cfg;
+    if (!args.config_path.empty()) {
+      file_cfg = metrics::parse_mot_tracking_config(config::Map::load_file(args.config_path));
+    }
+    const std::vector<TrackJob> jobs = track_jobs(args);
+    if (!args.out_dir.empty()) std::filesystem::create_directories(args.out_dir);
+    for (const TrackJob& job : jobs) run_job(job, file_cfg, args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twinsight track: %s\n", e.what());
     return 1;

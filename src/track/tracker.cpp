@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -25,28 +26,84 @@ double iou(const cv::Rect2f& a, const cv::Rect2f& b) {
   return uni > 0.0F ? static_cast<double>(inter / uni) : 0.0;
 }
 
+/// Reads `px_key` into `px` or `rel_key` into `rel`; both present is an error.
+void read_length(const config::Map& m, const char* px_key, double& px, double px_min,
+                 double px_max, const char* rel_key, std::optional<double>& rel, double rel_min,
+                 double rel_max) {
+  if (m.has(px_key) && m.has(rel_key)) {
+    m.fail(rel_key, std::string("either ") + px_key + " or " + rel_key + ", not both");
+  }
+  m.read(px_key, px, px_min, px_max);
+  if (m.has(rel_key)) {
+    double v = 0.0;
+    m.read(rel_key, v, rel_min, rel_max);
+    rel = v;
+  }
+}
+
+/// max_misses_frames or max_lost_s (not both), which also sets c.deletion.
+void read_deletion(const config::Map& m, TrackerConfig& c) {
+  if (m.has("max_misses_frames") && m.has("max_lost_s")) {
+    m.fail("max_lost_s", "either max_misses_frames or max_lost_s, not both");
+  }
+  m.read("max_misses_frames", c.max_misses_frames, 0, 100000);
+  if (m.has("max_lost_s")) {
+    m.read("max_lost_s", c.max_lost_s, 0.0, 3600.0);
+    c.deletion = DeletionRule::kLostTime;
+  }
+}
+
 }  // namespace
+
+TrackerConfig resolve_lengths(TrackerConfig c, cv::Size image_size) {
+  const double h = image_size.height;
+  const ImageHeightLengths& r = c.image_heights;
+  if (r.max_distance) c.max_distance_px = *r.max_distance * h;
+  if (r.lazy_init_radius) c.lazy_init_radius_px = *r.lazy_init_radius * h;
+  if (r.measurement_noise) c.noise.measurement_noise_px = *r.measurement_noise * h;
+  if (r.jerk_psd) c.noise.jerk_psd_px2_s5 = *r.jerk_psd * h * h;
+  if (r.initial_velocity_std) c.noise.initial_velocity_std_px_s = *r.initial_velocity_std * h;
+  if (r.initial_acceleration_std) {
+    c.noise.initial_acceleration_std_px_s2 = *r.initial_acceleration_std * h;
+  }
+  return c;
+}
+
+bool lost_too_long(int misses, TimeNs since_hit_ns, const TrackerConfig& config) {
+  if (config.deletion == DeletionRule::kLostTime) {
+    return since_hit_ns > from_seconds(config.max_lost_s);
+  }
+  return misses > config.max_misses_frames;
+}
 
 TrackerConfig parse_tracker_config(const config::Map& m) {
   TrackerConfig c;
   std::string cost = c.cost == AssociationCost::kCentreIou ? "centre_iou" : "centre";
   m.read_choice("cost", cost, {"centre", "centre_iou"});
   c.cost = cost == "centre_iou" ? AssociationCost::kCentreIou : AssociationCost::kCentreDistance;
-  m.read("max_distance_px", c.max_distance_px, 0.0, 1e5);
+  ImageHeightLengths& r = c.image_heights;
+  read_length(m, "max_distance_px", c.max_distance_px, 0.0, 1e5, "max_distance_image_heights",
+              r.max_distance, 0.0, 100.0);
   m.read("max_distance_height_ratio", c.max_distance_height_ratio, 0.0, 100.0);
   m.read("min_iou", c.min_iou, 0.0, 1.0);
   m.read("min_hits_frames", c.min_hits_frames, 1, 1000);
   m.read("min_hits_far_frames", c.min_hits_far_frames, 1, 1000);
-  m.read("lazy_init_radius_px", c.lazy_init_radius_px, 0.0, 1e5);
-  m.read("max_misses_frames", c.max_misses_frames, 0, 100000);
+  read_length(m, "lazy_init_radius_px", c.lazy_init_radius_px, 0.0, 1e5,
+              "lazy_init_radius_image_heights", r.lazy_init_radius, 0.0, 100.0);
+  read_deletion(m, c);
   m.read("buffer_length_frames", c.buffer_length_frames, 1, 100000);
   m.read("min_detection_score", c.min_detection_score, -1e9F, 1e9F);
   m.read("size_smoothing", c.size_smoothing, 1e-3, 1.0);
   m.read("max_dt_s", c.max_dt_s, 1e-6, 3600.0);
-  m.read("jerk_psd_px2_s5", c.noise.jerk_psd_px2_s5, 0.0, 1e12);
-  m.read("measurement_noise_px", c.noise.measurement_noise_px, 1e-3, 1e4);
-  m.read("initial_velocity_std_px_s", c.noise.initial_velocity_std_px_s, 0.0, 1e6);
-  m.read("initial_acceleration_std_px_s2", c.noise.initial_acceleration_std_px_s2, 0.0, 1e7);
+  KalmanNoise& n = c.noise;
+  read_length(m, "jerk_psd_px2_s5", n.jerk_psd_px2_s5, 0.0, 1e12, "jerk_psd_image_heights2_s5",
+              r.jerk_psd, 0.0, 1e6);
+  read_length(m, "measurement_noise_px", n.measurement_noise_px, 1e-3, 1e4,
+              "measurement_noise_image_heights", r.measurement_noise, 1e-6, 10.0);
+  read_length(m, "initial_velocity_std_px_s", n.initial_velocity_std_px_s, 0.0, 1e6,
+              "initial_velocity_std_image_heights_s", r.initial_velocity_std, 0.0, 1e3);
+  read_length(m, "initial_acceleration_std_px_s2", n.initial_acceleration_std_px_s2, 0.0, 1e7,
+              "initial_acceleration_std_image_heights_s2", r.initial_acceleration_std, 0.0, 1e4);
   m.finish();
   return c;
 }
@@ -68,7 +125,8 @@ const char* to_string(AmendResult r) {
 }
 
 Tracker::Tracker(TrackerConfig config, cv::Size image_size)
-    : config_(std::move(config)),
+    : image_size_(image_size),
+      config_(resolve_lengths(std::move(config), image_size)),
       c_max_px_(std::hypot(static_cast<double>(image_size.width),
                            static_cast<double>(image_size.height))) {
   if (image_size.width <= 0 || image_size.height <= 0) {
@@ -92,7 +150,7 @@ AmendResult Tracker::amend_newest_heading(int id, TimeNs stamp, const HeadingAme
 }
 
 void Tracker::set_config(const TrackerConfig& config) {
-  pending_ = config;
+  pending_ = resolve_lengths(config, image_size_);
   has_pending_ = true;
 }
 
@@ -191,6 +249,7 @@ const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& det
                    w * o.box.height + (1.0F - w) * sizes_[i].height};
       ++t.hits;
       t.misses = 0;
+      last_hit_ns_[i] = stamp;
       ++stats_.associations;
       if (t.state == TrackletState::kTentative) {
         if (t.hits >= hits_needed_[i]) t.state = TrackletState::kConfirmed;
@@ -202,7 +261,8 @@ const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& det
       s.obs_index = det[det_of[i]];
     } else {
       ++t.misses;
-      if (t.state == TrackletState::kTentative || t.misses > cfg.max_misses_frames) {
+      if (t.state == TrackletState::kTentative ||
+          lost_too_long(t.misses, stamp - last_hit_ns_[i], cfg)) {
         t.state = TrackletState::kDeleted;
       } else {
         t.state = TrackletState::kLost;
@@ -250,6 +310,7 @@ const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& det
     filters_.push_back(f);
     sizes_.push_back(o.box.size());
     hits_needed_.push_back(needed);
+    last_hit_ns_.push_back(stamp);
     ++stats_.created;
   }
 
@@ -267,6 +328,7 @@ const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& det
       filters_[out] = filters_[i];
       sizes_[out] = sizes_[i];
       hits_needed_[out] = hits_needed_[i];
+      last_hit_ns_[out] = last_hit_ns_[i];
     }
     ++out;
   }
@@ -274,6 +336,7 @@ const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& det
   filters_.resize(out);
   sizes_.resize(out);
   hits_needed_.resize(out);
+  last_hit_ns_.resize(out);
   return tracklets_;
 }
 

@@ -74,6 +74,31 @@ TEST(MotCombine, HandExampleIsNotTheMeanOfHota) {
   EXPECT_NEAR(c.mot.recall, 0.5, 1e-12);
 }
 
+// A: one object over frames 1..2, each hypothesis box 1 px to the right: IoU 90/110,
+//    distance 2/11 per match; MOTA 1, MOTP 2/11, IDF1 1.
+// B: one object in frame 1 matched exactly, the same hypothesis id again in frame 2
+//    with no object (FP): MOTA 1 - 1/1 = 0, MOTP 0, IDF1 2 * 1 / (1 + 2) = 2/3.
+// Means: MOTA 1/2, MOTP 1/11, IDF1 5/6. Summed counts: 3 objects, 3 matches, 1 FP,
+// distance 4/11, IDTP 3 of 3 objects and 4 predictions: MOTA 2/3, MOTP 4/33, IDF1 6/7.
+TEST(MotCombine, ClearAndIdentityFromSummedCountsNotMeans) {
+  const SequenceReport a = evaluate_sequence("A", {box(1, 1, 0), box(2, 1, 0)},
+                                             {box(1, 4, 1), box(2, 4, 1)});
+  const SequenceReport b = evaluate_sequence("B", {box(1, 1, 0)}, {box(1, 9, 0), box(2, 9, 0)});
+  EXPECT_NEAR(a.mot.mota, 1.0, 1e-12);
+  EXPECT_NEAR(a.mot.motp, 2.0 / 11.0, 1e-12);
+  EXPECT_NEAR(b.mot.mota, 0.0, 1e-12);
+  EXPECT_NEAR(b.mot.idf1, 2.0 / 3.0, 1e-12);
+
+  const SequenceReport c = combine_reports({a, b});
+  EXPECT_NEAR(c.mot.mota, 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(c.mot.motp, 4.0 / 33.0, 1e-12);
+  EXPECT_NEAR(c.mot.idf1, 6.0 / 7.0, 1e-12);
+  EXPECT_EQ(c.mot.counts.idtp, 3);
+  EXPECT_EQ(c.mot.counts.num_false_positives, 1);
+  EXPECT_GT(std::abs(c.mot.mota - (a.mot.mota + b.mot.mota) / 2.0), 0.1);
+  EXPECT_GT(std::abs(c.mot.idf1 - (a.mot.idf1 + b.mot.idf1) / 2.0), 0.01);
+}
+
 TEST(MotCombine, OneSequenceCombinesToItself) {
   const SequenceReport rep =
       evaluate_sequence("TUD-Campus", read_mot_file(seq_path("TUD-Campus", "gt.txt")),
@@ -160,7 +185,7 @@ TEST(MtConvention, DevkitOnMot16CountsEvaluatedFramesOnly) {
   MotEvalOptions opt;
   opt.min_visibility = 0.5;
   const SequenceReport dev = evaluate_sequence("m16", mot16_gt(), mot16_result(), opt);
-  EXPECT_EQ(dev.mt_convention, MtConvention::kDevkit);  // auto: MOT16 ground truth
+  EXPECT_EQ(dev.mt_convention, MtConvention::kDevkit);  // the default
   const MotCounts& c = dev.mot.counts;
   EXPECT_EQ(c.num_unique_objects, 2);
   EXPECT_EQ(c.num_objects, 9);  // 5 + 4 evaluated rows

@@ -31,7 +31,7 @@ TEST(MotJson, ParsesBackWithSequencesAndCombined) {
   ASSERT_EQ(j.at("sequences").size(), 2u);
   const nlohmann::json& campus = j.at("sequences").at(0);
   EXPECT_EQ(campus.at("name"), "TUD-Campus");
-  EXPECT_EQ(campus.at("mt_convention"), "motmetrics");
+  EXPECT_EQ(campus.at("mt_convention"), "devkit");
   EXPECT_NEAR(campus.at("mota").get<double>(), .526462, 1e-3);
   EXPECT_NEAR(campus.at("idf1").get<double>(), .557659, 1e-3);
   EXPECT_NEAR(campus.at("hota").get<double>(), 0.391397, 1e-3);

@@ -116,5 +116,41 @@ TEST_F(BenchmarkFolder, ListsSequencesAndNamesMissingResult) {
   EXPECT_THROW(list_sequences(path("gt"), path("res"), path("map2.txt")), MotIoError);
 }
 
+TEST_F(BenchmarkFolder, ListsTrackingSequencesAndNamesMissingSeqinfo) {
+  for (const char* s : {"SEQ-B", "SEQ-A"}) {
+    fs::create_directories(root_ / "mot" / s / "det");
+    std::ofstream(root_ / "mot" / s / "det" / "det.txt") << "1,-1,0,0,10,10,1,-1,-1,-1\n";
+  }
+  fs::create_directories(root_ / "mot" / "no-det");
+  std::ofstream(root_ / "mot" / "SEQ-A" / "seqinfo.ini") << kGoodIni;
+  try {
+    list_tracking_sequences(path("mot"), path("out"));
+    FAIL() << "SEQ-B has no seqinfo.ini";
+  } catch (const MotIoError& e) {
+    EXPECT_NE(std::string(e.what()).find("SEQ-B/seqinfo.ini"), std::string::npos) << e.what();
+  }
+  std::ofstream(root_ / "mot" / "SEQ-B" / "seqinfo.ini") << kGoodIni;
+  const auto all = list_tracking_sequences(path("mot"), path("out"));
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].name, "SEQ-A");
+  EXPECT_EQ(all[0].det_path, path("mot/SEQ-A/det/det.txt"));
+  EXPECT_EQ(all[1].seqinfo_path, path("mot/SEQ-B/seqinfo.ini"));
+  EXPECT_EQ(all[1].result_path, path("out/SEQ-B.txt"));
+  std::ofstream(root_ / "map.txt") << "name\nSEQ-B\n";
+  ASSERT_EQ(list_tracking_sequences(path("mot"), path("out"), path("map.txt")).size(), 1u);
+  EXPECT_THROW(list_tracking_sequences(path("gt"), path("out")), MotIoError);  // no det/det.txt
+}
+
+TEST_F(BenchmarkFolder, SeqinfoBesideOnlyInTheLayout) {
+  fs::create_directories(root_ / "S" / "det");
+  std::ofstream(root_ / "S" / "det" / "det.txt") << "";
+  EXPECT_EQ(seqinfo_beside(path("S/det/det.txt")), "");  // no seqinfo.ini yet
+  std::ofstream(root_ / "S" / "seqinfo.ini") << kGoodIni;
+  EXPECT_EQ(seqinfo_beside(path("S/det/det.txt")), path("S/seqinfo.ini"));
+  std::ofstream(root_ / "S" / "det" / "other.txt") << "";
+  EXPECT_EQ(seqinfo_beside(path("S/det/other.txt")), "");
+  EXPECT_EQ(seqinfo_beside(path("S/seqinfo.ini")), "");
+}
+
 }  // namespace
 }  // namespace twinsight::metrics

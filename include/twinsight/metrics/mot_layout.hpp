@@ -44,4 +44,23 @@ struct SequenceFiles {
 std::vector<SequenceFiles> list_sequences(const std::string& gt_root, const std::string& res_root,
                                           const std::string& seqmap_path = {});
 
+/// One sequence of a benchmark folder to track, and where its result goes.
+struct TrackingFiles {
+  std::string name;
+  std::string det_path;      ///< ROOT/SEQ/det/det.txt
+  std::string seqinfo_path;  ///< ROOT/SEQ/seqinfo.ini
+  std::string result_path;   ///< RES_ROOT/SEQ.txt (not required to exist)
+};
+
+/// The sequences of `seqmap_path` when not empty, else every folder of `root`
+/// that has det/det.txt, sorted by name. Throws MotIoError when a listed
+/// det.txt or seqinfo.ini does not exist, or none is found.
+std::vector<TrackingFiles> list_tracking_sequences(const std::string& root,
+                                                   const std::string& res_root,
+                                                   const std::string& seqmap_path = {});
+
+/// SEQ/seqinfo.ini when `det_path` is SEQ/det/det.txt (the MOTChallenge layout)
+/// and that file exists; empty otherwise.
+std::string seqinfo_beside(const std::string& det_path);
+
 }  // namespace twinsight::metrics

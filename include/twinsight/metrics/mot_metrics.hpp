@@ -28,9 +28,8 @@ namespace twinsight::metrics {
 /// mostly lost, from r = (frames it is matched) / (its ground-truth frames),
 /// both counted over the evaluated rows (after preprocess_mot16).
 enum class MtConvention : std::uint8_t {
-  kAuto,  ///< kDevkit for MOT16/17/20 ground truth (GtFormat::kMot16), else kMotmetrics.
-  /// The MOTChallenge devkit (CLEAR_MOT_HUN.m), tested in this order: ML if r < 0.2;
-  /// PT if r <= 0.8 and F >= n (F = the result's last frame, n = the trajectory's
+  /// The default, for every ground-truth format. The MOTChallenge devkit
+  /// (CLEAR_MOT_HUN.m), tested in this order: ML if r < 0.2; PT if r <= 0.8 and F >= n (F = the result's last frame, n = the trajectory's
   /// number of ground-truth frames); MT if r >= 0.8; else none of the three. So
   /// r = 0.8 exactly is PT, and MT + PT + ML may be less than GT.
   kDevkit,
@@ -42,14 +41,10 @@ struct MotEvalOptions {
   GtFormat gt_format = GtFormat::kAuto;
   /// MOT16/17 only: ground truth below this visibility is ignored (like a distractor).
   double min_visibility = 0.0;
-  MtConvention mt_convention = MtConvention::kAuto;
+  MtConvention mt_convention = MtConvention::kDevkit;
 };
 
-/// options.mt_convention with kAuto resolved from options.gt_format (kAuto:
-/// detect_gt_format(gt)).
-MtConvention resolve_mt_convention(const MotEvalOptions& options, const std::vector<MotRow>& gt);
-
-/// "devkit", "motmetrics" or "auto".
+/// "devkit" or "motmetrics".
 const char* to_string(MtConvention convention);
 
 /// The category of one trajectory; kNone only under kDevkit (see MtConvention).
@@ -58,7 +53,7 @@ enum class TrackCoverage : std::uint8_t { kMostlyTracked, kPartiallyTracked, kMo
 /// Classifies a trajectory with `gt_frames` (> 0) evaluated ground-truth rows of
 /// which `tracked_frames` are matched; `last_result_frame` is F of kDevkit (the
 /// last frame with a result box not after the ground truth's last frame; 0 when
-/// there is none). `convention` must not be kAuto.
+/// there is none).
 TrackCoverage classify_track(int tracked_frames, int gt_frames, int last_result_frame,
                              MtConvention convention);
 
@@ -140,7 +135,7 @@ struct SequenceReport {
   std::string name;
   MotSummary mot;
   HotaResult hota;
-  MtConvention mt_convention = MtConvention::kMotmetrics;  ///< The one MT/PT/ML used.
+  MtConvention mt_convention = MtConvention::kDevkit;  ///< The one MT/PT/ML used.
 };
 
 /// Preprocesses (by options.gt_format) and computes every metric.
@@ -149,7 +144,7 @@ SequenceReport evaluate_sequence(const std::string& name, std::vector<MotRow> gt
 
 /// The "COMBINED" report of several sequences: CLEAR MOT and identity metrics
 /// from the summed counts, HOTA by combine_hota. mt_convention is that of the
-/// first report (kMotmetrics when there is none).
+/// first report (kDevkit when there is none).
 SequenceReport combine_reports(const std::vector<SequenceReport>& reports);
 
 /// A fixed-width table, one row per report, plus the COMBINED row

@@ -10,11 +10,17 @@
 //                                             min_hits_frames consecutive hits
 //   kTentative missed once                  -> kDeleted
 //   kConfirmed / kLost missed               -> kLost; kDeleted after more than
-//                                             max_misses_frames consecutive misses
+//                                             max_misses_frames consecutive misses, or
+//                                             more than max_lost_s since the last hit
+//                                             (DeletionRule)
+// Lengths may be given in image heights instead of pixels (ImageHeightLengths),
+// so that one config holds across image sizes; the tracker resolves them for
+// its image size (resolve_lengths).
 // Deleted tracklets are dropped before update() returns.
 // Owned by the pipeline thread (thread-compatible; no internal locking).
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core/types.hpp>
@@ -34,6 +40,24 @@ enum class AssociationCost : std::uint8_t {
   kCentreIou,
 };
 
+/// When a kLost tracklet is deleted (lazy deletion); lost_too_long() is the rule.
+enum class DeletionRule : std::uint8_t {
+  kMissedFrames,  ///< More than max_misses_frames consecutive misses (key max_misses_frames).
+  kLostTime,      ///< More than max_lost_s since the last association (key max_lost_s).
+};
+
+/// Lengths in units of the image height (a fraction of it; per second powers as
+/// in the key names) that replace the pixel fields named beside them once the
+/// image size is known (resolve_lengths). Absent: the pixel key holds.
+struct ImageHeightLengths {
+  std::optional<double> max_distance;        ///< key max_distance_image_heights
+  std::optional<double> lazy_init_radius;    ///< key lazy_init_radius_image_heights
+  std::optional<double> measurement_noise;   ///< key measurement_noise_image_heights
+  std::optional<double> jerk_psd;            ///< key jerk_psd_image_heights2_s5 (H^2/s^5)
+  std::optional<double> initial_velocity_std;      ///< key initial_velocity_std_image_heights_s
+  std::optional<double> initial_acceleration_std;  ///< key initial_acceleration_std_image_heights_s2
+};
+
 struct TrackerConfig {
   AssociationCost cost = AssociationCost::kCentreDistance;  ///< key cost: centre | centre_iou
   double max_distance_px = 60.0;       ///< D_max.
@@ -43,16 +67,31 @@ struct TrackerConfig {
   int min_hits_frames = 3;             ///< Lazy initialisation near existing tracklets.
   int min_hits_far_frames = 1;         ///< Initialisation elsewhere (1 = greedy).
   double lazy_init_radius_px = 100.0;  ///< "Near" for lazy initialisation.
-  int max_misses_frames = 5;           ///< Lazy deletion.
+  DeletionRule deletion = DeletionRule::kMissedFrames;  ///< Set by the key given (not both).
+  int max_misses_frames = 5;           ///< Lazy deletion, kMissedFrames.
+  double max_lost_s = 0.2;             ///< Lazy deletion, kLostTime.
   int buffer_length_frames = 30;       ///< Tracklet::history length (T_pos / T_rot).
   float min_detection_score = -1e9F;   ///< Detections below are ignored.
   double size_smoothing = 0.6;         ///< Box size EMA weight of the newest detection, (0, 1].
   double max_dt_s = 1.0;               ///< Prediction step clamp (stalls, clock jumps).
   KalmanNoise noise;  ///< keys jerk_psd_px2_s5, measurement_noise_px, initial_*_std_*.
+  /// Lengths in image heights; each key excludes its pixel key.
+  ImageHeightLengths image_heights;
 };
 
 /// Reads the keys above (names as the fields) from `m` and calls m.finish().
+/// A pixel key and its image-height key, or max_misses_frames and max_lost_s,
+/// together are an error naming both.
 TrackerConfig parse_tracker_config(const config::Map& m);
+
+/// `config` with every length of config.image_heights converted to its pixel
+/// field for an image `image_size.height` px high (x H; jerk x H^2); the others
+/// unchanged. Idempotent.
+TrackerConfig resolve_lengths(TrackerConfig config, cv::Size image_size);
+
+/// The lazy-deletion rule for a tracklet that has missed `misses` consecutive
+/// frames and was last associated `since_hit_ns` ago (by config.deletion).
+bool lost_too_long(int misses, TimeNs since_hit_ns, const TrackerConfig& config);
 
 /// A heading that replaces the one a tracklet's newest sample holds (the
 /// per-tracklet heading filter's output, heading/filter.hpp). Plain data.
@@ -101,16 +140,19 @@ class Tracker {
   /// update() see the change.
   AmendResult amend_newest_heading(int id, TimeNs stamp, const HeadingAmendment& h);
 
-  /// Takes effect from the next update(); existing filters keep their state.
+  /// Takes effect from the next update() (resolve_lengths for this tracker's
+  /// image size); existing filters keep their state.
   void set_config(const TrackerConfig& config);
 
   [[nodiscard]] const std::vector<Tracklet>& tracklets() const { return tracklets_; }
+  /// The config in use, lengths resolved (resolve_lengths).
   [[nodiscard]] const TrackerConfig& config() const { return config_; }
   [[nodiscard]] const TrackerStats& stats() const { return stats_; }
   /// C_max: the image diagonal, px.
   [[nodiscard]] double c_max_px() const { return c_max_px_; }
 
  private:
+  cv::Size image_size_;
   TrackerConfig config_;
   TrackerConfig pending_;
   bool has_pending_ = false;
@@ -119,6 +161,7 @@ class Tracker {
   std::vector<ConstantAccelerationKalman> filters_;  // parallel to tracklets_
   std::vector<cv::Size2f> sizes_;                    // smoothed box size, parallel
   std::vector<int> hits_needed_;                     // hits to confirm, parallel
+  std::vector<TimeNs> last_hit_ns_;                  // stamp of the last association, parallel
   int next_id_ = 0;
   TimeNs last_stamp_ = 0;
   bool has_stamp_ = false;
