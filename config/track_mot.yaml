@@ -18,6 +18,8 @@ tracker:
   size_smoothing: 0.45
   measurement_noise_image_heights: 0.0104166667  # 5 px at 480 px
   jerk_psd_image_heights2_s5: 0.00130208333      # 300 px^2/s^5 at 480 px
+  initial_velocity_std_image_heights_s: 0.3125   # 150 px/s (the built-in default) at 480 px
+  initial_acceleration_std_image_heights_s2: 0.625  # 300 px/s^2 (the built-in default) at 480 px
 mot:
   fps: 25
   image_width_px: 640

@@ -1,6 +1,7 @@
 // `twinsight mot-sensitivity`: the one-parameter-at-a-time sensitivity of MOTA
 // around config/track_mot.yaml on the MOTChallenge TUD sequences shipped in
-// tests/data/motchallenge (docs/tracking.md). A printout, not a check.
+// tests/data/motchallenge (docs/tracking.md). A printout, not a check. Rows
+// name pixel and frame values at the mot: section's image size and frame rate.
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -32,13 +33,22 @@ double mota(const std::string& dir, const std::string& seq, const track::Tracker
   return metrics::summarize(metrics::count_mot(gt, res)).mota;
 }
 
-void print_table(const std::string& dir, const metrics::MotTrackingConfig& base) {
+/// The config's tracker section with its lengths in pixels (for the mot: image
+/// size) and no image-height keys, so the rows below can vary the pixel fields.
+track::TrackerConfig pixel_form(const metrics::MotTrackingConfig& base) {
+  track::TrackerConfig c = track::resolve_lengths(base.tracker, base.sequence.image_size);
+  c.image_heights = {};
+  return c;
+}
+
+void print_table(const std::string& dir, const metrics::MotTrackingConfig& cfg) {
   auto row = [&](const std::string& what, const track::TrackerConfig& c) {
     std::printf("%-28s Campus %.1f  Stadtmitte %.1f\n", what.c_str(),
-                100 * mota(dir, "TUD-Campus", c, base.sequence),
-                100 * mota(dir, "TUD-Stadtmitte", c, base.sequence));
+                100 * mota(dir, "TUD-Campus", c, cfg.sequence),
+                100 * mota(dir, "TUD-Stadtmitte", c, cfg.sequence));
   };
-  row("track_mot.yaml", base.tracker);
+  row("track_mot.yaml", cfg.tracker);
+  const metrics::MotTrackingConfig base{pixel_form(cfg), cfg.sequence};
   for (double v : {35.0, 40.0, 50.0, 60.0}) {
     track::TrackerConfig c = base.tracker;
     c.max_distance_px = v;
@@ -51,6 +61,7 @@ void print_table(const std::string& dir, const metrics::MotTrackingConfig& base)
   }
   for (int v : {8, 10, 20}) {
     track::TrackerConfig c = base.tracker;
+    c.deletion = track::DeletionRule::kMissedFrames;
     c.max_misses_frames = v;
     row("max_misses_frames " + std::to_string(v), c);
   }

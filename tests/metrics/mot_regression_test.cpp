@@ -2,6 +2,7 @@
 // The sensitivity table around config/track_mot.yaml: `twinsight mot-sensitivity`.
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -69,6 +70,47 @@ TEST(MotRegression, BackfillAndLostReportingChangeOutput) {
   cfg.sequence.report = ReportPolicy::kConfirmedAndLost;
   const metrics::MotSummary lost = run("TUD-Campus", cfg.tracker, cfg.sequence);
   EXPECT_GT(lost.counts.num_predictions, back.counts.num_predictions);
+}
+
+/// The rows with every box twice as large (and twice as far from the origin).
+std::vector<metrics::MotRow> doubled(std::vector<metrics::MotRow> rows) {
+  for (metrics::MotRow& r : rows) {
+    r.left_px *= 2.0;
+    r.top_px *= 2.0;
+    r.width_px *= 2.0;
+    r.height_px *= 2.0;
+  }
+  return rows;
+}
+
+/// The sequence at a twice larger image: detections, ground truth and image size x 2.
+metrics::MotSummary run_doubled(const std::string& seq, const metrics::MotTrackingConfig& cfg) {
+  track::SequenceOptions opt = cfg.sequence;
+  opt.image_size = {2 * opt.image_size.width, 2 * opt.image_size.height};
+  const auto dets = doubled(metrics::read_mot_file(seq_path(seq, "det.txt")));
+  const auto res = metrics::track_mot(dets, cfg.tracker, opt);
+  const auto gt = doubled(metrics::read_mot_file(seq_path(seq, "gt.txt")));
+  return metrics::summarize(metrics::count_mot(gt, res));
+}
+
+TEST(MotRegression, TrackMotYamlIsScaleFree) {
+  // Its lengths are in image heights: the same tracks at twice the image size.
+  const metrics::MotTrackingConfig cfg = mot_config();
+  metrics::MotTrackingConfig px = cfg;
+  px.tracker = resolve_lengths(cfg.tracker, cfg.sequence.image_size);
+  px.tracker.image_heights = {};
+  for (const char* seq : {"TUD-Campus", "TUD-Stadtmitte"}) {
+    SCOPED_TRACE(seq);
+    const metrics::MotSummary one = run(seq, cfg.tracker, cfg.sequence);
+    const metrics::MotSummary two = run_doubled(seq, cfg);
+    EXPECT_EQ(two.counts.num_matches, one.counts.num_matches);
+    EXPECT_EQ(two.counts.num_switches, one.counts.num_switches);
+    EXPECT_DOUBLE_EQ(two.mota, one.mota);
+    EXPECT_DOUBLE_EQ(two.idf1, one.idf1);
+    // The same values in pixels, resolved for 480 px, hold at 480 px only.
+    EXPECT_DOUBLE_EQ(run(seq, px.tracker, px.sequence).mota, one.mota);
+  }
+  EXPECT_NE(run_doubled("TUD-Campus", px).mota, run("TUD-Campus", cfg.tracker, cfg.sequence).mota);
 }
 
 }  // namespace
