@@ -154,89 +154,90 @@ void Tracker::set_config(const TrackerConfig& config) {
   has_pending_ = true;
 }
 
-const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& detections,
-                                             TimeNs stamp) {
-  if (has_pending_) {
-    config_ = pending_;
-    has_pending_ = false;
-  }
-  const TrackerConfig& cfg = config_;
-  ++stats_.updates;
+double Tracker::advance_clock(TimeNs stamp) {
   double dt_s = 0.0;
   if (has_stamp_) {
     if (stamp <= last_stamp_) {
       ++stats_.non_monotonic_stamps;
     } else {
-      dt_s = std::min(to_seconds(stamp - last_stamp_), cfg.max_dt_s);
+      dt_s = std::min(to_seconds(stamp - last_stamp_), config_.max_dt_s);
     }
   }
   if (!has_stamp_ || stamp > last_stamp_) last_stamp_ = stamp;
   has_stamp_ = true;
+  return dt_s;
+}
 
-  // Usable detections.
+std::vector<int> Tracker::usable_detections(const std::vector<Observation>& detections) {
   std::vector<int> det;
   det.reserve(detections.size());
   for (int j = 0; j < static_cast<int>(detections.size()); ++j) {
     const Observation& o = detections[j];
     ++stats_.detections;
-    if (o.score < cfg.min_detection_score || !(o.box.width > 0.0F) || !(o.box.height > 0.0F)) {
+    if (o.score < config_.min_detection_score || !(o.box.width > 0.0F) ||
+        !(o.box.height > 0.0F)) {
       ++stats_.ignored_detections;
       continue;
     }
     det.push_back(j);
   }
+  return det;
+}
 
-  // Predict.
-  const auto n = static_cast<int>(tracklets_.size());
-  for (int i = 0; i < n; ++i) {
-    filters_[i].predict(dt_s, cfg.noise);
+void Tracker::predict_all(double dt_s) {
+  for (std::size_t i = 0; i < tracklets_.size(); ++i) {
+    filters_[i].predict(dt_s, config_.noise);
     Tracklet& t = tracklets_[i];
     const Eigen::Vector2d p = filters_[i].position_px();
     t.pos_px = {static_cast<float>(p.x()), static_cast<float>(p.y())};
     t.box = box_at(t.pos_px, sizes_[i]);
     ++t.age_frames;
   }
+}
 
-  // Associate: C_ij = ||p_i - d_j|| if < D_max else C_max.
+std::vector<int> Tracker::associate(const std::vector<Observation>& detections,
+                                    const std::vector<int>& det) const {
+  const TrackerConfig& cfg = config_;
+  const auto n = static_cast<int>(tracklets_.size());
   const auto m = static_cast<int>(det.size());
   std::vector<int> det_of(n, -1);
-  std::vector<char> det_used(m, 0);
-  if (n > 0 && m > 0) {
-    constexpr double kInvalidIou = 1e6;
-    const double invalid = cfg.cost == AssociationCost::kCentreDistance ? c_max_px_ : kInvalidIou;
-    Eigen::MatrixXd cost(n, m);
-    Eigen::MatrixXi valid = Eigen::MatrixXi::Zero(n, m);
-    for (int i = 0; i < n; ++i) {
-      const Tracklet& t = tracklets_[i];
-      const double gate = std::max(cfg.max_distance_px,
-                                   cfg.max_distance_height_ratio * sizes_[i].height);
-      for (int j = 0; j < m; ++j) {
-        const cv::Rect2f& b = detections[det[j]].box;
-        const cv::Point2f c = centre(b);
-        const double d = std::hypot(static_cast<double>(c.x - t.pos_px.x),
-                                    static_cast<double>(c.y - t.pos_px.y));
-        bool ok = d < gate;
-        double value = d;
-        if (cfg.cost == AssociationCost::kCentreIou) {
-          const double ov = iou(t.box, b);
-          ok = ok && ov >= cfg.min_iou;
-          value = d / std::max(1.0F, sizes_[i].height) + (1.0 - ov);
-        }
-        valid(i, j) = ok ? 1 : 0;
-        cost(i, j) = ok ? value : invalid;
+  if (n == 0 || m == 0) return det_of;
+  constexpr double kInvalidIou = 1e6;
+  const double invalid = cfg.cost == AssociationCost::kCentreDistance ? c_max_px_ : kInvalidIou;
+  Eigen::MatrixXd cost(n, m);
+  Eigen::MatrixXi valid = Eigen::MatrixXi::Zero(n, m);
+  for (int i = 0; i < n; ++i) {
+    const Tracklet& t = tracklets_[i];
+    const double gate =
+        std::max(cfg.max_distance_px, cfg.max_distance_height_ratio * sizes_[i].height);
+    for (int j = 0; j < m; ++j) {
+      const cv::Rect2f& b = detections[det[j]].box;
+      const cv::Point2f c = centre(b);
+      const double d = std::hypot(static_cast<double>(c.x - t.pos_px.x),
+                                  static_cast<double>(c.y - t.pos_px.y));
+      bool ok = d < gate;
+      double value = d;
+      if (cfg.cost == AssociationCost::kCentreIou) {
+        const double ov = iou(t.box, b);
+        ok = ok && ov >= cfg.min_iou;
+        value = d / std::max(1.0F, sizes_[i].height) + (1.0 - ov);
       }
-    }
-    const std::vector<int> a = solve_assignment(cost);
-    for (int i = 0; i < n; ++i) {
-      if (a[i] >= 0 && valid(i, a[i]) != 0) {
-        det_of[i] = a[i];
-        det_used[a[i]] = 1;
-      }
+      valid(i, j) = ok ? 1 : 0;
+      cost(i, j) = ok ? value : invalid;
     }
   }
-
-  // Lifecycle of existing tracklets.
+  const std::vector<int> a = solve_assignment(cost);
   for (int i = 0; i < n; ++i) {
+    if (a[i] >= 0 && valid(i, a[i]) != 0) det_of[i] = a[i];
+  }
+  return det_of;
+}
+
+void Tracker::update_existing(const std::vector<Observation>& detections,
+                              const std::vector<int>& det, const std::vector<int>& det_of,
+                              TimeNs stamp) {
+  const TrackerConfig& cfg = config_;
+  for (std::size_t i = 0; i < det_of.size(); ++i) {
     Tracklet& t = tracklets_[i];
     TrackletSample s;
     s.stamp_ns = stamp;
@@ -276,14 +277,18 @@ const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& det
     s.pos_px = t.pos_px;
     t.history.push_front(s);
   }
+}
 
-  // New tracklets from unassociated detections.
-  for (int j = 0; j < m; ++j) {
+void Tracker::create_tracklets(const std::vector<Observation>& detections,
+                               const std::vector<int>& det, const std::vector<char>& det_used,
+                               int n_existing, TimeNs stamp) {
+  const TrackerConfig& cfg = config_;
+  for (std::size_t j = 0; j < det.size(); ++j) {
     if (det_used[j] != 0) continue;
     const Observation& o = detections[det[j]];
     const cv::Point2f c = centre(o.box);
     bool near = false;
-    for (int i = 0; i < n && !near; ++i) {
+    for (int i = 0; i < n_existing && !near; ++i) {
       if (tracklets_[i].state == TrackletState::kDeleted) continue;
       near = std::hypot(static_cast<double>(c.x - tracklets_[i].pos_px.x),
                         static_cast<double>(c.y - tracklets_[i].pos_px.y)) <
@@ -313,12 +318,15 @@ const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& det
     last_hit_ns_.push_back(stamp);
     ++stats_.created;
   }
+}
 
-  // Buffers and removal (order by id is kept: new ids are appended).
+void Tracker::trim_and_remove_deleted() {
   std::size_t out = 0;
   for (std::size_t i = 0; i < tracklets_.size(); ++i) {
     Tracklet& t = tracklets_[i];
-    while (static_cast<int>(t.history.size()) > cfg.buffer_length_frames) t.history.pop_back();
+    while (static_cast<int>(t.history.size()) > config_.buffer_length_frames) {
+      t.history.pop_back();
+    }
     if (t.state == TrackletState::kDeleted) {
       ++stats_.deleted;
       continue;
@@ -337,6 +345,28 @@ const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& det
   sizes_.resize(out);
   hits_needed_.resize(out);
   last_hit_ns_.resize(out);
+}
+
+const std::vector<Tracklet>& Tracker::update(const std::vector<Observation>& detections,
+                                             TimeNs stamp) {
+  if (has_pending_) {
+    config_ = pending_;
+    has_pending_ = false;
+  }
+  ++stats_.updates;
+  const double dt_s = advance_clock(stamp);
+  const std::vector<int> det = usable_detections(detections);
+  predict_all(dt_s);
+  const std::vector<int> det_of = associate(detections, det);
+  std::vector<char> det_used(det.size(), 0);
+  for (const int j : det_of) {
+    if (j >= 0) det_used[j] = 1;
+  }
+  const auto n_existing = static_cast<int>(tracklets_.size());
+  update_existing(detections, det, det_of, stamp);
+  create_tracklets(detections, det, det_used, n_existing, stamp);
+  // Order by id is kept: new ids are appended.
+  trim_and_remove_deleted();
   return tracklets_;
 }
 

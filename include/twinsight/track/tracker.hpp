@@ -152,6 +152,23 @@ class Tracker {
   [[nodiscard]] double c_max_px() const { return c_max_px_; }
 
  private:
+  /// dT since the previous update in s (0 for the first or a non-increasing stamp), clamped.
+  double advance_clock(TimeNs stamp);
+  /// Indices of the detections that pass min_detection_score and have a box.
+  std::vector<int> usable_detections(const std::vector<Observation>& detections);
+  void predict_all(double dt_s);
+  /// Per tracklet, the index into `det` of its detection, or -1.
+  [[nodiscard]] std::vector<int> associate(const std::vector<Observation>& detections,
+                                           const std::vector<int>& det) const;
+  /// Filter update, size, hits and lifecycle of the tracklets that existed before this update.
+  void update_existing(const std::vector<Observation>& detections, const std::vector<int>& det,
+                       const std::vector<int>& det_of, TimeNs stamp);
+  /// New tracklets from the detections no tracklet took (greedy or lazy initialisation).
+  void create_tracklets(const std::vector<Observation>& detections, const std::vector<int>& det,
+                        const std::vector<char>& det_used, int n_existing, TimeNs stamp);
+  /// History to buffer_length_frames; kDeleted tracklets removed, order kept.
+  void trim_and_remove_deleted();
+
   cv::Size image_size_;
   TrackerConfig config_;
   TrackerConfig pending_;
