@@ -81,8 +81,8 @@ TEST(MotCombine, HandExampleIsNotTheMeanOfHota) {
 // Means: MOTA 1/2, MOTP 1/11, IDF1 5/6. Summed counts: 3 objects, 3 matches, 1 FP,
 // distance 4/11, IDTP 3 of 3 objects and 4 predictions: MOTA 2/3, MOTP 4/33, IDF1 6/7.
 TEST(MotCombine, ClearAndIdentityFromSummedCountsNotMeans) {
-  const SequenceReport a = evaluate_sequence("A", {box(1, 1, 0), box(2, 1, 0)},
-                                             {box(1, 4, 1), box(2, 4, 1)});
+  const SequenceReport a =
+      evaluate_sequence("A", {box(1, 1, 0), box(2, 1, 0)}, {box(1, 4, 1), box(2, 4, 1)});
   const SequenceReport b = evaluate_sequence("B", {box(1, 1, 0)}, {box(1, 9, 0), box(2, 9, 0)});
   EXPECT_NEAR(a.mot.mota, 1.0, 1e-12);
   EXPECT_NEAR(a.mot.motp, 2.0 / 11.0, 1e-12);

@@ -119,19 +119,19 @@ TEST(TrackCommand, DetInTheLayoutReadsSeqinfo) {
   std::string err;
   ASSERT_EQ(run_err({"track", "--det", det, "--out", (root / "ini.txt").string()}, err), 0);
   EXPECT_NE(err.find("10 fps, 640x480, seqinfo.ini"), std::string::npos) << err;
-  ASSERT_EQ(run_err({"track", "--det", det, "--out", (root / "flag10.txt").string(), "--fps",
-                     "10", "--size", "640x480"},
+  ASSERT_EQ(run_err({"track", "--det", det, "--out", (root / "flag10.txt").string(), "--fps", "10",
+                     "--size", "640x480"},
                     err),
             0);
-  ASSERT_EQ(run_err({"track", "--det", det, "--out", (root / "flag25.txt").string(), "--fps",
-                     "25"},
-                    err),
-            0);
+  ASSERT_EQ(
+      run_err({"track", "--det", det, "--out", (root / "flag25.txt").string(), "--fps", "25"}, err),
+      0);
   EXPECT_NE(err.find("25 fps"), std::string::npos) << err;  // --fps overrides seqinfo.ini
   EXPECT_EQ(read_file(root / "ini.txt"), read_file(root / "flag10.txt"));
   EXPECT_NE(read_file(root / "ini.txt"), read_file(root / "flag25.txt"));
 
-  std::ofstream(root / "S" / "seqinfo.ini") << "[Sequence]\nframeRate=10\nimWidth=640\nimHeight=tall\n";
+  std::ofstream(root / "S" / "seqinfo.ini")
+      << "[Sequence]\nframeRate=10\nimWidth=640\nimHeight=tall\n";
   EXPECT_EQ(run_err({"track", "--det", det, "--out", (root / "bad.txt").string()}, err), 1);
   EXPECT_NE(err.find("S/seqinfo.ini: key 'imHeight'"), std::string::npos) << err;
   EXPECT_NE(err.find("'tall'"), std::string::npos) << err;
@@ -147,8 +147,8 @@ TEST(TrackCommand, MotRootTracksEverySequenceOfTheSeqmap) {
   std::ofstream(root / "map.txt") << "name\nA\nB\n";
   std::string err;
   ASSERT_EQ(run_err({"track", "--mot-root", (root / "mot").string(), "--seqmap",
-                     (root / "map.txt").string(), "--out-dir", (root / "res").string(),
-                     "--config", std::string(TWINSIGHT_SOURCE_DIR) + "/config/track_mot.yaml"},
+                     (root / "map.txt").string(), "--out-dir", (root / "res").string(), "--config",
+                     std::string(TWINSIGHT_SOURCE_DIR) + "/config/track_mot.yaml"},
                     err),
             0)
       << err;
@@ -156,19 +156,19 @@ TEST(TrackCommand, MotRootTracksEverySequenceOfTheSeqmap) {
   EXPECT_TRUE(fs::exists(root / "res" / "A.txt"));
   EXPECT_TRUE(fs::exists(root / "res" / "B.txt"));
   EXPECT_FALSE(fs::exists(root / "res" / "C.txt"));  // not in the seqmap
-  ASSERT_EQ(run_err({"track", "--seq", (root / "mot" / "B").string(), "--out",
-                     (root / "B.txt").string(), "--config",
-                     std::string(TWINSIGHT_SOURCE_DIR) + "/config/track_mot.yaml"},
-                    err),
-            0);
+  ASSERT_EQ(
+      run_err({"track", "--seq", (root / "mot" / "B").string(), "--out", (root / "B.txt").string(),
+               "--config", std::string(TWINSIGHT_SOURCE_DIR) + "/config/track_mot.yaml"},
+              err),
+      0);
   EXPECT_EQ(read_file(root / "res" / "B.txt"), read_file(root / "B.txt"));
   EXPECT_NE(read_file(root / "res" / "A.txt"), read_file(root / "res" / "B.txt"));
 
   std::string out;
-  EXPECT_EQ(run({"track", "--mot-root", (root / "mot").string(), "--out",
-                 (root / "x.txt").string()},
-                out),
-            2);  // --mot-root takes --out-dir
+  EXPECT_EQ(
+      run({"track", "--mot-root", (root / "mot").string(), "--out", (root / "x.txt").string()},
+          out),
+      2);  // --mot-root takes --out-dir
   fs::remove_all(root / "mot" / "C" / "seqinfo.ini");
   EXPECT_EQ(run_err({"track", "--mot-root", (root / "mot").string(), "--out-dir",
                      (root / "res2").string()},

@@ -70,9 +70,9 @@ TEST(TrackerConfigUnits, KeysInSecondsAndImageHeights) {
   EXPECT_DOUBLE_EQ(*c.image_heights.max_distance, 0.1);
   EXPECT_DOUBLE_EQ(*c.image_heights.jerk_psd, 0.002);
   EXPECT_FALSE(c.image_heights.initial_velocity_std.has_value());
-  EXPECT_EQ(parse_tracker_config(config::Map::load_string("max_misses_frames: 4\n", "t.yaml"))
-                .deletion,
-            DeletionRule::kMissedFrames);
+  EXPECT_EQ(
+      parse_tracker_config(config::Map::load_string("max_misses_frames: 4\n", "t.yaml")).deletion,
+      DeletionRule::kMissedFrames);
 
   const std::string both = parse_error("max_distance_px: 40\nmax_distance_image_heights: 0.1\n");
   EXPECT_NE(both.find("t.yaml"), std::string::npos) << both;

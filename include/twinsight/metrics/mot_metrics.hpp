@@ -29,9 +29,10 @@ namespace twinsight::metrics {
 /// both counted over the evaluated rows (after preprocess_mot16).
 enum class MtConvention : std::uint8_t {
   /// The default, for every ground-truth format. The MOTChallenge devkit
-  /// (CLEAR_MOT_HUN.m), tested in this order: ML if r < 0.2; PT if r <= 0.8 and F >= n (F = the result's last frame, n = the trajectory's
-  /// number of ground-truth frames); MT if r >= 0.8; else none of the three. So
-  /// r = 0.8 exactly is PT, and MT + PT + ML may be less than GT.
+  /// (CLEAR_MOT_HUN.m), tested in this order: ML if r < 0.2; PT if r <= 0.8
+  /// and F >= n (F = the result's last frame, n = the trajectory's number of
+  /// ground-truth frames); MT if r >= 0.8; else none of the three. So r = 0.8
+  /// exactly is PT, and MT + PT + ML may be less than GT.
   kDevkit,
   kMotmetrics,  ///< py-motmetrics: MT if r >= 0.8, ML if r < 0.2, else PT.
 };
