@@ -79,7 +79,10 @@ TEST(SeqMap, SkipsHeaderAndBlankLines) {
 class BenchmarkFolder : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::path(::testing::TempDir()) / "twinsight_mot_layout_test";
+    // One folder per test: ctest runs the tests of this fixture in parallel.
+    root_ = fs::path(::testing::TempDir()) /
+            (std::string("twinsight_mot_layout_test_") +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     for (const char* s : {"SEQ-B", "SEQ-A"}) {
       fs::create_directories(root_ / "gt" / s / "gt");
