@@ -63,6 +63,7 @@ detector:                     # HOG-feature AdaBoost cascade (docs/detector.md)
   nms_iou: 0.4                # windows grouped / boxes suppressed above this IoU, [0, 1]
   min_neighbors: 2            # raw windows needed for a detection, [1, 1000]
   min_score: 0                # detections with a lower score are dropped, [-1e9, 1e9]
+  upscale_octave: 2x          # none | 2x: windows under 0.8 x the model's window (51.2 px) scanned on the image at 2x; unused while min_window_h_px >= 51.2
 
 size_gate:                    # size plausibility from the camera pose (detect/size_gate.hpp, docs/detector.md)
   enabled: true               # drop boxes too short or too tall for where they stand

@@ -1,6 +1,7 @@
 // The daemon's stages: thin wrappers that run the steps of one shared
 // pipeline::FrameProcessor (owned by the pipeline thread) in order.
 #include <memory>
+#include <string>
 
 #include <spdlog/spdlog.h>
 
@@ -19,7 +20,12 @@ struct Chain {
         store(cfg.heading_store),
         lookup(store, cfg.identifier.robot_ids),
         receiver(rx),
-        observer(obs) {}
+        observer(obs) {
+    if (const std::string w = detect::clamp_warning("detector.min_window_h_px", proc->min_window_h_clamp());
+        !w.empty()) {
+      spdlog::warn("{}", w);
+    }
+  }
 
   /// Frames of another size than configured: rebuild (C_max, tracker image size).
   void ensure_size(cv::Size s) {

@@ -136,7 +136,7 @@ void BaselineDetector::detect(const cv::Mat& bgr, std::vector<Observation>& out)
   } else {
     return;
   }
-  const double f = model_.window_h_px / std::max(cfg_.min_window_h_px, static_cast<double>(model_.window_h_px));
+  const double f = model_.window_h_px / min_window_h_clamp().used_px;
   cv::Mat scaled;
   if (f < 1.0) {
     cv::resize(grey, scaled, cv::Size(), f, f, cv::INTER_AREA);

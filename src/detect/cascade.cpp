@@ -8,17 +8,17 @@
 
 namespace twinsight::detect {
 
-WindowHeightClamp clamp_min_window_h(double given_px, int window_h_px) {
-  return {given_px, std::max(given_px, kMinWindowScale * window_h_px)};
+WindowHeightClamp clamp_min_window_h(double given_px, int window_h_px, double min_scale) {
+  return {given_px, std::max(given_px, min_scale * window_h_px), min_scale, window_h_px};
 }
 
-std::string clamp_warning(const std::string& flag, const WindowHeightClamp& c, int window_h_px) {
+std::string clamp_warning(const std::string& flag, const WindowHeightClamp& c) {
   if (!c.raised()) return {};
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "%s %g is below the smallest window height the model scans (%g x its %d px "
                 "window): using %g px",
-                flag.c_str(), c.given_px, kMinWindowScale, window_h_px, c.used_px);
+                flag.c_str(), c.given_px, c.min_scale, c.window_h_px, c.used_px);
   return buf;
 }
 

@@ -26,6 +26,9 @@ DetectorConfig parse_detector_config(const config::Map& m) {
   m.read("nms_iou", c.nms_iou, 0.0, 1.0);
   m.read("min_neighbors", c.min_neighbors, 1, 1000);
   m.read("min_score", c.min_score, -1e9, 1e9);
+  std::string up = c.upscale_octave == UpscaleOctave::kOn ? "2x" : "none";
+  m.read_choice("upscale_octave", up, {"none", "2x"});
+  c.upscale_octave = up == "2x" ? UpscaleOctave::kOn : UpscaleOctave::kOff;
   if (c.max_window_h_px < c.min_window_h_px) {
     m.fail("max_window_h_px", "a value >= min_window_h_px");
   }
@@ -128,24 +131,20 @@ void Detector::detect_raw(const cv::Mat& bgr, std::vector<RawHit>& hits) const {
   }
   levels_.clear();
   levels_.push_back(grey_);
-  int hog_level = -1;
+  upscaled_.release();
+  bool have_hog = false;
+  int hog_level = 0;
   const double max_h = std::min(cfg_.max_window_h_px, static_cast<double>(roi.height));
   for (double wh = min_window_h_clamp().used_px; wh <= max_h + 1e-9; wh *= cfg_.scale_factor) {
     int octave = 0;
     double s = 1.0;
-    octave_of(wh / H, octave, s);
-    while (static_cast<int>(levels_.size()) <= octave) {
-      const cv::Mat& prev = levels_.back();
-      if (prev.cols < 2 || prev.rows < 2) break;
-      cv::Mat half;
-      cv::resize(prev, half, cv::Size(prev.cols / 2, prev.rows / 2), 0, 0, cv::INTER_AREA);
-      levels_.push_back(half);
-    }
-    if (static_cast<int>(levels_.size()) <= octave) break;
-    const cv::Mat& level = levels_[octave];
-    if (hog_level != octave) {
+    octave_of(wh / H, cfg_.upscale_octave, octave, s);
+    const cv::Mat& level = this->level(octave);
+    if (level.empty()) break;
+    if (!have_hog || hog_level != octave) {
       hog_.compute(level);
       hog_level = octave;
+      have_hog = true;
     }
     const ScaledModel sm = scale_model(model_, s, hog_.row_stride());
     int span_x = 0;  // window origins x in [0, span_x]
@@ -172,6 +171,24 @@ void Detector::detect_raw(const cv::Mat& bgr, std::vector<RawHit>& hits) const {
     const long long coarse = scan_level(model_, sm, hog_, span_x, span_y, grid, pass_, full);
     last_windows_ += coarse;
   }
+}
+
+const cv::Mat& Detector::level(int octave) const {
+  static const cv::Mat kNone;
+  if (octave < 0) {
+    if (upscaled_.empty()) {
+      cv::resize(grey_, upscaled_, cv::Size(grey_.cols * 2, grey_.rows * 2), 0, 0, cv::INTER_LINEAR);
+    }
+    return upscaled_;
+  }
+  while (static_cast<int>(levels_.size()) <= octave) {
+    const cv::Mat& prev = levels_.back();
+    if (prev.cols < 2 || prev.rows < 2) return kNone;
+    cv::Mat half;
+    cv::resize(prev, half, cv::Size(prev.cols / 2, prev.rows / 2), 0, 0, cv::INTER_AREA);
+    levels_.push_back(half);
+  }
+  return levels_[static_cast<std::size_t>(octave)];
 }
 
 }  // namespace twinsight::detect

@@ -131,7 +131,10 @@ std::vector<LabeledImage> load_torso21_labels(const std::string& yaml_path) {
         const float y2 = v[1][1].as<float>();
         LabeledBox b;
         b.box = cv::Rect2f(std::min(x1, x2), std::min(y1, y2), std::abs(x2 - x1), std::abs(y2 - y1));
-        if (a["concealed"] && a["concealed"].as<bool>()) b.visible_fraction = 0.5;
+        if (a["concealed"] && a["concealed"].as<bool>()) {  // the CSV's `ignore`
+          b.visible_fraction = 0.5;
+          b.label = BoxLabel::kIgnore;
+        }
         li.robots.push_back(b);
       }
     }

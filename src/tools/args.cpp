@@ -82,6 +82,11 @@ std::vector<std::string> ArgReader::values() {
   return out;
 }
 
+std::optional<std::string> ArgReader::optional_value() {
+  if (i_ + 1 >= argc_ || argv_[i_ + 1][0] == '-') return std::nullopt;
+  return std::string(argv_[++i_]);
+}
+
 double ArgReader::real(double min, double max) {
   const std::string v = value();
   return parse_real(arg_, v, min, max);

@@ -98,6 +98,10 @@ int cmd_bench(int argc, char** argv) {
     auto made = detect::Detector::create(cfg.detector);
     if (auto* st = std::get_if<Status>(&made)) throw std::runtime_error(st->message);
     const detect::Detector& ours = std::get<detect::Detector>(made);
+    if (const std::string w = detect::clamp_warning("detector.min_window_h_px", ours.min_window_h_clamp());
+        !w.empty()) {
+      std::fprintf(stderr, "twinsight bench: warning: %s\n", w.c_str());
+    }
     const DetectorRun a = run_detector(ours, frames, seq);
     std::printf("| detector | median ms/frame | p90 ms | recall | FP/1000 frames |\n|---|---|---|---|---|\n");
     std::printf("| cascade (ours) | %.2f | %.2f | %.3f | %.1f |\n", median(a.ms), percentile(a.ms, 0.9),
@@ -105,6 +109,10 @@ int cmd_bench(int argc, char** argv) {
     auto base_model = detect::load_baseline(resolve_data_path(baseline_path));
     if (auto* bm = std::get_if<detect::BaselineModel>(&base_model)) {
       const detect::BaselineDetector base(*bm, cfg.detector);
+      if (const std::string w = detect::clamp_warning("detector.min_window_h_px", base.min_window_h_clamp());
+          !w.empty()) {
+        std::fprintf(stderr, "twinsight bench: warning: %s (baseline)\n", w.c_str());
+      }
       const DetectorRun b = run_detector(base, frames, seq);
       std::printf("| OpenCV HOG+SVM baseline | %.2f | %.2f | %.3f | %.1f |\n", median(b.ms),
                   percentile(b.ms, 0.9), b.table.detection_rate(), b.table.fp_per_1000_frames());

@@ -80,9 +80,9 @@ int cmd_train_detector(int argc, char** argv) {
     } else if (a.is("--torso21")) {
       torsos.push_back(a.value());
     } else if (a.is("--synthetic")) {
-      synthetic = a.integer<int>();
+      synthetic = a.integer<int>(0);
     } else if (a.is("--frame-step")) {
-      frame_step = a.integer<int>();
+      frame_step = a.integer<int>(1);
     } else if (a.is("--out")) {
       out = a.value();
     } else if (a.is("--baseline-out")) {
@@ -94,11 +94,11 @@ int cmd_train_detector(int argc, char** argv) {
     } else if (a.is("--negatives")) {
       cfg.negatives = a.integer<int>(10);
     } else if (a.is("--max-weak")) {
-      cfg.max_weak_per_stage = a.integer<int>();
+      cfg.max_weak_per_stage = a.integer<int>(1);
     } else if (a.is("--min-neg-h")) {
-      cfg.min_negative_window_h_px = a.integer<int>();
+      cfg.min_negative_window_h_px = a.integer<int>(1);
     } else if (a.is("--max-neg-h")) {
-      cfg.max_negative_window_h_px = a.integer<int>();
+      cfg.max_negative_window_h_px = a.integer<int>(1);
     } else if (a.is("--max-mining-windows")) {
       cfg.max_mining_windows = a.integer<std::int64_t>(1);
     } else if (a.is("--stage-threshold")) {
@@ -126,7 +126,7 @@ int cmd_train_detector(int argc, char** argv) {
   });
   if (read != ArgsRead::kRun) return exit_code(read);
   if (out.empty()) return usage_error(command, "--out MODEL.yml is required");
-  if (const std::string w = clamp_warning("--min-neg-h", mining_min_window_h(cfg), cfg.window_h_px);
+  if (const std::string w = clamp_warning("--min-neg-h", mining_min_window_h(cfg));
       !w.empty()) {
     std::fprintf(stderr, "train-detector: warning: %s for hard-negative mining\n", w.c_str());
   }

@@ -108,6 +108,79 @@ TEST_F(TrainedCascade, DetectsRobotsInHeldOutScenes) {
   EXPECT_LE(false_pos, total) << false_pos << " false positives";
 }
 
+// Robots found at IoU >= 0.5 (one detection each) in `scenes` by `det`.
+int robots_found(const Detector& det, const std::vector<LabeledImage>& scenes, int& total) {
+  int found = 0;
+  total = 0;
+  for (const LabeledImage& li : scenes) {
+    std::vector<Observation> obs;
+    det.detect(li.bgr, obs);
+    std::vector<char> matched(obs.size(), 0);
+    for (const LabeledBox& b : li.robots) {
+      if (b.label != BoxLabel::kRobot) continue;
+      ++total;
+      for (std::size_t i = 0; i < obs.size(); ++i) {
+        if (!matched[i] && box_iou(obs[i].box, b.box) >= 0.5F) {
+          matched[i] = 1;
+          ++found;
+          break;
+        }
+      }
+    }
+  }
+  return found;
+}
+
+TEST_F(TrainedCascade, UpscaledOctaveFindsRobotsBelowTheSmallestWindow) {
+  // Robots of 22..28 px: under the model's smallest box (0.8 x 64 px window -> 41.6 px box
+  // for a 52 px box in the window), so without the 2x octave no window fits them at IoU 0.5.
+  std::vector<LabeledImage> scenes;
+  SynthOptions o;
+  o.size = {320, 240};
+  o.robots = 3;
+  o.min_h_px = 22;
+  o.max_h_px = 28;
+  for (int i = 0; i < 12; ++i) scenes.push_back(make_synth_scene(95000 + i, o));
+  DetectorConfig dc;
+  dc.min_window_h_px = 26.0;
+  dc.max_window_h_px = 200;
+  dc.refine_stages = 1;
+  dc.upscale_octave = UpscaleOctave::kOff;
+  const Detector off(result_->model, dc);
+  EXPECT_TRUE(off.min_window_h_clamp().raised());
+  int total = 0;
+  EXPECT_EQ(robots_found(off, scenes, total), 0);
+  dc.upscale_octave = UpscaleOctave::kOn;
+  const Detector on(result_->model, dc);
+  EXPECT_FALSE(on.min_window_h_clamp().raised());
+  const int found = robots_found(on, scenes, total);
+  EXPECT_GE(found, total * 6 / 10) << found << " of " << total;
+}
+
+TEST_F(TrainedCascade, UpscaledOctaveChangesNothingAboveTheSmallestWindow) {
+  // The daemon's min_window_h_px (104) is above 0.8 x 64: the 2x octave is never scanned.
+  DetectorConfig dc;
+  dc.min_window_h_px = 52.0;
+  dc.max_window_h_px = 200;
+  dc.min_neighbors = 1;
+  dc.upscale_octave = UpscaleOctave::kOff;
+  const Detector off(result_->model, dc);
+  dc.upscale_octave = UpscaleOctave::kOn;
+  const Detector on(result_->model, dc);
+  for (const LabeledImage& li : synth_set(7100, 3)) {
+    std::vector<RawHit> a;
+    std::vector<RawHit> b;
+    off.detect_raw(li.bgr, a);
+    on.detect_raw(li.bgr, b);
+    EXPECT_EQ(off.last_window_count(), on.last_window_count());
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].box, b[i].box);
+      EXPECT_EQ(a[i].margin, b[i].margin);
+    }
+  }
+}
+
 TEST_F(TrainedCascade, SaveLoadRoundTripGivesIdenticalScores) {
   const std::string path = temp_path("model.yml");
   ASSERT_TRUE(save_cascade(result_->model, path).is_ok());

@@ -87,6 +87,8 @@ TEST(LabelsTest, ReadsTorso21Annotations) {
   EXPECT_EQ(v[0].robots[0].box, cv::Rect2f(20, 40, 30, 100));
   EXPECT_DOUBLE_EQ(v[0].robots[0].visible_fraction, 1.0);
   EXPECT_DOUBLE_EQ(v[0].robots[1].visible_fraction, 0.5);
+  EXPECT_EQ(v[0].robots[0].label, BoxLabel::kRobot);
+  EXPECT_EQ(v[0].robots[1].label, BoxLabel::kIgnore);  // concealed: the CSV's ignore
   EXPECT_TRUE(v[1].robots.empty());
   std::ofstream(d / "bad.yaml") << "images:\n  a.png:\n    annotations:\n    - {type: robot, vector: [1, 2]}\n";
   EXPECT_THROW(load_torso21_labels((d / "bad.yaml").string()), std::runtime_error);

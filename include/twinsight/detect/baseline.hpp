@@ -34,8 +34,13 @@ std::variant<BaselineModel, Status> load_baseline(const std::string& path);
 
 class BaselineDetector {
  public:
-  /// Uses cfg's scale range, scale factor, stride, ROI and grouping.
+  /// Uses cfg's scale range, scale factor, stride, ROI and grouping (no upscaled octave).
   BaselineDetector(const BaselineModel& model, DetectorConfig cfg);
+  /// cfg.min_window_h_px against the baseline's smallest window (its window height:
+  /// detectMultiScale does not shrink the window): detect() scans from used_px.
+  [[nodiscard]] WindowHeightClamp min_window_h_clamp() const {
+    return clamp_min_window_h(cfg_.min_window_h_px, model_.window_h_px, 1.0);
+  }
   void detect(const cv::Mat& bgr, std::vector<Observation>& out) const;
   /// SVM decision value of one window-size grey crop.
   [[nodiscard]] float score_crop(const cv::Mat& grey_window) const;

@@ -20,20 +20,36 @@ constexpr int kCascadeFormatVersion = 1;
 /// at 2^-k, scanned with window scales in [kMinWindowScale, 2 kMinWindowScale).
 constexpr double kMinWindowScale = 0.8;
 
-/// A requested smallest window height against a model's smallest scale (kMinWindowScale x its
-/// window height): scans start at used_px. Plain data.
+/// Whether a scan adds an octave of the image upscaled 2x (bilinear) below octave 0, for
+/// windows smaller than kMinWindowScale x the base window (docs/detector.md, "Upscaled octave").
+enum class UpscaleOctave : std::uint8_t {
+  kOff,  ///< Octaves 0, 1, ...: the smallest window is kMinWindowScale x the base window.
+  kOn,   ///< Octave -1 (2x) too: windows down to kMinWindowScale / 2 x the base window.
+};
+
+/// The smallest window height, relative to the base window, that a scan reaches.
+inline double min_window_scale(UpscaleOctave up) {
+  return up == UpscaleOctave::kOn ? 0.5 * kMinWindowScale : kMinWindowScale;
+}
+
+/// A requested smallest window height against the smallest window a scan reaches
+/// (min_scale x the base window height): scans start at used_px. Plain data.
 struct WindowHeightClamp {
   double given_px = 0.0;  ///< As configured or given on the command line.
-  double used_px = 0.0;   ///< max(given_px, kMinWindowScale x window_h_px).
+  double used_px = 0.0;   ///< max(given_px, min_scale x window_h_px).
+  double min_scale = kMinWindowScale;
+  int window_h_px = 0;    ///< The model's base window height.
   [[nodiscard]] bool raised() const { return used_px > given_px; }
 };
 
-/// The clamp every scan of a model with base window height `window_h_px` applies.
-WindowHeightClamp clamp_min_window_h(double given_px, int window_h_px);
+/// The clamp a scan of a model with base window height `window_h_px` applies; the
+/// smallest window is `min_scale` x window_h_px (kMinWindowScale, or min_window_scale()).
+WindowHeightClamp clamp_min_window_h(double given_px, int window_h_px,
+                                     double min_scale = kMinWindowScale);
 
-/// "FLAG GIVEN is below the smallest window height the model scans (0.8 x its WINDOW px
+/// "FLAG GIVEN is below the smallest window height the model scans (S x its WINDOW px
 /// window): using USED px"; empty when nothing was raised. For the caller to print.
-std::string clamp_warning(const std::string& flag, const WindowHeightClamp& c, int window_h_px);
+std::string clamp_warning(const std::string& flag, const WindowHeightClamp& c);
 
 /// Octave and in-octave window scale for a window `rel` times the base window.
 inline void octave_of(double rel, int& octave, double& scale) {
@@ -43,6 +59,18 @@ inline void octave_of(double rel, int& octave, double& scale) {
     scale *= 0.5;
     ++octave;
   }
+}
+
+/// As octave_of(), and with the upscaled octave on, a window under kMinWindowScale x the base
+/// window goes to octave -1 (the image at 2x) with scale 2 rel: every scale stays in
+/// [kMinWindowScale, 2 kMinWindowScale) for rel >= min_window_scale(kOn).
+inline void octave_of(double rel, UpscaleOctave up, int& octave, double& scale) {
+  if (up == UpscaleOctave::kOn && rel < kMinWindowScale - 1e-9) {
+    octave = -1;
+    scale = 2.0 * rel;
+    return;
+  }
+  octave_of(rel, octave, scale);
 }
 
 enum class WeakKind : std::uint8_t {

@@ -36,10 +36,15 @@ struct DetectorConfig {
   double nms_iou = 0.4;            ///< Windows grouped / boxes suppressed above this IoU.
   int min_neighbors = 2;           ///< Raw windows needed for a detection.
   double min_score = 0.0;          ///< Detections with a lower score are dropped.
+  /// kOn: windows below kMinWindowScale x the model's window (51.2 px for the shipped 64 px
+  /// window) are scanned on the image upscaled 2x, down to half that; kOff: min_window_h_px is
+  /// raised to it (min_window_h_clamp()). No effect while min_window_h_px >= 51.2.
+  UpscaleOctave upscale_octave = UpscaleOctave::kOn;
 };
 
 /// detector: { model_path, min_window_h_px, max_window_h_px, scale_factor,
-/// stride_px, coarse_stride_px, refine_stages, roi_v_min_px, roi_px: [x,y,w,h], nms_iou, min_neighbors, min_score }
+/// stride_px, coarse_stride_px, refine_stages, roi_v_min_px, roi_px: [x,y,w,h], nms_iou, min_neighbors,
+/// min_score, upscale_octave: none | 2x }
 DetectorConfig parse_detector_config(const config::Map& m);
 
 /// The model shipped with twinsight: models/detector.yml under data_layout().data_dir
@@ -74,9 +79,11 @@ class Detector {
 
   [[nodiscard]] const CascadeModel& model() const { return model_; }
   [[nodiscard]] const DetectorConfig& config() const { return cfg_; }
-  /// config().min_window_h_px against the model's smallest scale: detect() scans from used_px.
+  /// config().min_window_h_px against the smallest window the scan reaches (with or without
+  /// the upscaled octave): detect() scans from used_px.
   [[nodiscard]] WindowHeightClamp min_window_h_clamp() const {
-    return clamp_min_window_h(cfg_.min_window_h_px, model_.window_h_px);
+    return clamp_min_window_h(cfg_.min_window_h_px, model_.window_h_px,
+                              min_window_scale(cfg_.upscale_octave));
   }
   /// Windows evaluated by the last detect call (for benchmarks).
   [[nodiscard]] long long last_window_count() const { return last_windows_; }
@@ -85,7 +92,12 @@ class Detector {
   CascadeModel model_;
   DetectorConfig cfg_;
   mutable cv::Mat grey_;
-  mutable std::vector<cv::Mat> levels_;
+  /// The pyramid level of `octave` (-1: the 2x upscale), built on first use; empty when the
+  /// level would be smaller than 2 x 2.
+  const cv::Mat& level(int octave) const;
+
+  mutable std::vector<cv::Mat> levels_;  ///< levels_[k]: the image halved k times.
+  mutable cv::Mat upscaled_;             ///< The image at 2x (octave -1), when scanned.
   mutable IntegralHog hog_;
   mutable std::vector<std::uint8_t> pass_;  ///< Coarse grid: passed refine_stages.
   mutable long long last_windows_ = 0;

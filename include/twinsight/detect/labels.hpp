@@ -59,7 +59,8 @@ std::vector<HeadingLabel> load_csv_heading_labels(const std::string& csv_path);
 
 /// TORSO-21 `annotations.yaml`: images: {name: {annotations: [{type: robot,
 /// vector: [[x1,y1],[x2,y2]], in_image, concealed, ...}]}}; other types ignored;
-/// concealed robots get visible_fraction 0.5; images relative to the file's folder.
+/// concealed robots are `ignore` boxes (BoxLabel::kIgnore, visible_fraction 0.5); images
+/// relative to the file's folder.
 std::vector<LabeledImage> load_torso21_labels(const std::string& yaml_path);
 
 /// Every `frame_step`-th frame of a sequence folder that has an image file,

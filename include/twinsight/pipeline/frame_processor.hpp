@@ -89,6 +89,12 @@ class FrameProcessor {
   void process(const cv::Mat& bgr, TimeNs stamp, const ident::HeadingLookup& headings,
                FrameOutput& out);
 
+  /// detector.min_window_h_px against the smallest window the detector scans (raised():
+  /// the scan starts higher; callers report it at start-up).
+  [[nodiscard]] detect::WindowHeightClamp min_window_h_clamp() const {
+    return detector_->min_window_h_clamp();
+  }
+
   // The steps, in order, for callers that time or skip them separately.
   /// The detector, then the size gate (detect::judge_box_size with the current camera
   /// pose): boxes too short or too tall for where they stand are dropped and counted.

@@ -24,6 +24,7 @@
 #include <functional>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -68,6 +69,9 @@ class ArgReader {
   /// A flag taking several values ("--image A.png B.png"): value(), then every following
   /// argument up to the next one starting with '-' (a file named "-x" can come first only).
   std::vector<std::string> values();
+  /// A flag with an optional value ("--eval" or "--eval LABELS.csv"): the next argument
+  /// when there is one that does not start with '-', else nothing (none consumed).
+  std::optional<std::string> optional_value();
   /// value() as an integer of type T in [min, max] (parse_integer / parse_unsigned).
   template <std::integral T>
   T integer(T min = std::numeric_limits<T>::min(), T max = std::numeric_limits<T>::max()) {
