@@ -5,7 +5,8 @@
 // (eval/detection_match.hpp), or with --eval LABELS.csv against labelled photos
 // (recall, precision, AP at IoU 0.5, ignore boxes honoured: eval/photo_score.hpp).
 // --errors lists each miss and false positive. On photos the smallest window
-// defaults to the one of a kPhotoMinBoxHPx robot box (said on stderr).
+// defaults to the one of a kPhotoMinBoxHPx robot box and the scale step to
+// kPhotoScaleFactor (said on stderr).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -63,8 +64,11 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-/// On photos, robots from this box height are looked for unless a smallest window is given.
+/// On photos, robots from this box height are looked for unless a smallest window is given ...
 constexpr double kPhotoMinBoxHPx = 24.0;
+/// ... with this ratio between window heights unless one is given (docs/detector.md,
+/// "Small robots on photos": 1.2 misses more of the 24-40 px robots).
+constexpr double kPhotoScaleFactor = 1.1;
 
 /// The smallest window height that finds robot boxes of kPhotoMinBoxHPx with `m`.
 double photo_min_window_h(const detect::CascadeModel& m) {
@@ -148,6 +152,7 @@ int cmd_detect(int argc, char** argv) {
   DetectorConfig dc;
   std::string min_h_flag = "detector.min_window_h_px";          // where the value came from
   bool min_h_given = false;                                     // by --min-h or --config
+  bool scale_given = false;                                     // by --scale or --config
   std::vector<std::function<void(DetectorConfig&)>> overrides;  // flags over --config's keys
   const CommandInfo command{"twinsight detect", detect_usage};
   const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
@@ -189,6 +194,7 @@ int cmd_detect(int argc, char** argv) {
     } else if (a.is("--max-h")) {
       overrides.push_back([v = a.real(8.0, 10000.0)](DetectorConfig& c) { c.max_window_h_px = v; });
     } else if (a.is("--scale")) {
+      scale_given = true;
       overrides.push_back([v = a.real(1.01, 4.0)](DetectorConfig& c) { c.scale_factor = v; });
     } else if (a.is("--stride")) {
       overrides.push_back([v = a.integer<int>(1, 64)](DetectorConfig& c) { c.stride_px = v; });
@@ -220,6 +226,7 @@ int cmd_detect(int argc, char** argv) {
     if (!config_path.empty()) {
       const config::Map m = config::Map::load_file(config_path);
       min_h_given = min_h_given || m.has("min_window_h_px");
+      scale_given = scale_given || m.has("scale_factor");
       dc = parse_detector_config(m);
     }
   } catch (const std::exception& e) {
@@ -248,12 +255,18 @@ int cmd_detect(int argc, char** argv) {
       }
       if (photos && !min_h_given) {
         dc.min_window_h_px = photo_min_window_h(std::get<Detector>(d).model());
+        min_h_flag = "the photos' smallest window";
         std::fprintf(stderr,
                      "twinsight detect: photos: smallest window %.1f px (robot boxes from %.0f px;"
                      " --min-h sets another)\n",
                      dc.min_window_h_px, kPhotoMinBoxHPx);
-        d = Detector(std::get<Detector>(d).model(), dc);
       }
+      if (photos && !scale_given) {
+        dc.scale_factor = kPhotoScaleFactor;
+        std::fprintf(stderr, "twinsight detect: photos: scale step %.2f (--scale sets another)\n",
+                     dc.scale_factor);
+      }
+      if (photos) d = Detector(std::get<Detector>(d).model(), dc);
       cascade = std::make_unique<Detector>(std::move(std::get<Detector>(d)));
       if (const std::string w = clamp_warning(min_h_flag, cascade->min_window_h_clamp()); !w.empty()) {
         std::fprintf(stderr, "twinsight detect: warning: %s\n", w.c_str());

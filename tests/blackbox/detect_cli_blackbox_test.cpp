@@ -1,6 +1,6 @@
 // `twinsight detect`, black-box: several images after one --image, the warning when
 // --min-h is below what the model scans, and --eval LABELS.csv on labelled photos
-// (sim renders at half size, labels from their gt.csv) with ignore boxes honoured.
+// (sim renders at 320x180, labels from their gt.csv) with ignore boxes honoured.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -92,8 +92,8 @@ std::string labels_of(const std::string& seq, const std::vector<int>& frames,
 
 TEST_F(DetectCliBlackbox, EvalScoresLabelledPhotosAndHonoursIgnoreBoxes) {
   const std::string seq = (dir_ / "seq").string();
-  Proc sim({TWINSIGHT_CLI_PATH, "sim", "--random", "--seed", "200301", "--frames", "6", "--every",
-            "2", "--size", "640x360", "--out", seq});
+  Proc sim({TWINSIGHT_CLI_PATH, "sim", "--random", "--seed", "200401", "--frames", "6", "--every",
+            "2", "--size", "320x180", "--out", seq});
   ASSERT_EQ(sim.wait_exit(180), 0) << sim.output();
   std::ofstream(seq + "/labels.csv") << labels_of(seq, {0, 2, 4}, "robot");
   std::ofstream(seq + "/ignored.csv") << labels_of(seq, {0, 2, 4}, "ignore");
