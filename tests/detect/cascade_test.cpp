@@ -18,14 +18,16 @@
 namespace twinsight::detect {
 namespace {
 
-std::vector<LabeledImage> synth_set(std::uint64_t first_seed, int n) {
+// `n` 320 x 240 scenes; robots `min_h_px`..`max_h_px` high (default: the training sizes).
+std::vector<LabeledImage> synth_set(std::uint64_t first_seed, int n, int robots = 2, int fallen = 1,
+                                    int min_h_px = 60, int max_h_px = 110) {
   std::vector<LabeledImage> v;
   SynthOptions o;
   o.size = {320, 240};
-  o.robots = 2;
-  o.fallen = 1;
-  o.min_h_px = 60;
-  o.max_h_px = 110;
+  o.robots = robots;
+  o.fallen = fallen;
+  o.min_h_px = min_h_px;
+  o.max_h_px = max_h_px;
   for (int i = 0; i < n; ++i) v.push_back(make_synth_scene(first_seed + i, o));
   return v;
 }
@@ -76,18 +78,14 @@ TEST_F(TrainedCascade, EveryStageMeetsItsTargetsOnTheTrainingSet) {
   EXPECT_EQ(result_->model.metadata.at("seed"), "5");
 }
 
-TEST_F(TrainedCascade, DetectsRobotsInHeldOutScenes) {
-  DetectorConfig dc;
-  dc.min_window_h_px = 64;
-  dc.max_window_h_px = 200;
-  // The coarse screen runs 1 of the 3 stages (the shipped models: 3 of 20); screening
-  // with all 3 would make it the whole cascade on a coarse grid.
-  dc.refine_stages = 1;
-  const Detector det(result_->model, dc);
+// Robots found at IoU >= 0.5 (one detection each) in `scenes` by `det`; `total` robots,
+// `false_pos` detections that found none.
+int robots_found(const Detector& det, const std::vector<LabeledImage>& scenes, int& total,
+                 int& false_pos) {
   int found = 0;
-  int total = 0;
-  int false_pos = 0;
-  for (const LabeledImage& li : synth_set(90000, 10)) {
+  total = 0;
+  false_pos = 0;
+  for (const LabeledImage& li : scenes) {
     std::vector<Observation> obs;
     det.detect(li.bgr, obs);
     std::vector<char> matched(obs.size(), 0);
@@ -104,81 +102,75 @@ TEST_F(TrainedCascade, DetectsRobotsInHeldOutScenes) {
     }
     for (char m : matched) false_pos += m ? 0 : 1;
   }
+  return found;
+}
+
+TEST_F(TrainedCascade, DetectsRobotsInHeldOutScenes) {
+  DetectorConfig dc;
+  dc.min_window_h_px = 64;
+  dc.max_window_h_px = 200;
+  // The coarse screen runs 1 of the 3 stages (the shipped models: 3 of 20); screening
+  // with all 3 would make it the whole cascade on a coarse grid.
+  dc.refine_stages = 1;
+  const Detector det(result_->model, dc);
+  int total = 0;
+  int false_pos = 0;
+  const int found = robots_found(det, synth_set(90000, 10), total, false_pos);
   EXPECT_GE(found, total * 7 / 10) << found << " of " << total;
   EXPECT_LE(false_pos, total) << false_pos << " false positives";
 }
 
-// Robots found at IoU >= 0.5 (one detection each) in `scenes` by `det`.
-int robots_found(const Detector& det, const std::vector<LabeledImage>& scenes, int& total) {
-  int found = 0;
-  total = 0;
+// `a` and `b` evaluate as many windows and accept the same ones, with the same margins.
+void expect_same_raw_hits(const Detector& a, const Detector& b, const std::vector<LabeledImage>& scenes) {
   for (const LabeledImage& li : scenes) {
-    std::vector<Observation> obs;
-    det.detect(li.bgr, obs);
-    std::vector<char> matched(obs.size(), 0);
-    for (const LabeledBox& b : li.robots) {
-      if (b.label != BoxLabel::kRobot) continue;
-      ++total;
-      for (std::size_t i = 0; i < obs.size(); ++i) {
-        if (!matched[i] && box_iou(obs[i].box, b.box) >= 0.5F) {
-          matched[i] = 1;
-          ++found;
-          break;
-        }
-      }
+    std::vector<RawHit> ha;
+    std::vector<RawHit> hb;
+    a.detect_raw(li.bgr, ha);
+    b.detect_raw(li.bgr, hb);
+    EXPECT_EQ(a.last_window_count(), b.last_window_count());
+    ASSERT_EQ(ha.size(), hb.size());
+    for (std::size_t i = 0; i < ha.size(); ++i) {
+      EXPECT_EQ(ha[i].margin, hb[i].margin);
+      EXPECT_EQ(ha[i].box, hb[i].box);
     }
   }
-  return found;
+}
+
+// Windows from min_h_px to 200 px, with or without the upscaled octave.
+DetectorConfig scan_from(double min_h_px, UpscaleOctave up) {
+  DetectorConfig dc;
+  dc.min_window_h_px = min_h_px;
+  dc.max_window_h_px = 200;
+  dc.upscale_octave = up;
+  return dc;
 }
 
 TEST_F(TrainedCascade, UpscaledOctaveFindsRobotsBelowTheSmallestWindow) {
   // Robots of 22..28 px: under the model's smallest box (0.8 x 64 px window -> 41.6 px box
   // for a 52 px box in the window), so without the 2x octave no window fits them at IoU 0.5.
-  std::vector<LabeledImage> scenes;
-  SynthOptions o;
-  o.size = {320, 240};
-  o.robots = 3;
-  o.min_h_px = 22;
-  o.max_h_px = 28;
-  for (int i = 0; i < 12; ++i) scenes.push_back(make_synth_scene(95000 + i, o));
-  DetectorConfig dc;
-  dc.min_window_h_px = 26.0;
-  dc.max_window_h_px = 200;
+  const std::vector<LabeledImage> scenes = synth_set(95000, 12, 3, 0, 22, 28);
+  DetectorConfig dc = scan_from(26.0, UpscaleOctave::kOff);
   dc.refine_stages = 1;
-  dc.upscale_octave = UpscaleOctave::kOff;
   const Detector off(result_->model, dc);
   EXPECT_TRUE(off.min_window_h_clamp().raised());
   int total = 0;
-  EXPECT_EQ(robots_found(off, scenes, total), 0);
+  int false_pos = 0;
+  EXPECT_EQ(robots_found(off, scenes, total, false_pos), 0);
   dc.upscale_octave = UpscaleOctave::kOn;
   const Detector on(result_->model, dc);
   EXPECT_FALSE(on.min_window_h_clamp().raised());
-  const int found = robots_found(on, scenes, total);
+  const int found = robots_found(on, scenes, total, false_pos);
   EXPECT_GE(found, total * 6 / 10) << found << " of " << total;
 }
 
 TEST_F(TrainedCascade, UpscaledOctaveChangesNothingAboveTheSmallestWindow) {
   // The daemon's min_window_h_px (104) is above 0.8 x 64: the 2x octave is never scanned.
-  DetectorConfig dc;
-  dc.min_window_h_px = 52.0;
-  dc.max_window_h_px = 200;
+  DetectorConfig dc = scan_from(52.0, UpscaleOctave::kOff);
   dc.min_neighbors = 1;
-  dc.upscale_octave = UpscaleOctave::kOff;
   const Detector off(result_->model, dc);
   dc.upscale_octave = UpscaleOctave::kOn;
   const Detector on(result_->model, dc);
-  for (const LabeledImage& li : synth_set(7100, 3)) {
-    std::vector<RawHit> a;
-    std::vector<RawHit> b;
-    off.detect_raw(li.bgr, a);
-    on.detect_raw(li.bgr, b);
-    EXPECT_EQ(off.last_window_count(), on.last_window_count());
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      EXPECT_EQ(a[i].box, b[i].box);
-      EXPECT_EQ(a[i].margin, b[i].margin);
-    }
-  }
+  expect_same_raw_hits(off, on, synth_set(7100, 3));
 }
 
 TEST_F(TrainedCascade, SaveLoadRoundTripGivesIdenticalScores) {
@@ -196,17 +188,7 @@ TEST_F(TrainedCascade, SaveLoadRoundTripGivesIdenticalScores) {
   dc.min_neighbors = 1;
   const Detector a(result_->model, dc);
   const Detector b(m2, dc);
-  for (const LabeledImage& li : synth_set(7000, 3)) {
-    std::vector<RawHit> ha;
-    std::vector<RawHit> hb;
-    a.detect_raw(li.bgr, ha);
-    b.detect_raw(li.bgr, hb);
-    ASSERT_EQ(ha.size(), hb.size());
-    for (std::size_t i = 0; i < ha.size(); ++i) {
-      EXPECT_EQ(ha[i].margin, hb[i].margin);
-      EXPECT_EQ(ha[i].box, hb[i].box);
-    }
-  }
+  expect_same_raw_hits(a, b, synth_set(7000, 3));
   std::filesystem::remove(path);
 }
 
