@@ -251,6 +251,26 @@ TEST_F(Blackbox, RunForFramesStopsAfterExactlyThatManyFrames) {
   EXPECT_NE(p.output().find(" 20 processed,"), std::string::npos) << p.output();
 }
 
+TEST_F(Blackbox, ARaisedSmallestWindowIsLoggedAtStartUp) {
+  const fs::path frames = dir_ / "frames";
+  fs::create_directories(frames);
+  for (int i = 0; i < 3; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%04d.png", i);
+    ASSERT_TRUE(cv::imwrite((frames / name).string(), cv::Mat(60, 80, CV_8UC3, cv::Scalar(i, 9, 90))));
+  }
+  const std::string cfg =
+      write("small.yaml", "source:\n  uri: 'folder:" + frames.string() +
+                              "'\npipeline:\n  consume: oldest\ndetector:\n  min_window_h_px: 20\n");
+  Proc p({TWINSIGHTD_PATH, "--config", cfg, "--run-for-frames", "2"});
+  EXPECT_EQ(p.wait_exit(120), 0) << p.output();
+  // The shipped 64 px window with the upscaled octave reaches 0.4 x 64 = 25.6 px.
+  EXPECT_NE(p.output().find("[warning] detector.min_window_h_px 20 is below the smallest window "
+                            "height the model scans (0.4 x its 64 px window): using 25.6 px"),
+            std::string::npos)
+      << p.output();
+}
+
 TEST_F(Blackbox, RunForSecondsOnTheEmbeddedDefault) {
   // No --config and (normally) no /etc/twinsight/twinsight.yaml: the embedded default.
   if (fs::exists("/etc/twinsight/twinsight.yaml")) GTEST_SKIP() << "/etc config present";
