@@ -229,17 +229,22 @@ TEST_F(Blackbox, VideoFileRunsToTheEndAndExits0) {
   EXPECT_NE(p.output().find("45 frames captured"), std::string::npos) << p.output();
 }
 
+// `n` 80 x 60 PNG frames 0000.png, ... in `folder`; the folder, or empty when one cannot be written.
+fs::path write_frames(const fs::path& folder, int n) {
+  fs::create_directories(folder);
+  for (int i = 0; i < n; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%04d.png", i);
+    if (!cv::imwrite((folder / name).string(), cv::Mat(60, 80, CV_8UC3, cv::Scalar(i, 9, 90)))) return {};
+  }
+  return folder;
+}
+
 TEST_F(Blackbox, RunForFramesStopsAfterExactlyThatManyFrames) {
   // A folder of 45 frames that would loop forever (on_end: reopen); the pipeline takes every
   // frame (consume: oldest), so the stop is at frame 20 whatever the machine's speed.
-  const fs::path frames = dir_ / "frames";
-  fs::create_directories(frames);
-  for (int i = 0; i < 45; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%04d.png", i);
-    ASSERT_TRUE(
-        cv::imwrite((frames / name).string(), cv::Mat(60, 80, CV_8UC3, cv::Scalar(i, 9, 90))));
-  }
+  const fs::path frames = write_frames(dir_ / "frames", 45);
+  ASSERT_FALSE(frames.empty());
   const std::string cfg =
       write("frames.yaml", "source:\n  uri: 'folder:" + frames.string() +
                                "'\n  on_end: reopen\npipeline:\n"
@@ -252,13 +257,8 @@ TEST_F(Blackbox, RunForFramesStopsAfterExactlyThatManyFrames) {
 }
 
 TEST_F(Blackbox, ARaisedSmallestWindowIsLoggedAtStartUp) {
-  const fs::path frames = dir_ / "frames";
-  fs::create_directories(frames);
-  for (int i = 0; i < 3; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%04d.png", i);
-    ASSERT_TRUE(cv::imwrite((frames / name).string(), cv::Mat(60, 80, CV_8UC3, cv::Scalar(i, 9, 90))));
-  }
+  const fs::path frames = write_frames(dir_ / "frames", 3);
+  ASSERT_FALSE(frames.empty());
   const std::string cfg =
       write("small.yaml", "source:\n  uri: 'folder:" + frames.string() +
                               "'\npipeline:\n  consume: oldest\ndetector:\n  min_window_h_px: 20\n");
