@@ -169,7 +169,7 @@ identifier:                   # heading matching (docs/identification.md)
   stream_lag_ms: 300          # a live stream not covering the frame yet counts with its heading this much earlier, ms, [0, 10000]
   evidence_time_constant_s: 3 # long-term heading evidence per tracklet and robot, s, [0, 3600]; 0 off
   bind_confirm_frames: 3      # a new binding must win this many frames in a row, frames, [1, 1000]
-  ambiguity_margin: 0.05      # a new heading binding must beat every rival (robot or tracklet) by this much G, [0, 10]; 0 off
+  ambiguity_margin: 0         # a new heading binding must beat every rival (robot or tracklet) by this much G, [0, 10]; 0 off (0.05 measured: docs/identification.md)
   stale_heading_gate_rad: 1.0 # stale stream: refuse hold/rebind when seen headings differ this much from the last broadcast, rad, [0, pi]
   max_mean_heading_error_rad: 0.6  # heading gate: a pair whose mean seen-vs-broadcast heading error exceeds this is not labelled, rad, [0, pi]
   max_robot_speed_mps: 0.6    # reachability gate: a remembered robot is no tracklet farther than it could have walked since last seen, m/s, [0, 20]; 0 off
