@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "twinsight/foot/lowest_row.hpp"
+#include "twinsight/foot/sole.hpp"
 
 namespace twinsight::foot {
 namespace {
@@ -102,6 +103,11 @@ FootConfig parse_foot_config(const config::Map& m) {
   m.read("exg_rows_down", c.exg_rows_down, 0, 20);
   m.read("exg_grass_below_rows", c.exg_grass_below_rows, 1, 20);
   m.read("exg_line_margin", c.exg_line_margin, 0.0, 255.0);
+  m.read("sole_lowest_row", c.sole_lowest_row);
+  m.read("sole_chroma_fraction", c.sole_chroma_fraction, 0.0, 1.0);
+  m.read("sole_dark_fraction", c.sole_dark_fraction, 0.0, 2.0);
+  m.read("sole_min_row_fraction", c.sole_min_row_fraction, 0.0, 1.0);
+  m.read("sole_thick_fraction", c.sole_thick_fraction, 0.0, 0.5);
   m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
   m.read("min_roi_green_fraction", c.min_roi_green_fraction, 0.0, 1.0);
   if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
@@ -224,39 +230,25 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs) const {
   return refine(bgr, obs, kNone);
 }
 
-FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
-                                const std::vector<cv::Rect2f>& others) const {
-  const cv::Rect2f& box = obs.box;
-  obs.foot_px = box_bottom(box);
-  obs.foot_status = FootStatus::kBoxBottom;
-  if (bgr.empty() || bgr.type() != CV_8UC3 || !(box.width >= 2.0F) || !(box.height >= 2.0F) ||
-      !std::isfinite(box.x) || !std::isfinite(box.y) ||
-      field_.state == FieldColourState::kUnreliable) {
-    return obs.foot_status;
-  }
-  const double mx = cfg_.roi_margin_x_fraction * box.width;
-  const cv::Rect want(cv::Point(static_cast<int>(std::floor(box.x - mx)),
-                                static_cast<int>(std::floor(box.y + box.height * (1.0 - cfg_.roi_up_fraction)))),
-                      cv::Point(static_cast<int>(std::ceil(box.x + box.width + mx)),
-                                static_cast<int>(std::ceil(box.y + box.height * (1.0 + cfg_.roi_down_fraction)))));
-  const cv::Rect roi = want & cv::Rect(0, 0, bgr.cols, bgr.rows);
-  if (roi.width < 3 || roi.height < 3) return obs.foot_status;
+namespace {
 
-  cv::Mat green;
-  green_mask(bgr(roi), green);
-  if (cv::countNonZero(green) < cfg_.min_roi_green_fraction * roi.area()) return obs.foot_status;
-  cv::Mat raw, robot;
-  cv::bitwise_not(green, raw);
-  if (!kernel_.empty()) {
-    cv::morphologyEx(raw, robot, cv::MORPH_OPEN, kernel_);
-  } else {
-    robot = raw;
-  }
-  // Nearer robots (box bottom lower in the image by the margin) in front of
-  // this one.
+// The ROI around a box's bottom (before clipping to the image), pixels.
+cv::Rect wanted_roi(const FootConfig& cfg, const cv::Rect2f& box) {
+  const double mx = cfg.roi_margin_x_fraction * box.width;
+  return {cv::Point(static_cast<int>(std::floor(box.x - mx)),
+                    static_cast<int>(std::floor(box.y + box.height * (1.0 - cfg.roi_up_fraction)))),
+          cv::Point(static_cast<int>(std::ceil(box.x + box.width + mx)),
+                    static_cast<int>(std::ceil(box.y + box.height * (1.0 + cfg.roi_down_fraction))))};
+}
+
+// Pixels (1) of the ROI inside the boxes of nearer robots (bottom lower in
+// the image than this box's by more than the margin), which stand in front
+// of this one; empty when none. Those pixels are cleared in `robot` and `raw`.
+cv::Mat hide_nearer(const FootConfig& cfg, const cv::Rect2f& box, const cv::Rect& roi,
+                    const std::vector<cv::Rect2f>& others, cv::Mat& robot, cv::Mat& raw) {
   const float bottom = box.y + box.height;
-  const auto near_margin = static_cast<float>(cfg_.nearer_margin_fraction * box.height);
-  cv::Mat hidden;  // Pixels of nearer robots' boxes (1), lazily allocated.
+  const auto near_margin = static_cast<float>(cfg.nearer_margin_fraction * box.height);
+  cv::Mat hidden;
   for (const cv::Rect2f& o : others) {
     if (o == box || !(o.y + o.height > bottom + near_margin)) continue;
     const cv::Rect r = cv::Rect(cv::Point(static_cast<int>(std::floor(o.x)) - roi.x,
@@ -271,188 +263,255 @@ FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
       raw(r).setTo(0);
     }
   }
+  return hidden;
+}
 
-  // Keep the robot: components of the non-green mask that reach the top of
-  // the ROI (the legs go on upwards); field lines, the ball or a neighbour's
-  // shadow below the feet do not.
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(robot, labels, stats, centroids, 8, CV_32S);
+// What the steps of refine() share: the ROI's images and the box's columns.
+struct Scan {
+  const FootConfig& cfg;
+  const cv::Rect2f& box;
+  cv::Rect roi;        ///< In the image.
+  cv::Mat bgr;         ///< The ROI of the frame.
+  cv::Mat green, raw;  ///< Green mask; its complement less nearer robots' pixels.
+  cv::Mat robot;       ///< raw, opened.
+  cv::Mat hidden;      ///< Nearer robots' pixels (1), or empty.
+  int bx0 = 0, bx1 = 0;  ///< The box's columns [bx0, bx1) in the ROI.
+};
+
+// A foot found in ROI coordinates.
+struct FootRow {
+  bool found = false;
+  int row = -1;
+  double u = 0.0;
+};
+
+// The sole rule (sole.hpp): the lowest rows of sole pixels in the box's
+// columns, from max_rise_fraction of the box height above its bottom down.
+FootRow sole_foot(const Scan& s) {
+  const int rise = static_cast<int>(std::ceil(s.cfg.max_rise_fraction * s.box.height));
+  const int bottom = static_cast<int>(std::floor(s.box.y + s.box.height)) - s.roi.y;
+  const int r0 = std::clamp(bottom - rise, 0, s.roi.height);
+  SoleParams sp;
+  sp.chroma_fraction = s.cfg.sole_chroma_fraction;
+  sp.dark_fraction = s.cfg.sole_dark_fraction;
+  sp.min_row_fraction = s.cfg.sole_min_row_fraction;
+  sp.thick_fraction = s.cfg.sole_thick_fraction;
+  const GrassLevel grass = grass_level(s.bgr, s.green, s.hidden, 2);
+  const SoleRow sole = find_sole_row(s.bgr, s.hidden, cv::Rect(s.bx0, r0, s.bx1 - s.bx0, s.roi.height - r0),
+                                     grass, s.box.height, sp);
+  if (sole.status != SoleStatus::kFound) return {};
+  return {true, sole.row, sole.u};
+}
+
+// Keep the robot: components of the opened non-green mask that reach the top
+// of the ROI in the box's columns (the legs go on upwards; field lines, the
+// ball or a neighbour's shadow below the feet do not), and, transitively,
+// the parts linked to them across the knee gap. Returns keep[label].
+std::vector<std::uint8_t> keep_robot_parts(const Scan& s, cv::Mat& labels) {
+  cv::Mat stats, centroids;
+  const int n = cv::connectedComponentsWithStats(s.robot, labels, stats, centroids, 8, CV_32S);
   std::vector<std::uint8_t> keep(static_cast<std::size_t>(n), 0);
-  const int bx0 = std::clamp(static_cast<int>(std::floor(box.x)) - roi.x, 0, roi.width);
-  const int bx1 = std::clamp(static_cast<int>(std::ceil(box.x + box.width)) - roi.x, 0, roi.width);
-  if (bx1 - bx0 < 2) return obs.foot_status;
-  const int top_rows = std::max(2, roi.height / 10);
+  const int top_rows = std::max(2, s.roi.height / 10);
   bool any = false;
   for (int l = 1; l < n; ++l) {
     const int x = stats.at<int>(l, cv::CC_STAT_LEFT), w = stats.at<int>(l, cv::CC_STAT_WIDTH);
-    if (stats.at<int>(l, cv::CC_STAT_TOP) < top_rows && x < bx1 && x + w > bx0) {
+    if (stats.at<int>(l, cv::CC_STAT_TOP) < top_rows && x < s.bx1 && x + w > s.bx0) {
       keep[static_cast<std::size_t>(l)] = 1;
       any = true;
     }
   }
   if (!any) std::fill(keep.begin() + 1, keep.end(), 1);
   // A standing robot's shins are cut off from its thighs by a thin green gap
-  // at the knee: also keep, transitively, components that start at most
-  // `gap` rows below a kept one and overlap it horizontally. A field line or
-  // the ball below the feet lies farther below (or is caught by the margin
-  // test below).
-  const int gap = std::max(2, static_cast<int>(std::lround(cfg_.knee_gap_fraction * box.height)));
+  // at the knee: parts at most `gap` rows below kept ones are kept too.
+  const int gap = std::max(2, static_cast<int>(std::lround(s.cfg.knee_gap_fraction * s.box.height)));
   const int min_part_rows =
-      static_cast<int>(std::lround(cfg_.knee_part_min_height_fraction * box.height));
+      static_cast<int>(std::lround(s.cfg.knee_part_min_height_fraction * s.box.height));
   for (bool grew = any; grew;) {
     grew = false;
     for (int l = 1; l < n; ++l) {
       if (keep[static_cast<std::size_t>(l)] != 0) continue;
       const int x = stats.at<int>(l, cv::CC_STAT_LEFT), w = stats.at<int>(l, cv::CC_STAT_WIDTH);
-      const int top = stats.at<int>(l, cv::CC_STAT_TOP);
-      if (!(x < bx1 && x + w > bx0)) continue;
+      const int top = stats.at<int>(l, cv::CC_STAT_TOP), h = stats.at<int>(l, cv::CC_STAT_HEIGHT);
       // A shin (with its foot) is tall; a field line a little below the
       // soles is a thin band.
-      if (stats.at<int>(l, cv::CC_STAT_HEIGHT) < min_part_rows) continue;
-      if (cfg_.knee_link_below) {
-        // The part must lie straight under kept pixels somewhere (at most
-        // `gap` green rows between, same column): a shin under its thigh.
-        // An object that only overlaps the legs' bounding box (clutter
-        // beside and below the feet) does not.
-        if (under_kept(labels, keep, l, x, top, w, stats.at<int>(l, cv::CC_STAT_HEIGHT), gap)) {
-          keep[static_cast<std::size_t>(l)] = 1;
-          grew = true;
+      if (!(x < s.bx1 && x + w > s.bx0) || h < min_part_rows) continue;
+      bool link = false;
+      if (s.cfg.knee_link_below) {
+        // Straight under kept pixels somewhere: a shin under its thigh, not
+        // clutter that only overlaps the legs' bounding box.
+        link = under_kept(labels, keep, l, x, top, w, h, gap);
+      } else {
+        for (int k = 1; k < n && !link; ++k) {
+          if (keep[static_cast<std::size_t>(k)] == 0) continue;
+          const int kx = stats.at<int>(k, cv::CC_STAT_LEFT), kw = stats.at<int>(k, cv::CC_STAT_WIDTH);
+          const int ktop = stats.at<int>(k, cv::CC_STAT_TOP);
+          const int kbottom = ktop + stats.at<int>(k, cv::CC_STAT_HEIGHT);
+          link = top >= ktop && top <= kbottom + gap && x < kx + kw && x + w > kx;
         }
-        continue;
       }
-      for (int k = 1; k < n; ++k) {
-        if (keep[static_cast<std::size_t>(k)] == 0) continue;
-        const int kx = stats.at<int>(k, cv::CC_STAT_LEFT), kw = stats.at<int>(k, cv::CC_STAT_WIDTH);
-        const int kbottom = stats.at<int>(k, cv::CC_STAT_TOP) + stats.at<int>(k, cv::CC_STAT_HEIGHT);
-        if (top >= stats.at<int>(k, cv::CC_STAT_TOP) && top <= kbottom + gap && x < kx + kw &&
-            x + w > kx) {
-          keep[static_cast<std::size_t>(l)] = 1;
-          grew = true;
-          break;
-        }
+      if (link) {
+        keep[static_cast<std::size_t>(l)] = 1;
+        grew = true;
       }
     }
   }
+  return keep;
+}
 
-  // The robot pixels a row needs: a fraction of the box width that is not
-  // hidden by a nearer robot's box in that row.
-  const auto need_in_row = [&](int r) {
-    int visible = bx1 - bx0;
-    if (!hidden.empty()) {
-      const auto* h = hidden.ptr<std::uint8_t>(r);
-      for (int c = bx0; c < bx1; ++c) visible -= h[c];
-    }
-    return std::max(2, static_cast<int>(std::lround(cfg_.min_row_fraction * visible)));
-  };
-  const int margin_cols = roi.width - (bx1 - bx0);
+// The opening eats the thin tip of a slanted sole: from the robot row `r`
+// (kept columns [lo, hi]), the raw mask is followed up to morph_kernel_px rows
+// further down. Updates row, u (u_from_lowest_row) and [lo, hi].
+void follow_sole_tip(const Scan& s, int overhang, int& row, double& u, int& lo, int& hi) {
+  const int r = row;
+  for (int rr = r + 1; rr < s.roi.height && rr <= r + s.cfg.morph_kernel_px; ++rr) {
+    const RowSpan span = row_span(s.raw, rr, lo, hi, overhang);
+    if (span.count == 0) break;
+    row = rr;
+    if (s.cfg.u_from_lowest_row) u = span.sum_u / span.count;
+    lo = span.lo;
+    hi = span.hi;
+  }
+}
+
+// Whether raw pixels go on mark_tail_fraction of the box height below the
+// followed rows ending at `row` (columns [lo, hi]): a field mark touching the
+// sole (a slanted sole's tip ends within a few rows).
+bool mark_tail_below(const Scan& s, int overhang, int row, int lo, int hi) {
+  const int extra =
+      std::max(1, static_cast<int>(std::lround(s.cfg.mark_tail_fraction * s.box.height)));
+  int rows = 0;
+  for (int rr = row + 1; rr < s.roi.height && rows < extra; ++rr, ++rows) {
+    const RowSpan span = row_span(s.raw, rr, lo, hi, overhang);
+    if (span.count == 0) break;
+    lo = span.lo;
+    hi = span.hi;
+  }
+  return rows >= extra;
+}
+
+// The lowest row by excess green around `row` (lowest_row.hpp), or not found.
+FootRow exg_foot(const Scan& s, int row, int lo, int hi) {
+  LowestRowParams lp;
+  lp.sole_fraction = s.cfg.exg_sole_fraction;
+  lp.rows_up = s.cfg.exg_rows_up;
+  lp.rows_down = s.cfg.exg_rows_down;
+  lp.grass_below_rows = s.cfg.exg_grass_below_rows;
+  lp.line_margin = s.cfg.exg_line_margin;
+  const LowestRow low = find_lowest_row(s.bgr, s.raw, s.hidden, row, lo, hi, lp);
+  if (low.status != LowestRowStatus::kFound) return {};
+  return {true, low.row, low.u};
+}
+
+// The robot pixels a row needs: min_row_fraction of the box width that is
+// not hidden by a nearer robot's box in that row.
+int need_in_row(const Scan& s, int r) {
+  int visible = s.bx1 - s.bx0;
+  if (!s.hidden.empty()) {
+    const auto* h = s.hidden.ptr<std::uint8_t>(r);
+    for (int c = s.bx0; c < s.bx1; ++c) visible -= h[c];
+  }
+  return std::max(2, static_cast<int>(std::lround(s.cfg.min_row_fraction * visible)));
+}
+
+// The mask scan: rows from the ROI's bottom up, the first with enough kept
+// robot pixels in the box's columns whose side margins are not a field line;
+// then the sole's tip, a field mark under it, and the excess-green row.
+FootRow mask_scan_foot(const Scan& s) {
+  cv::Mat labels;
+  const std::vector<std::uint8_t> keep = keep_robot_parts(s, labels);
+  const int w = s.roi.width;
+  const int margin_cols = w - (s.bx1 - s.bx0);
   // Sides of the ROI that the image does not clip: a kept run reaching such
   // a border is a field line (border_run_is_line).
-  const bool left_open = cfg_.border_run_is_line && roi.x == want.x;
-  const bool right_open = cfg_.border_run_is_line && roi.br().x == want.br().x;
-  const int overhang =
-      cfg_.follow_overhang_fraction < 0.0
-          ? -1
-          : static_cast<int>(std::lround(cfg_.follow_overhang_fraction * box.width));
-  for (int r = roi.height - 1; r >= 0; --r) {
-    const auto* m = robot.ptr<std::uint8_t>(r);
+  const cv::Rect want = wanted_roi(s.cfg, s.box);
+  const bool left_open = s.cfg.border_run_is_line && s.roi.x == want.x;
+  const bool right_open = s.cfg.border_run_is_line && s.roi.br().x == want.br().x;
+  const int overhang = s.cfg.follow_overhang_fraction < 0.0
+                           ? -1
+                           : static_cast<int>(std::lround(s.cfg.follow_overhang_fraction * s.box.width));
+  for (int r = s.roi.height - 1; r >= 0; --r) {
+    const auto* m = s.robot.ptr<std::uint8_t>(r);
     const auto* lab = labels.ptr<int>(r);
     const auto kept = [&](int c) { return keep[static_cast<std::size_t>(lab[c])] != 0; };
     // Robot columns of this row are [line_lo, line_hi): the kept runs from
     // the open borders inwards are a line's.
-    int line_lo = 0, line_hi = roi.width;
-    if (left_open) {
-      while (line_lo < roi.width && kept(line_lo)) ++line_lo;
-    }
-    if (right_open) {
-      while (line_hi > line_lo && kept(line_hi - 1)) --line_hi;
-    }
-    const int c0 = std::max(bx0, line_lo), c1 = std::min(bx1, line_hi);
-    int count = 0;
+    int line_lo = 0, line_hi = w;
+    while (left_open && line_lo < w && kept(line_lo)) ++line_lo;
+    while (right_open && line_hi > line_lo && kept(line_hi - 1)) --line_hi;
+    const int c0 = std::max(s.bx0, line_lo), c1 = std::min(s.bx1, line_hi);
+    int count = 0, lo = c1, hi = c0 - 1;
     double sum_u = 0.0;
     for (int c = c0; c < c1; ++c) {
-      if (kept(c)) {
-        ++count;
-        sum_u += c;
-      }
+      if (!kept(c)) continue;
+      ++count;
+      sum_u += c;
+      lo = std::min(lo, c);
+      hi = std::max(hi, c);
     }
-    if (count < need_in_row(r)) continue;
+    if (count < need_in_row(s, r)) continue;
     if (margin_cols >= 4) {
       int margin = 0;
-      for (int c = 0; c < bx0; ++c) margin += m[c] != 0 ? 1 : 0;
-      for (int c = bx1; c < roi.width; ++c) margin += m[c] != 0 ? 1 : 0;
-      if (margin >= cfg_.line_margin_fraction * margin_cols) continue;  // A field line.
+      for (int c = 0; c < s.bx0; ++c) margin += m[c] != 0 ? 1 : 0;
+      for (int c = s.bx1; c < w; ++c) margin += m[c] != 0 ? 1 : 0;
+      if (margin >= s.cfg.line_margin_fraction * margin_cols) continue;  // A field line.
     }
-    // The opening eats the thin tip of a slanted sole: follow the raw mask a
-    // few rows further down below the columns of the row found.
-    int lo = c1, hi = c0 - 1;
-    for (int c = c0; c < c1; ++c) {
-      if (kept(c)) {
-        lo = std::min(lo, c);
-        hi = std::max(hi, c);
-      }
-    }
-    int best_r = r;
-    double best_u = sum_u / count;
+    FootRow foot{true, r, sum_u / count};
     const double opened_span_u = 0.5 * (lo + hi);
     const int opened_lo = lo, opened_hi = hi;
-    for (int rr = r + 1; rr < roi.height && rr <= r + cfg_.morph_kernel_px; ++rr) {
-      const RowSpan span = row_span(raw, rr, lo, hi, overhang);
-      if (span.count == 0) break;
-      best_r = rr;
-      // With u_from_lowest_row, u is that of the lowest row reached (as the
-      // true foot pixel: the mean column of the lowest robot row); else it
-      // stays that of the opened row.
-      if (cfg_.u_from_lowest_row) best_u = span.sum_u / span.count;
-      lo = span.lo;
-      hi = span.hi;
+    follow_sole_tip(s, overhang, foot.row, foot.u, lo, hi);
+    // A field mark touching the sole: the foot stays at the opened row, u at
+    // the centre of its span (the mark is solid where it meets the sole while
+    // the rest of the sole's lower edge is a sparse blend row).
+    if (s.cfg.mark_tail_fraction > 0.0 && foot.row == r + s.cfg.morph_kernel_px &&
+        mark_tail_below(s, overhang, foot.row, lo, hi)) {
+      return {true, r, opened_span_u};
     }
-    // A sole ends within the followed rows or a little below (a slanted
-    // sole's tip); raw pixels that go on `mark_tail_fraction` of the box
-    // height below them are a field mark touching the sole (a white line under
-    // the foot): the foot stays at the opened row.
-    bool mark = false;
-    if (cfg_.mark_tail_fraction > 0.0 && best_r == r + cfg_.morph_kernel_px) {
-      // Follow the tail on down; a sole's slanted tip ends within a few more
-      // rows, a field mark goes on.
-      const int extra = std::max(1, static_cast<int>(std::lround(cfg_.mark_tail_fraction * box.height)));
-      int tlo = lo, thi = hi, rows = 0;
-      for (int rr = best_r + 1; rr < roi.height && rows < extra; ++rr, ++rows) {
-        const RowSpan span = row_span(raw, rr, tlo, thi, overhang);
-        if (span.count == 0) break;
-        tlo = span.lo;
-        thi = span.hi;
-      }
-      if (rows >= extra) {
-        // The mark is solid where it meets the sole while the rest of the
-        // sole's lower edge is a sparse blend row: the span's centre, not the
-        // pixel mean.
-        best_r = r;
-        best_u = opened_span_u;
-        mark = true;
-      }
+    if (s.cfg.exg_lowest_row) {
+      const FootRow low = exg_foot(s, foot.row, opened_lo, opened_hi);
+      if (low.found) return low;
     }
-    // Which pixels of the lowest rows are sole: by excess green rather than
-    // by the HSV mask (lowest_row.hpp). Not where a field mark was found.
-    if (cfg_.exg_lowest_row && !mark) {
-      LowestRowParams lp;
-      lp.sole_fraction = cfg_.exg_sole_fraction;
-      lp.rows_up = cfg_.exg_rows_up;
-      lp.rows_down = cfg_.exg_rows_down;
-      lp.grass_below_rows = cfg_.exg_grass_below_rows;
-      lp.line_margin = cfg_.exg_line_margin;
-      const LowestRow low = find_lowest_row(bgr(roi), raw, hidden, best_r, opened_lo, opened_hi, lp);
-      if (low.status == LowestRowStatus::kFound) {
-        best_r = low.row;
-        best_u = low.u;
-      }
-    }
-    if (bottom - static_cast<float>(roi.y + best_r) > cfg_.max_rise_fraction * box.height) {
-      return obs.foot_status;  // Box bottom: the row found is no foot.
-    }
-    obs.foot_px = cv::Point2f(static_cast<float>(roi.x + best_u), static_cast<float>(roi.y + best_r));
-    obs.foot_status = FootStatus::kSegmented;
+    return foot;
+  }
+  return {};
+}
+
+}  // namespace
+
+FootStatus FootDetector::refine(const cv::Mat& bgr, Observation& obs,
+                                const std::vector<cv::Rect2f>& others) const {
+  const cv::Rect2f& box = obs.box;
+  obs.foot_px = box_bottom(box);
+  obs.foot_status = FootStatus::kBoxBottom;
+  if (bgr.empty() || bgr.type() != CV_8UC3 || !(box.width >= 2.0F) || !(box.height >= 2.0F) ||
+      !std::isfinite(box.x) || !std::isfinite(box.y) ||
+      field_.state == FieldColourState::kUnreliable) {
     return obs.foot_status;
   }
+  Scan s{cfg_, box, wanted_roi(cfg_, box) & cv::Rect(0, 0, bgr.cols, bgr.rows), {}, {}, {}, {}, {}};
+  if (s.roi.width < 3 || s.roi.height < 3) return obs.foot_status;
+  s.bgr = bgr(s.roi);
+  green_mask(s.bgr, s.green);
+  if (cv::countNonZero(s.green) < cfg_.min_roi_green_fraction * s.roi.area()) return obs.foot_status;
+  cv::bitwise_not(s.green, s.raw);
+  if (!kernel_.empty()) {
+    cv::morphologyEx(s.raw, s.robot, cv::MORPH_OPEN, kernel_);
+  } else {
+    s.robot = s.raw.clone();
+  }
+  s.hidden = hide_nearer(cfg_, box, s.roi, others, s.robot, s.raw);
+  s.bx0 = std::clamp(static_cast<int>(std::floor(box.x)) - s.roi.x, 0, s.roi.width);
+  s.bx1 = std::clamp(static_cast<int>(std::ceil(box.x + box.width)) - s.roi.x, 0, s.roi.width);
+  if (s.bx1 - s.bx0 < 2) return obs.foot_status;
+
+  FootRow foot = cfg_.sole_lowest_row ? sole_foot(s) : FootRow{};
+  if (!foot.found) foot = mask_scan_foot(s);
+  if (!foot.found) return obs.foot_status;
+  const float bottom = box.y + box.height;
+  if (bottom - static_cast<float>(s.roi.y + foot.row) > cfg_.max_rise_fraction * box.height) {
+    return obs.foot_status;  // Box bottom: the row found is no foot.
+  }
+  obs.foot_px = cv::Point2f(static_cast<float>(s.roi.x + foot.u), static_cast<float>(s.roi.y + foot.row));
+  obs.foot_status = FootStatus::kSegmented;
   return obs.foot_status;
 }
 

@@ -48,6 +48,14 @@ cv::Mat robot_on_soles() {
   return img;
 }
 
+// The mask scan alone (sole_lowest_row off): the tests of its rules draw
+// dark legs, which the sole rule would take for soles.
+FootConfig mask_scan() {
+  FootConfig c;
+  c.sole_lowest_row = false;
+  return c;
+}
+
 // A fresh detector with `cfg` that observes `img` once, then refines `obs`
 // (with the frame's other boxes): for the "what the old rule did" checks.
 FootStatus refine_fresh(const FootConfig& cfg, const cv::Mat& img, Observation& obs,
@@ -84,7 +92,7 @@ TEST(Foot, IgnoresFieldLineBelowTheRobot) {
 }
 
 TEST(Foot, NearerRobotBelowIsMaskedWithTheOtherBoxes) {
-  FootDetector det;
+  FootDetector det(mask_scan());
   cv::Mat img = field();
   draw_robot(img, 320, 200, 330);  // Far robot.
   draw_robot(img, 335, 300, 440);  // Nearer robot, its body just below the far one's feet.
@@ -112,12 +120,12 @@ TEST(Foot, RobotsSideBySideDoNotHideEachOther) {
   const std::vector<cv::Rect2f> boxes = {a, b};
   Observation obs;
   obs.box = a;
-  FootDetector det;
+  FootDetector det(mask_scan());
   det.observe_frame(img);
   ASSERT_EQ(det.refine(img, obs, boxes), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 334.0F, 1.0F);
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);  // The mean of A's two legs.
-  FootConfig two_px;
+  FootConfig two_px = mask_scan();
   two_px.nearer_margin_fraction = 2.0 / 134.0;
   ASSERT_EQ(refine_fresh(two_px, img, obs, boxes), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 334.0F, 1.0F);
@@ -152,7 +160,7 @@ TEST(Foot, ShinsBelowAGreenKneeGapStillCount) {
   // the knee, inside the scanned region. Before knee_gap_fraction only the
   // component reaching the region's top (the thighs) counted and the foot
   // came out at the knee (v 287), 43 px too high.
-  FootDetector det;
+  FootDetector det(mask_scan());
   cv::Mat img = field();
   const cv::Scalar white(220, 220, 220);
   cv::rectangle(img, cv::Point(300, 200), cv::Point(340, 265), white, cv::FILLED);   // Body.
@@ -171,7 +179,7 @@ TEST(Foot, ShinsBelowAGreenKneeGapStillCount) {
   EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
 
-  FootConfig no_gap;
+  FootConfig no_gap = mask_scan();
   no_gap.knee_gap_fraction = 0.0;  // Gap 2 px at most: the shins are lost again.
   // The knee, 44 px above the box bottom, is too high for a foot.
   EXPECT_EQ(refine_fresh(no_gap, img, obs), FootStatus::kBoxBottom);
@@ -188,12 +196,12 @@ TEST(Foot, FieldMarkUnderTheSoleIsNotTheFoot) {
                 cv::FILLED);
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 140);
-  FootDetector det;
+  FootDetector det(mask_scan());
   det.observe_frame(img);
   ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
-  FootConfig off;
+  FootConfig off = mask_scan();
   off.mark_tail_fraction = 0.0;  // Followed into the mark: lower and to the left.
   ASSERT_EQ(refine_fresh(off, img, obs), FootStatus::kSegmented);
   EXPECT_GT(obs.foot_px.y, 332.0F);
@@ -217,12 +225,12 @@ TEST(Foot, ClutterBesideTheFeetIsNotLinkedAcrossTheKneeGap) {
   cv::rectangle(img, cv::Point(289, 350), cv::Point(330, 365), white, cv::FILLED);
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 140);
-  FootDetector det;
+  FootDetector det(mask_scan());
   det.observe_frame(img);
   ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 6.0F);
-  FootConfig bbox_link;
+  FootConfig bbox_link = mask_scan();
   bbox_link.knee_link_below = false;  // Linked by its bounding box: the foot in the clutter.
   ASSERT_EQ(refine_fresh(bbox_link, img, obs), FootStatus::kSegmented);
   EXPECT_GT(obs.foot_px.y, 355.0F);
@@ -276,10 +284,10 @@ TEST(Foot, FieldLineRunningOnBeyondTheSoleIsNotFollowed) {
   cv::rectangle(img, cv::Point(0, 331), cv::Point(297, 332), cv::Scalar(235, 235, 235), cv::FILLED);
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 140);
-  ASSERT_EQ(refine_fresh(FootConfig{}, img, obs), FootStatus::kSegmented);
+  ASSERT_EQ(refine_fresh(mask_scan(), img, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.0F);
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
-  FootConfig off;
+  FootConfig off = mask_scan();
   off.follow_overhang_fraction = -1.0;  // Followed into the line: lower, and to the left.
   off.exg_lowest_row = false;           // (Which excess green would undo: the line is bright.)
   ASSERT_EQ(refine_fresh(off, img, obs), FootStatus::kSegmented);
@@ -297,14 +305,14 @@ TEST(Foot, FieldLineFromTheRoiBorderIsNotTheRobotRow) {
   cv::rectangle(img, cv::Point(298, 325), cv::Point(342, 330), cv::Scalar(35, 35, 35), cv::FILLED);
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 140);
-  FootDetector det;
+  FootDetector det(mask_scan());
   det.observe_frame(img);
   ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
   // The sole's rows joined to the line go with it: the foot is the sole's
   // last row alone, a little high but on the robot's axis.
   EXPECT_NEAR(obs.foot_px.y, 330.0F, 4.0F);
   EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
-  FootConfig off;
+  FootConfig off = mask_scan();
   off.border_run_is_line = false;  // The line's lowest row, inside the box, taken for the feet.
   off.exg_lowest_row = false;      // (Which excess green would undo: the line is bright.)
   ASSERT_EQ(refine_fresh(off, img, obs), FootStatus::kSegmented);
@@ -333,7 +341,7 @@ TEST(Foot, ShadowedGrassUnderOneSoleIsNotTheFoot) {
   add_noise(img, 5, 2);
   Observation obs;
   obs.box = cv::Rect2f(296, 196, 48, 134);
-  FootConfig cfg;
+  FootConfig cfg = mask_scan();
   cfg.exg_lowest_row = true;
   ASSERT_EQ(refine_fresh(cfg, img, obs), FootStatus::kSegmented);
   EXPECT_NEAR(obs.foot_px.y, 331.0F, 0.5F);

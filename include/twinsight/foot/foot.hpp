@@ -109,6 +109,19 @@ struct FootConfig {
   int exg_rows_down = 1;            ///< Rows below it looked at.
   int exg_grass_below_rows = 3;     ///< Grass level of a row from the 2 rows this far below.
   double exg_line_margin = 10.0;    ///< Brighter (max of B, G, R) than that grass by this: a line, [0, 255].
+  // The lowest row by the soles (sole.hpp), tried first: in the box's
+  // columns, from max_rise_fraction of the box height above its bottom down
+  // to the ROI's end, the lowest rows of sole pixels (grey: chroma under
+  // sole_chroma_fraction of the ROI grass's; dark: max(B, G, R) under
+  // sole_dark_fraction of the grass's), sole_thick_fraction of the box
+  // height tall, each with sole_min_row_fraction of the box width. Field
+  // lines and the body are bright, shadowed or worn grass keeps its
+  // chroma. None found: the mask scan below. false: the mask scan only.
+  bool sole_lowest_row = true;
+  double sole_chroma_fraction = 0.5;   ///< [0, 1].
+  double sole_dark_fraction = 0.85;    ///< [0, 2].
+  double sole_min_row_fraction = 0.03; ///< Of the box width, [0, 1].
+  double sole_thick_fraction = 0.02;   ///< Of the box height, [0, 0.5].
 };
 
 /// Keys: the member names above, range-checked. Calls m.finish().
