@@ -113,7 +113,7 @@ foot:                         # field-green segmentation and foot scan
   exg_line_margin: 10         # ... brighter (max of B,G,R) than that grass by this: a field line (the soles are dark), [0, 255]
   sole_lowest_row: true       # foot = lowest rows of sole pixels (grey and darker than the ROI's grass) in the box's columns, tried before the mask scan
   sole_chroma_fraction: 0.5   # ... sole chroma (2G-R-B)/(B+G+R+1) below this fraction of the grass's, [0, 1]
-  sole_dark_fraction: 0.85    # ... sole max(B,G,R) below this fraction of the grass's, [0, 2]
+  sole_dark_fraction: 0.6     # ... sole max(B,G,R) below this fraction of the grass's, [0, 2]
   sole_min_row_fraction: 0.03 # ... sole pixels a row needs, fraction of box width, [0, 1]
   sole_thick_fraction: 0.02   # ... rows the soles are tall at least, fraction of box height, [0, 0.5]
 

@@ -119,7 +119,7 @@ struct FootConfig {
   // chroma. None found: the mask scan below. false: the mask scan only.
   bool sole_lowest_row = true;
   double sole_chroma_fraction = 0.5;   ///< [0, 1].
-  double sole_dark_fraction = 0.85;    ///< [0, 2].
+  double sole_dark_fraction = 0.6;     ///< [0, 2].
   double sole_min_row_fraction = 0.03; ///< Of the box width, [0, 1].
   double sole_thick_fraction = 0.02;   ///< Of the box height, [0, 0.5].
 };

@@ -19,7 +19,7 @@ namespace twinsight::foot {
 /// Parameters (from FootConfig). Plain data.
 struct SoleParams {
   double chroma_fraction = 0.5;   ///< Sole chroma is below this fraction of the grass's, [0, 1].
-  double dark_fraction = 0.85;    ///< Sole brightness (max of B, G, R) below this fraction of the grass's.
+  double dark_fraction = 0.6;     ///< Sole brightness (max of B, G, R) below this fraction of the grass's.
   double min_row_fraction = 0.03; ///< Sole pixels a sole row needs, fraction of the search width.
   double thick_fraction = 0.02;   ///< Rows a sole is tall at least, fraction of the box height.
 };
