@@ -9,7 +9,7 @@ namespace {
 
 const cv::Scalar kGrass(14, 157, 54);       // BGR; chroma 1.09, brightness 157.
 const cv::Scalar kShadowGrass(7, 100, 32);  // The same grass darkened: chroma 1.15.
-const cv::Scalar kSole(95, 90, 80);         // Grey: chroma 0.02, brightness 95.
+const cv::Scalar kSole(80, 76, 70);         // Grey: chroma 0.01, brightness 80 (0.51 of the grass).
 const cv::Scalar kLine(220, 222, 220);      // White: chroma 0.01, brightness 222.
 const cv::Scalar kLeg(230, 230, 230);
 
@@ -45,7 +45,7 @@ struct Roi {
 TEST(Sole, ChromaIsHighForGrassAndNearZeroForGrey) {
   EXPECT_GT(chroma(cv::Vec3b(14, 157, 54)), 1.0);
   EXPECT_GT(chroma(cv::Vec3b(7, 100, 32)), 1.0);  // Shadowed grass keeps it.
-  EXPECT_NEAR(chroma(cv::Vec3b(95, 90, 80)), 0.0, 0.05);
+  EXPECT_NEAR(chroma(cv::Vec3b(80, 76, 70)), 0.0, 0.05);
   EXPECT_NEAR(chroma(cv::Vec3b(0, 0, 0)), 0.0, 1e-12);
 }
 
@@ -84,7 +84,7 @@ TEST(Sole, AWhiteLineUnderTheSoleIsNotSole) {
 
 TEST(Sole, ShadowedGrassUnderTheSoleIsNotSole) {
   Roi r;
-  r.paint(0, 40, 99, 79, kShadowGrass, true);
+  r.paint(15, 40, 75, 55, kShadowGrass, true);  // The robot's own shadow.
   r.foot(30, 60, 45);
   r.noise();
   const SoleRow s = r.find();
@@ -93,7 +93,7 @@ TEST(Sole, ShadowedGrassUnderTheSoleIsNotSole) {
   // The same grass in low light (half as bright): the soles are darker too.
   Roi dim;
   dim.bgr = cv::Scalar(7, 78, 27);
-  dim.paint(30, 40, 60, 45, cv::Scalar(47, 45, 40));
+  dim.paint(30, 40, 60, 45, cv::Scalar(40, 38, 35));
   dim.noise(2.0);
   EXPECT_EQ(dim.find().row, 45);
 }
