@@ -111,7 +111,7 @@ foot:                         # field-green segmentation and foot scan
   exg_rows_down: 1            # ... rows below it, [0, 20]
   exg_grass_below_rows: 3     # ... grass level of a row from the 2 rows this far below, [1, 20]
   exg_line_margin: 10         # ... brighter (max of B,G,R) than that grass by this: a field line (the soles are dark), [0, 255]
-  sole_lowest_row: true       # foot = lowest rows of sole pixels (grey and darker than the ROI's grass) in the box's columns, tried before the mask scan
+  sole_lowest_row: false      # foot = lowest rows of sole pixels (grey and darker than the ROI's grass) in the box's columns, tried before the mask scan
   sole_chroma_fraction: 0.5   # ... sole chroma (2G-R-B)/(B+G+R+1) below this fraction of the grass's, [0, 1]
   sole_dark_fraction: 0.6     # ... sole max(B,G,R) below this fraction of the grass's, [0, 2]
   sole_min_row_fraction: 0.03 # ... sole pixels a row needs, fraction of box width, [0, 1]

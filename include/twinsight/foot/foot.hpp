@@ -116,8 +116,10 @@ struct FootConfig {
   // sole_dark_fraction of the grass's), sole_thick_fraction of the box
   // height tall, each with sole_min_row_fraction of the box width. Field
   // lines and the body are bright, shadowed or worn grass keeps its
-  // chroma. None found: the mask scan below. false: the mask scan only.
-  bool sole_lowest_row = true;
+  // chroma. None found: the mask scan below. false (shipped): the mask scan
+  // only; on, low-saturation textured carpets in warm dim light are read as
+  // soles (docs/heading_foot_geometry.md, "Foot: the sole rule").
+  bool sole_lowest_row = false;
   double sole_chroma_fraction = 0.5;   ///< [0, 1].
   double sole_dark_fraction = 0.6;     ///< [0, 2].
   double sole_min_row_fraction = 0.03; ///< Of the box width, [0, 1].
