@@ -5,7 +5,7 @@
 namespace twinsight::team {
 
 void TeamBank::observe(int tracklet_id, MarkerStatus s) {
-  if (s != MarkerStatus::kMarked && s != MarkerStatus::kPlain) return;
+  // add_view ignores unjudged views; an entry without judged views judges kUnknown.
   add_view(evidence_[tracklet_id], s, cfg_);
 }
 
