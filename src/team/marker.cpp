@@ -1,17 +1,17 @@
 #include "twinsight/team/marker.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 #include <opencv2/imgproc.hpp>
+
+#include "twinsight/core/angle.hpp"
 
 namespace twinsight::team {
 namespace {
 
 /// Circular distance of two hues, degrees in [0, 180].
 double hue_distance_deg(double a, double b) {
-  const double d = std::fmod(std::abs(a - b), 360.0);
-  return d > 180.0 ? 360.0 - d : d;
+  return rad_to_deg(angle_distance(deg_to_rad(a), deg_to_rad(b)));
 }
 
 }  // namespace
