@@ -161,18 +161,33 @@ void FrameProcessor::read_team_markers(const cv::Mat& bgr, FrameOutput& out) {
   }
 }
 
+namespace {
+
+/// The tracklet's newest sample when a detection was associated at `stamp`, else null.
+track::TrackletSample* detected_at(track::Tracklet& t, TimeNs stamp) {
+  if (t.history.empty()) return nullptr;
+  track::TrackletSample& now = t.history.front();
+  return now.detected && now.stamp_ns == stamp ? &now : nullptr;
+}
+
+std::vector<int> ids_of(const std::vector<track::Tracklet>& tracklets) {
+  std::vector<int> ids;
+  ids.reserve(tracklets.size());
+  for (const track::Tracklet& t : tracklets) ids.push_back(t.id);
+  return ids;
+}
+
+}  // namespace
+
 void FrameProcessor::judge_teams(TimeNs stamp, FrameOutput& out) {
   if (!cfg_.team.enabled) return;
-  std::vector<int> live;
-  live.reserve(out.tracklets.size());
   for (track::Tracklet& t : out.tracklets) {
-    live.push_back(t.id);
-    if (!t.history.empty() && t.history.front().detected && t.history.front().stamp_ns == stamp) {
-      teams_.observe(t.id, t.history.front().obs.marker_status);
+    if (const track::TrackletSample* now = detected_at(t, stamp)) {
+      teams_.observe(t.id, now->obs.marker_status);
     }
     t.team = teams_.verdict(t.id);
   }
-  teams_.retain(live);
+  teams_.retain(ids_of(out.tracklets));
 }
 
 void FrameProcessor::locate(FrameOutput& out) {
@@ -192,13 +207,10 @@ void FrameProcessor::track(TimeNs stamp, FrameOutput& out) {
 
 void FrameProcessor::filter_headings(TimeNs stamp, FrameOutput& out) {
   if (!heading_ || !cfg_.heading.filter.enabled) return;
-  std::vector<int> live;
-  live.reserve(out.tracklets.size());
   for (track::Tracklet& t : out.tracklets) {
-    live.push_back(t.id);
-    if (t.history.empty()) continue;
-    track::TrackletSample& now = t.history.front();
-    if (!now.detected || now.stamp_ns != stamp || !now.obs.has_heading) continue;
+    track::TrackletSample* sample = detected_at(t, stamp);
+    if (sample == nullptr || !sample->obs.has_heading) continue;
+    track::TrackletSample& now = *sample;
     const auto j = static_cast<std::size_t>(now.obs_index);  // this frame's observation
     if (now.obs_index < 0 || j >= raw_headings_.size()) continue;
     Observation& o = out.observations[j];
@@ -211,7 +223,7 @@ void FrameProcessor::filter_headings(TimeNs stamp, FrameOutput& out) {
     track::apply_heading(h, now.obs);  // this frame's copy; the tracker keeps it for later frames
     (void)tracker_.amend_newest_heading(t.id, stamp, h);
   }
-  heading_filters_.retain(live);
+  heading_filters_.retain(ids_of(out.tracklets));
 }
 
 void FrameProcessor::identify(const ident::HeadingLookup& headings, TimeNs stamp,
