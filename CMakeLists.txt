@@ -45,7 +45,8 @@ pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 find_path(LIBSVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
 find_library(LIBSVM_LIBRARY svm REQUIRED)
 find_package(GTest REQUIRED)
-find_package(nlohmann_json 3.10 REQUIRED)  # JSON of the metrics and eval components
+find_package(nlohmann_json 3.10 REQUIRED)  # every JSON read and write
+find_package(CLI11 2.1 REQUIRED)           # every command line
 
 # ---- components: one folder each, mirrored in include/, src/, tests/ -----------
 # twinsight_component(NAME DEPS other components...)
