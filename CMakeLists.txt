@@ -123,6 +123,7 @@ target_link_libraries(twinsight_eval PUBLIC twinsight_plot nlohmann_json::nlohma
 twinsight_component(replay   DEPS core config dataset geometry net track metrics ident detect heading foot pipeline sim eval record)
 # Recording (issue 8): the daemon records, the tools replay, export labels, convert sequences.
 target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
+target_link_libraries(twinsight_daemon PRIVATE CLI11::CLI11)  # twinsightd's command line
 target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)  # parses --json back
 

@@ -107,7 +107,8 @@ TEST_F(Blackbox, EveryShippedConfigChecksOk) {
 TEST_F(Blackbox, BadCommandLineExits2) {
   Proc p({TWINSIGHTD_PATH, "--frobnicate"});
   EXPECT_EQ(p.wait_exit(30), 2);
-  EXPECT_NE(p.output().find("usage"), std::string::npos);
+  EXPECT_NE(p.output().find("--frobnicate"), std::string::npos) << p.output();
+  EXPECT_NE(p.output().find("Usage: twinsightd"), std::string::npos) << p.output();
 }
 
 TEST_F(Blackbox, BadRunForFramesExits2NamingTheValue) {
