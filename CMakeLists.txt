@@ -121,7 +121,7 @@ twinsight_component(tools    DEPS core config dataset geometry net pose track me
 # eval writes its PNG plots with the plot component (kept as a separate line for easy merges).
 target_link_libraries(twinsight_eval PUBLIC twinsight_plot nlohmann_json::nlohmann_json)
 twinsight_component(replay   DEPS core config dataset geometry net track metrics ident detect heading foot pipeline sim eval record)
-# Recording (issue 8): the daemon records, the tools replay, export labels, convert sequences.
+# Recording: the daemon records, the tools replay, export labels, convert sequences.
 target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
 target_link_libraries(twinsight_daemon PRIVATE CLI11::CLI11)  # twinsightd's command line
 target_link_libraries(twinsight_tools PUBLIC twinsight_replay)

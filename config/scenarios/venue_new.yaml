@@ -1,4 +1,4 @@
-# A venue the shipped models never saw (issue 8, bar 3: docs/recording.md):
+# A venue the shipped models never saw (docs/recording.md):
 # bluish carpet, cold dim hall light with flicker, a high camera looking
 # down from the side; three robots on random walks. Recorded with one seed to
 # label and retrain, evaluated with another.

@@ -1,4 +1,4 @@
-// Bar 2 of issue 8: record -> replay -> eval of a synthetic sequence gives the same metrics
+// Record -> replay -> eval of a synthetic sequence gives the same metrics
 // (and the same per-frame output) as evaluating the sequence directly.
 #include "twinsight/replay/replay.hpp"
 

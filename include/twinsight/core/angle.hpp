@@ -1,4 +1,4 @@
-// Angle conventions (DESIGN.md section 3): radians, counter-clockwise positive,
+// Angle conventions (docs/heading_foot_geometry.md): radians, counter-clockwise positive,
 // wrapped to (-pi, pi]. Pure functions; thread-compatible.
 #pragma once
 #include <cmath>

@@ -25,7 +25,7 @@ enum class GroundStatus : std::uint8_t {
 struct Observation {
   cv::Rect2f box;                 ///< Detector box, pixels.
   float score = 0.0F;             ///< Detector confidence (cascade score), unitless.
-  // Heading (relative to the camera ray, DESIGN.md section 3).
+  // Heading (relative to the camera ray, docs/heading_foot_geometry.md).
   bool has_heading = false;
   double rel_heading_rad = 0.0;   ///< rho, wrapped to (-pi, pi].
   double heading_confidence = 0.0;///< In [0, 1]; 0 = no information.

@@ -3,7 +3,7 @@
 // detection success, false positives and fallen robots (docs/evaluation.md,
 // "Definitions"). Pure, single-threaded (thread-compatible).
 //
-// Rule (issue 4; ignore regions as in MOTChallenge / Caltech Pedestrian):
+// Rule (ignore regions as in MOTChallenge / Caltech Pedestrian):
 // - eligible robot: upright, visible_fraction >= min_visible_fraction, ground
 //   distance in [min_distance_m, max_distance_m];
 // - upright visible robots (any visibility or distance) and detections are

@@ -1,7 +1,7 @@
 // Camera model: OpenCV calibration (pinhole + rational distortion), camera pose
 // above the ground plane, pixel <-> ground point in the observer frame, bearing.
 //
-// Frames (DESIGN.md section 3):
+// Frames (docs/heading_foot_geometry.md):
 //   observer: x forward, y left, z up; origin on the ground below the camera.
 //   camera optical frame: z forward (optical axis), x right, y down.
 // With a zero pose the optical axis looks along observer +x. The camera-to-
@@ -118,7 +118,7 @@ class CameraModel {
   cv::Matx33d r_obs_cam_;  ///< Camera optical axes -> observer axes.
 };
 
-/// psi-hat = wrap(rho + psi_obs + bearing) (DESIGN.md section 3).
+/// psi-hat = wrap(rho + psi_obs + bearing) (docs/heading_foot_geometry.md).
 double relative_to_absolute(double rel_heading_rad, double observer_heading_rad,
                             double bearing_rad);
 /// rho = wrap(psi_robot - (psi_obs + bearing)).

@@ -1,4 +1,4 @@
-// The camera's kinematic chain on a walking robot (DESIGN.md section 9), as a pure function:
+// The camera's kinematic chain on a walking robot (docs/observer_state.md), as a pure function:
 // trunk angles + trunk height + head joints -> geometry::CameraPose.
 //
 //   ground --(trunk_height_m, trunk pitch, roll)--> trunk_link

@@ -1,4 +1,4 @@
-// Heading features (DESIGN.md section 5): dense HOG of the upper part of the
+// Heading features (docs/heading_foot_geometry.md): dense HOG of the upper part of the
 // detector box on the grey channel and on the H channel of HSV, each resized
 // to a fixed window, plus the box centre normalised by the image size; and
 // the linear [0, 1] scaling of every feature, stored with the model.

@@ -3,7 +3,7 @@
 //   PREFIX.svm   libsvm model (svm_save_model)
 //   PREFIX.yaml  cv::FileStorage: format_version, feature layout (with its id),
 //                feature_length, scale_min/scale_max, classes, metadata
-// Classes (DESIGN.md section 3): 10 classes of 36 deg; class k is centred on
+// Classes (docs/heading_foot_geometry.md): 10 classes of 36 deg; class k is centred on
 // k * 36 deg of the relative heading rho (rho = pi: faces the camera).
 // Immutable after load/train: concurrent predict() calls are safe
 // (thread-compatible). Loading throws HeadingModelError naming the file.

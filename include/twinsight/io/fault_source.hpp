@@ -1,4 +1,4 @@
-// Fault injection for the camera path (issue 7): a FrameSource wrapper that makes the wrapped
+// Fault injection for the camera path (docs/reliability.md): a FrameSource wrapper that makes the wrapped
 // source vanish mid-stream and come back, as an unplugged and re-plugged camera does. After
 // `vanish_after_frames` good frames, read() fails with kUnavailable ("vanished"); for
 // `vanish_for_ms` from then on every open() fails with kUnavailable ("not present"); after

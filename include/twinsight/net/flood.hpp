@@ -1,4 +1,4 @@
-// A heading flood (issue 7): sends NimbRo RobotHeading datagrams at a fixed rate over UDP, as
+// A heading flood (docs/reliability.md): sends NimbRo RobotHeading datagrams at a fixed rate over UDP, as
 // a misbehaving robot or an attacker would, for reliability tests and `twinsight flood`. Each
 // message is one uncompressed datagram with its own msg_id and topic counter, so a receiver
 // that accepts the sender runs its whole path (parse, reassembly, inbox) on every one.

@@ -1,4 +1,4 @@
-// UDP receiver of the robots' NimbRo heading broadcasts (DESIGN.md section 6).
+// UDP receiver of the robots' NimbRo heading broadcasts (docs/nimbro.md).
 //
 // Threads: the socket and its handlers run on the io_context the caller gives (the daemon's
 // network thread); reassembly state is owned by that thread. Completed, validated headings go

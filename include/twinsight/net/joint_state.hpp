@@ -1,5 +1,5 @@
 // The observer's head joints: ROS1 sensor_msgs/JointState over the NimbRo topic transport
-// (DESIGN.md section 9). ROS1 serialisation, little-endian, strings and arrays prefixed by a
+// (docs/observer_state.md). ROS1 serialisation, little-endian, strings and arrays prefixed by a
 // u32 length (element count for arrays):
 //   header: seq u32 | stamp.sec u32 | stamp.nsec u32 | frame_id string
 //   name string[] | position float64[] | velocity float64[] | effort float64[]

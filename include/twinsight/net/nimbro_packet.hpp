@@ -1,5 +1,5 @@
 // NimbRo topic transport v1 (non-FEC) datagram codec, as sent by
-// AIS-Bonn/nimbro_network's udp_sender (DESIGN.md section 6, docs/nimbro.md).
+// AIS-Bonn/nimbro_network's udp_sender (docs/nimbro.md, docs/nimbro.md).
 //
 // Wire layout, packed, little-endian, parsed by byte offsets:
 //   first packet (frag_id 0), 154-byte header then <= 1290 payload bytes:

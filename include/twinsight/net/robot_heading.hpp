@@ -1,5 +1,5 @@
 // The robots' heading broadcast: ROS1 message robotcontrol/RobotHeading on
-// /robotmodel/robot_heading (DESIGN.md section 6). ROS1 serialisation, little-endian, 48 bytes:
+// /robotmodel/robot_heading (docs/nimbro.md). ROS1 serialisation, little-endian, 48 bytes:
 //   0 stamp.sec u32 | 4 stamp.nsec u32 | 8 heading f32 | 12 orientationPR x,y,z,w f64[4]
 //   | 44 FYawPR f32
 // Plain data and pure functions; thread-safe.

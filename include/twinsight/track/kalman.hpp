@@ -1,4 +1,4 @@
-// Constant-acceleration Kalman filter for an image point (DESIGN.md section 4).
+// Constant-acceleration Kalman filter for an image point (docs/tracking.md).
 //
 // State x = [u v u' v' u'' v'']^T (px, px/s, px/s^2); measurement z = (u, v),
 // H = [I2 0 0]. Transition over dT seconds:
