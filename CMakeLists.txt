@@ -49,17 +49,39 @@ find_package(nlohmann_json 3.10 REQUIRED)  # every JSON read and write
 find_package(CLI11 2.1 REQUIRED)           # every command line
 
 # ---- components: one folder each, mirrored in include/, src/, tests/ -----------
-# twinsight_component(NAME DEPS other components...)
-#   library twinsight_NAME from src/NAME/*.cpp, tests NAME_tests from tests/NAME/*_test.cpp
+# twinsight_component(NAME DEPS other components... LIBS external libraries...)
+#   library twinsight_NAME from src/NAME/*.cpp, tests NAME_tests from tests/NAME/*_test.cpp.
+#   LIBS names the external libraries NAME's own files include, by the names below; a
+#   component gets only those and its DEPS' (transitively), so one that includes OpenCV or
+#   Eigen without declaring it (nor having a DEPS that does) does not compile, and one that
+#   calls a compiled library it does not declare does not link its tests.
+set(TWINSIGHT_LIB_OpenCV ${OpenCV_LIBS})
+set(TWINSIGHT_LIB_Eigen Eigen3::Eigen)
+set(TWINSIGHT_LIB_Boost Boost::boost)
+set(TWINSIGHT_LIB_yaml yaml-cpp)
+set(TWINSIGHT_LIB_spdlog spdlog::spdlog)
+set(TWINSIGHT_LIB_bzip2 BZip2::BZip2)
+set(TWINSIGHT_LIB_OpenSSL OpenSSL::Crypto)
+set(TWINSIGHT_LIB_systemd PkgConfig::SYSTEMD)
+set(TWINSIGHT_LIB_libsvm ${LIBSVM_LIBRARY})
+set(TWINSIGHT_LIB_json nlohmann_json::nlohmann_json)
+set(TWINSIGHT_LIB_CLI11 CLI11::CLI11)
+set(TWINSIGHT_LIB_threads Threads::Threads)
 enable_testing()
 include(GoogleTest)
 set(TWINSIGHT_ALL_COMPONENTS "")
 function(twinsight_component name)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;LIBS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
   set(deps "")
   foreach(d ${ARG_DEPS})
     list(APPEND deps twinsight_${d})
+  endforeach()
+  foreach(l ${ARG_LIBS})
+    if(NOT DEFINED TWINSIGHT_LIB_${l})
+      message(FATAL_ERROR "twinsight_component(${name}): unknown library '${l}' in LIBS")
+    endif()
+    list(APPEND deps ${TWINSIGHT_LIB_${l}})
   endforeach()
   if(srcs)
     add_library(twinsight_${name} STATIC ${srcs})
@@ -70,9 +92,7 @@ function(twinsight_component name)
   endif()
   target_include_directories(twinsight_${name} ${scope} ${CMAKE_CURRENT_SOURCE_DIR}/include
                                               ${LIBSVM_INCLUDE_DIR})
-  target_link_libraries(twinsight_${name} ${scope} ${deps}
-    ${OpenCV_LIBS} Eigen3::Eigen Boost::boost yaml-cpp spdlog::spdlog
-    BZip2::BZip2 OpenSSL::Crypto PkgConfig::SYSTEMD ${LIBSVM_LIBRARY} Threads::Threads)
+  target_link_libraries(twinsight_${name} ${scope} ${deps})
   target_compile_definitions(twinsight_${name} ${scope}
     TWINSIGHT_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/twinsight"
     TWINSIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -91,39 +111,37 @@ function(twinsight_component name)
 endfunction()
 
 # Order matters: a component may only depend on those above it.
-twinsight_component(core)
-twinsight_component(config   DEPS core)
-twinsight_component(geometry DEPS core config)
-twinsight_component(dataset  DEPS core config)
-twinsight_component(plot     DEPS core dataset)
-twinsight_component(net      DEPS core config)
+twinsight_component(core LIBS OpenCV)
+twinsight_component(config   DEPS core LIBS yaml)
+twinsight_component(geometry DEPS core config LIBS OpenCV)
+twinsight_component(dataset  DEPS core config LIBS OpenCV yaml)
+twinsight_component(plot     DEPS core dataset LIBS OpenCV)
+twinsight_component(net      DEPS core config LIBS Boost spdlog bzip2 threads)
 target_link_libraries(net_tests PRIVATE nlohmann_json::nlohmann_json)  # reads the published JointState values
-twinsight_component(pose     DEPS core config)
-twinsight_component(team     DEPS core config)
-twinsight_component(track    DEPS core config)
-twinsight_component(metrics  DEPS core track)
-target_link_libraries(twinsight_metrics PRIVATE nlohmann_json::nlohmann_json)
+twinsight_component(pose     DEPS core config LIBS Boost OpenSSL threads)
+twinsight_component(team     DEPS core config LIBS OpenCV)
+twinsight_component(track    DEPS core config LIBS OpenCV Eigen)
+twinsight_component(metrics  DEPS core track LIBS Eigen json)
 target_link_libraries(metrics_tests PRIVATE nlohmann_json::nlohmann_json)  # parses the JSON back
-twinsight_component(ident    DEPS core config track net)
-twinsight_component(detect   DEPS core config dataset geometry)
-twinsight_component(heading  DEPS core config dataset geometry)
-twinsight_component(foot     DEPS core config geometry)
-twinsight_component(pipeline DEPS core config geometry net pose team track ident detect heading foot)
-twinsight_component(sim      DEPS core config dataset geometry net)
-twinsight_component(eval     DEPS core config dataset geometry metrics track ident detect heading foot pipeline sim)
-twinsight_component(io       DEPS core config sim)
-twinsight_component(view     DEPS core config geometry track ident pipeline)
-twinsight_component(liveview DEPS core config view pipeline)
-twinsight_component(record   DEPS core config dataset net)
-twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io)
+twinsight_component(ident    DEPS core config track net LIBS OpenCV Eigen)
+twinsight_component(detect   DEPS core config dataset geometry LIBS OpenCV Eigen yaml threads)
+twinsight_component(heading  DEPS core config dataset geometry LIBS OpenCV libsvm threads)
+twinsight_component(foot     DEPS core config geometry LIBS OpenCV)
+twinsight_component(pipeline DEPS core config geometry net pose team track ident detect heading foot LIBS OpenCV)
+twinsight_component(sim      DEPS core config dataset geometry net LIBS OpenCV Eigen Boost threads)
+twinsight_component(eval     DEPS core config dataset geometry metrics track ident detect heading foot pipeline sim LIBS OpenCV Eigen json threads)
+twinsight_component(io       DEPS core config sim LIBS OpenCV spdlog threads)
+twinsight_component(view     DEPS core config geometry track ident pipeline LIBS OpenCV)
+twinsight_component(liveview DEPS core config view pipeline LIBS OpenCV Boost spdlog threads)
+twinsight_component(record   DEPS core config dataset net LIBS OpenCV spdlog threads)
+twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io LIBS OpenCV Boost yaml spdlog systemd CLI11 threads)
 target_link_libraries(twinsight_daemon PUBLIC twinsight_liveview)  # live view (docs/live_view.md)
-twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon)
+twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon LIBS OpenCV libsvm json CLI11 threads)
 # eval writes its PNG plots with the plot component (kept as a separate line for easy merges).
-target_link_libraries(twinsight_eval PUBLIC twinsight_plot nlohmann_json::nlohmann_json)
-twinsight_component(replay   DEPS core config dataset geometry net track metrics ident detect heading foot pipeline sim eval record)
+target_link_libraries(twinsight_eval PUBLIC twinsight_plot)
+twinsight_component(replay   DEPS core config dataset geometry net track metrics ident detect heading foot pipeline sim eval record LIBS threads)
 # Recording: the daemon records, the tools replay, export labels, convert sequences.
 target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
-target_link_libraries(twinsight_daemon PRIVATE CLI11::CLI11)  # twinsightd's command line
 target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)  # parses --json back
 
