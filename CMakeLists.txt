@@ -124,6 +124,7 @@ twinsight_component(replay   DEPS core config dataset geometry net track metrics
 # Recording (issue 8): the daemon records, the tools replay, export labels, convert sequences.
 target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
 target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
+target_link_libraries(twinsight_tools PUBLIC CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)  # command lines, --json
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)  # parses --json back
 
 # TSan build: the per-pixel kernels are compiled without TSan instrumentation, as OpenCV and

@@ -2,25 +2,28 @@
 // `twinsightd --check-config` does. Exit 0: all valid; 2: any invalid.
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "twinsight/daemon/app_config.hpp"
+#include "twinsight/tools/cli.hpp"
 
 namespace twinsight::tools {
 
 int cmd_check_config(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::fprintf(argc < 2 ? stderr : stdout,
-                 "usage: twinsight check-config FILE...\n"
-                 "Validates each twinsightd config file (unknown keys, types, ranges).\n"
-                 "Prints 'FILE: OK' or the error naming file, key path, value and what\n"
-                 "was expected. Exit 0 when all are valid, 2 otherwise.\n");
-    return argc < 2 ? 2 : 0;
-  }
+  CLI::App app{
+      "Validates each twinsightd config file (unknown keys, types, ranges).\n"
+      "Prints 'FILE: OK' or the error naming file, key path, value and what\n"
+      "was expected. Exit 0 when all are valid, 2 otherwise.",
+      "twinsight check-config"};
+  setup_app(app);
+  std::vector<std::string> files;
+  app.add_option("FILE", files, "twinsightd config files")->required();
+  if (const auto rc = parse(app, argc, argv)) return *rc;
   int rc = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string err = daemon::check_config_file(argv[i]);
+  for (const std::string& file : files) {
+    const std::string err = daemon::check_config_file(file);
     if (err.empty()) {
-      std::printf("%s: OK\n", argv[i]);
+      std::printf("%s: OK\n", file.c_str());
     } else {
       std::fprintf(stderr, "%s\n", err.c_str());
       rc = 2;

@@ -2,37 +2,16 @@
 // (CLEAR MOT, IDF1, HOTA; see metrics/mot_metrics.hpp) and prints the metrics
 // table, or JSON (metrics/mot_json.hpp), per sequence and COMBINED.
 #include <cstdio>
-#include <exception>
 #include <string>
 #include <vector>
 
 #include "twinsight/metrics/mot_json.hpp"
 #include "twinsight/metrics/mot_layout.hpp"
 #include "twinsight/metrics/mot_metrics.hpp"
-#include "twinsight/tools/args.hpp"
+#include "twinsight/tools/cli.hpp"
 
 namespace twinsight::tools {
 namespace {
-
-void eval_mot_usage(std::FILE* out) {
-  std::fprintf(
-      out,
-      "usage: twinsight eval-mot GT RESULT [GT RESULT ...] [options]\n"
-      "       twinsight eval-mot --gt-root DIR --res-root DIR [--seqmap FILE] [options]\n"
-      "  Prints IDF1 IDP IDR Rcll Prcn GT MT PT ML FP FN IDs FM MOTA MOTP HOTA DetA AssA\n"
-      "  per sequence and, for several, COMBINED (TrackEval's way: summed counts, AssA\n"
-      "  weighted by TP per alpha). MOTP = mean 1 - IoU.\n"
-      "  MOT16/17/20 ground truth (9 columns) is preprocessed like the devkit.\n"
-      "  --gt-root DIR   MOTChallenge folder: DIR/SEQ/gt/gt.txt for each SEQ\n"
-      "  --res-root DIR  results DIR/SEQ.txt\n"
-      "  --seqmap FILE   sequences to score (header 'name', one per line); default: all\n"
-      "  --iou T         match threshold on IoU (default 0.5)\n"
-      "  --min-visibility V  MOT16/17 ground truth below visibility V is ignored (default 0)\n"
-      "  --mt-convention devkit|motmetrics  MT/PT/ML rule (default devkit: the MOTChallenge\n"
-      "                  devkit's CLEAR_MOT_HUN.m; motmetrics: py-motmetrics)\n"
-      "  --decimals N    digits after the percent point (default 1)\n"
-      "  --json          print JSON (fractions, not percent) instead of the table\n");
-}
 
 std::string seq_name(const std::string& gt_path) {
   // .../<seq>/gt/gt.txt or .../<seq>/gt.txt -> <seq>
@@ -48,20 +27,50 @@ std::string seq_name(const std::string& gt_path) {
   return slash == std::string::npos ? p : p.substr(slash + 1);
 }
 
-metrics::MtConvention parse_mt_convention(ArgReader& a) {
-  const std::string v = a.choice({"devkit", "motmetrics"});
-  return v == "motmetrics" ? metrics::MtConvention::kMotmetrics : metrics::MtConvention::kDevkit;
-}
-
 struct EvalMotArgs {
   std::vector<std::string> files;  ///< GT RESULT pairs.
   std::string gt_root;
   std::string res_root;
   std::string seqmap;
   metrics::MotEvalOptions options;
+  std::string mt_convention = "devkit";
   int decimals = 1;
   bool json = false;
 };
+
+void add_eval_mot_options(CLI::App& app, EvalMotArgs& args) {
+  app.add_option("GT_RESULT", args.files, "pairs of ground truth and result files");
+  app.add_option("--gt-root", args.gt_root, "MOTChallenge folder: DIR/SEQ/gt/gt.txt for each SEQ")
+      ->type_name("DIR");
+  app.add_option("--res-root", args.res_root, "results DIR/SEQ.txt")->type_name("DIR");
+  app.add_option("--seqmap", args.seqmap,
+                 "sequences to score (header 'name', one per line); default: all")
+      ->type_name("FILE");
+  app.add_option("--iou", args.options.iou_threshold, "match threshold on IoU, in (0, 1]")
+      ->check(CLI::Range(1e-9, 1.0));
+  app.add_option("--min-visibility", args.options.min_visibility,
+                 "MOT16/17 ground truth below visibility V is ignored")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--mt-convention", args.mt_convention,
+                 "MT/PT/ML rule: devkit (the MOTChallenge devkit's CLEAR_MOT_HUN.m) or "
+                 "motmetrics (py-motmetrics)")
+      ->check(CLI::IsMember({"devkit", "motmetrics"}));
+  app.add_option("--decimals", args.decimals, "digits after the percent point")
+      ->check(CLI::Range(0, 8));
+  app.add_flag("--json", args.json, "print JSON (fractions, not percent) instead of the table");
+}
+
+/// Empty when the inputs are one of the two forms, else what is wrong.
+std::string check_inputs(const EvalMotArgs& args) {
+  const bool folders = !args.gt_root.empty() || !args.res_root.empty() || !args.seqmap.empty();
+  if (folders && (args.gt_root.empty() || args.res_root.empty() || !args.files.empty())) {
+    return "--gt-root and --res-root go together, without GT RESULT files";
+  }
+  if (!folders && (args.files.empty() || args.files.size() % 2 != 0)) {
+    return "give GT RESULT pairs of files, or --gt-root and --res-root";
+  }
+  return "";
+}
 
 /// The sequences to score, from GT RESULT pairs or the benchmark folders.
 std::vector<metrics::SequenceFiles> sequences_of(const EvalMotArgs& args) {
@@ -78,41 +87,21 @@ std::vector<metrics::SequenceFiles> sequences_of(const EvalMotArgs& args) {
 }  // namespace
 
 int cmd_eval_mot(int argc, char** argv) {
+  CLI::App app{
+      "Prints IDF1 IDP IDR Rcll Prcn GT MT PT ML FP FN IDs FM MOTA MOTP HOTA DetA AssA\n"
+      "per sequence and, for several, COMBINED (TrackEval's way: summed counts, AssA\n"
+      "weighted by TP per alpha). MOTP = mean 1 - IoU.\n"
+      "MOT16/17/20 ground truth (9 columns) is preprocessed like the devkit.",
+      "twinsight eval-mot"};
+  setup_app(app);
   EvalMotArgs args;
-  const CommandInfo command{"twinsight eval-mot", eval_mot_usage};
-  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
-    if (a.is("--iou")) {
-      args.options.iou_threshold = a.real(1e-9, 1.0);  // (0, 1]
-    } else if (a.is("--min-visibility")) {
-      args.options.min_visibility = a.real(0.0, 1.0);
-    } else if (a.is("--mt-convention")) {
-      args.options.mt_convention = parse_mt_convention(a);
-    } else if (a.is("--decimals")) {
-      args.decimals = a.integer(0, 8);
-    } else if (a.is("--json")) {
-      args.json = true;
-    } else if (a.is("--gt-root")) {
-      args.gt_root = a.value();
-    } else if (a.is("--res-root")) {
-      args.res_root = a.value();
-    } else if (a.is("--seqmap")) {
-      args.seqmap = a.value();
-    } else if (a.is_flag()) {
-      return false;
-    } else {
-      args.files.push_back(a.arg());
-    }
-    return true;
-  });
-  if (read != ArgsRead::kRun) return exit_code(read);
-  const bool folders = !args.gt_root.empty() || !args.res_root.empty() || !args.seqmap.empty();
-  if (folders && (args.gt_root.empty() || args.res_root.empty() || !args.files.empty())) {
-    return usage_error(command, "--gt-root and --res-root go together, without GT RESULT files");
-  }
-  if (!folders && (args.files.empty() || args.files.size() % 2 != 0)) {
-    return usage_error(command, "give GT RESULT pairs of files, or --gt-root and --res-root");
-  }
-  try {
+  add_eval_mot_options(app, args);
+  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const std::string wrong = check_inputs(args); !wrong.empty()) return usage_error(app, wrong);
+  args.options.mt_convention = args.mt_convention == "motmetrics"
+                                   ? metrics::MtConvention::kMotmetrics
+                                   : metrics::MtConvention::kDevkit;
+  return run_reporting(app, 1, [&] {
     std::vector<metrics::SequenceReport> reports;
     for (const metrics::SequenceFiles& s : sequences_of(args)) {
       reports.push_back(metrics::evaluate_sequence(s.name, metrics::read_mot_file(s.gt_path),
@@ -124,11 +113,8 @@ int cmd_eval_mot(int argc, char** argv) {
     } else {
       std::fputs(metrics::format_table(reports, args.decimals).c_str(), stdout);
     }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight eval-mot: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }
 
 }  // namespace twinsight::tools

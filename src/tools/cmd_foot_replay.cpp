@@ -2,75 +2,76 @@
 // eval --out` run (eval/foot_replay.hpp), for tuning the foot keys without
 // running the detector again (docs/heading_foot_geometry.md, "Method").
 #include <cstdio>
-#include <exception>
 #include <fstream>
 #include <string>
 
 #include "twinsight/dataset/sequence.hpp"
 #include "twinsight/eval/foot_replay.hpp"
-#include "twinsight/tools/args.hpp"
 #include "twinsight/tools/chain_config.hpp"
+#include "twinsight/tools/cli.hpp"
+#include "twinsight/tools/figures.hpp"
 
 namespace twinsight::tools {
 namespace {
 
-void foot_replay_usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: twinsight foot-replay --seq DIR --boxes ROBOT_FRAMES_CSV [--config FILE]\n"
-               "                             [--out CSV] [--tolerance-px PX]\n"
-               "Runs the foot stage of FILE's 'foot:' section on the detector boxes of a\n"
-               "`twinsight eval --out` run (DIR_OUT/<seq>/robot_frames.csv) over the frames of\n"
-               "sequence DIR, and prints the foot success rate.\n"
-               "  --config FILE      as for `twinsight eval` (default: built-in defaults)\n"
-               "  --out CSV          one row per box: truth, box, foot, status, error\n"
-               "  --tolerance-px PX  foot success radius (default 8)\n");
+struct FootReplayArgs {
+  std::string seq_dir, boxes_path, out_path, config_path;
+  double tolerance_px = 8.0;
+  bool json = false;
+};
+
+void write_rows(const eval::FootReplay& r, const std::string& path) {
+  std::ofstream os(path);
+  if (!os) throw std::runtime_error(path + ": cannot write");
+  eval::write_foot_replay_csv(r, os);
+  if (!os) throw std::runtime_error(path + ": write failed");
+}
+
+void report(const FootReplayArgs& a, const eval::FootReplay& r) {
+  if (a.json) {
+    print_json({{"seq", a.seq_dir},
+                {"tolerance_px", a.tolerance_px},
+                {"foot_rate", r.rate()},
+                {"ok", r.ok},
+                {"counted", r.counted},
+                {"boxes", r.rows.size()}});
+    return;
+  }
+  std::printf("%s: foot within %g px %.2f %% (%d / %d counted robots; %zu boxes)\n",
+              a.seq_dir.c_str(), a.tolerance_px, 100.0 * r.rate(), r.ok, r.counted,
+              r.rows.size());
 }
 
 }  // namespace
 
 int cmd_foot_replay(int argc, char** argv) {
-  std::string seq_dir, boxes_path, out_path, config_path;
-  double tolerance_px = 8.0;
-  const ArgsRead read =
-      read_args(argc, argv, {"twinsight foot-replay", foot_replay_usage}, [&](ArgReader& a) {
-        if (a.is("--seq")) {
-          seq_dir = a.value();
-        } else if (a.is("--boxes")) {
-          boxes_path = a.value();
-        } else if (a.is("--config")) {
-          config_path = a.value();
-        } else if (a.is("--out")) {
-          out_path = a.value();
-        } else if (a.is("--tolerance-px")) {
-          tolerance_px = a.real(0.0, 1000.0);
-        } else {
-          return false;
-        }
-        return true;
-      });
-  if (read != ArgsRead::kRun) return exit_code(read);
-  if (seq_dir.empty() || boxes_path.empty()) {
-    return usage_error({"twinsight foot-replay", foot_replay_usage},
-                       "--seq and --boxes are required");
-  }
-  try {
-    const ChainConfig chain = load_chain_config(config_path);
-    const dataset::Sequence seq = dataset::load_sequence(seq_dir);
-    const eval::FootReplay r = eval::replay_foot(seq, eval::read_foot_boxes(boxes_path),
-                                                 chain.processor.foot, tolerance_px);
-    if (!out_path.empty()) {
-      std::ofstream os(out_path);
-      if (!os) throw std::runtime_error(out_path + ": cannot write");
-      eval::write_foot_replay_csv(r, os);
-      if (!os) throw std::runtime_error(out_path + ": write failed");
-    }
-    std::printf("%s: foot within %g px %.2f %% (%d / %d counted robots; %zu boxes)\n",
-                seq_dir.c_str(), tolerance_px, 100.0 * r.rate(), r.ok, r.counted, r.rows.size());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight foot-replay: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  CLI::App app{
+      "Runs the foot stage of FILE's 'foot:' section on the detector boxes of a\n"
+      "`twinsight eval --out` run (DIR_OUT/<seq>/robot_frames.csv) over the frames of\n"
+      "sequence DIR, and prints the foot success rate.",
+      "twinsight foot-replay"};
+  setup_app(app);
+  FootReplayArgs a;
+  app.add_option("--seq", a.seq_dir, "sequence folder")->required()->type_name("DIR");
+  app.add_option("--boxes", a.boxes_path, "robot_frames.csv of an eval run")
+      ->required()
+      ->type_name("ROBOT_FRAMES_CSV");
+  add_config_option(app, a.config_path, "as for `twinsight eval` (default: built-in defaults)");
+  app.add_option("--out", a.out_path, "one row per box: truth, box, foot, status, error")
+      ->type_name("CSV");
+  app.add_option("--tolerance-px", a.tolerance_px, "foot success radius")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_flag("--json", a.json, "print the figures as JSON");
+  if (const auto rc = parse(app, argc, argv)) return *rc;
+  return run_reporting(app, 1, [&] {
+    const ChainConfig chain = load_chain_config(a.config_path);
+    const dataset::Sequence seq = dataset::load_sequence(a.seq_dir);
+    const eval::FootReplay r = eval::replay_foot(seq, eval::read_foot_boxes(a.boxes_path),
+                                                 chain.processor.foot, a.tolerance_px);
+    if (!a.out_path.empty()) write_rows(r, a.out_path);
+    report(a, r);
+    return 0;
+  });
 }
 
 }  // namespace twinsight::tools

@@ -5,70 +5,57 @@
 #include <string>
 
 #include "twinsight/replay/label_export.hpp"
-#include "twinsight/tools/args.hpp"
 #include "twinsight/tools/chain_config.hpp"
+#include "twinsight/tools/cli.hpp"
 
 namespace twinsight::tools {
 namespace {
 
-void label_export_usage(std::FILE* out) {
-  std::fprintf(out,
-      "usage: twinsight label-export --rec DIR --out LABELS.csv [--config FILE] [--every N]\n"
-      "                              [--correct-with-truth]\n"
-      "Runs detector, tracker and identifier over a recording and writes one row per\n"
-      "detection: image_path,x,y,w,h,label,rel_heading_rad,heading_source,robot_id,score\n"
-      "(heading from the identified robot's broadcast heading, else the heading SVM's).\n"
-      "Correct the file by hand (fix or delete boxes, add missed robots, label fallen\n"
-      "ones), then train: twinsight train-detector --csv F / train-heading --csv F, or\n"
-      "scripts/retrain. --every N exports every N-th frame. --correct-with-truth\n"
-      "(synthetic recordings with gt.csv only) simulates the hand correction from the\n"
-      "ground truth.\n");
+void print_export(const std::string& out, const replay::LabelExportResult& r, bool corrected) {
+  std::printf("%s: %d frames, %d boxes (heading from broadcast %d, svm %d, truth %d, none %d)",
+              out.c_str(), r.frames, r.boxes, r.from_broadcast, r.from_svm, r.from_truth,
+              r.without_heading);
+  if (corrected) {
+    std::printf("; simulated correction: %d false detections removed, %d missed robots added",
+                r.removed_by_truth, r.added_from_truth);
+  }
+  std::printf("\n");
 }
 
 }  // namespace
 
 int cmd_label_export(int argc, char** argv) {
+  CLI::App app{
+      "Runs detector, tracker and identifier over a recording and writes one row per\n"
+      "detection: image_path,x,y,w,h,label,rel_heading_rad,heading_source,robot_id,score\n"
+      "(heading from the identified robot's broadcast heading, else the heading SVM's).\n"
+      "Correct the file by hand (fix or delete boxes, add missed robots, label fallen\n"
+      "ones), then train: twinsight train-detector --csv F / train-heading --csv F, or\n"
+      "scripts/retrain.",
+      "twinsight label-export"};
+  setup_app(app);
   std::string rec, out, config_path;
   replay::LabelExportOptions opt;
-  const CommandInfo command{"twinsight label-export", label_export_usage};
-  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
-    if (a.is("--rec")) {
-      rec = a.value();
-    } else if (a.is("--out")) {
-      out = a.value();
-    } else if (a.is("--config")) {
-      config_path = a.value();
-    } else if (a.is("--every")) {
-      opt.every_nth_frame = a.integer<int>(1);
-    } else if (a.is("--correct-with-truth")) {
-      opt.correct_with_truth = true;
-    } else {
-      return false;
-    }
-    return true;
-  });
-  if (read != ArgsRead::kRun) return exit_code(read);
-  if (rec.empty() || out.empty()) return usage_error(command, "--rec and --out are required");
-  try {
+  app.add_option("--rec", rec, "recording folder")->required()->type_name("DIR");
+  app.add_option("--out", out, "label file to write")->required()->type_name("LABELS.csv");
+  add_config_option(app, config_path, "processor sections, heading_store, heading_receiver.reassembly");
+  app.add_option("--every", opt.every_nth_frame, "export every N-th frame")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--correct-with-truth", opt.correct_with_truth,
+               "synthetic recordings with gt.csv only: simulate the hand correction from the "
+               "ground truth");
+  if (const auto rc = parse(app, argc, argv)) return *rc;
+  return run_reporting(app, 2, [&] {
     const ChainConfig chain = load_chain_config(config_path);
     opt.reassembly = chain.reassembly;
-    const replay::LabelExportResult r = replay::export_labels(rec, out, chain.processor, chain.heading_store, opt);
+    const replay::LabelExportResult r =
+        replay::export_labels(rec, out, chain.processor, chain.heading_store, opt);
     std::ofstream f(out);
     f << r.csv;
     if (!f) throw std::runtime_error(out + ": cannot write");
-    std::printf("%s: %d frames, %d boxes (heading from broadcast %d, svm %d, truth %d, none %d)",
-                out.c_str(), r.frames, r.boxes, r.from_broadcast, r.from_svm, r.from_truth,
-                r.without_heading);
-    if (opt.correct_with_truth) {
-      std::printf("; simulated correction: %d false detections removed, %d missed robots added",
-                  r.removed_by_truth, r.added_from_truth);
-    }
-    std::printf("\n");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight label-export: %s\n", e.what());
-    return 2;
-  }
-  return 0;
+    print_export(out, r, opt.correct_with_truth);
+    return 0;
+  });
 }
 
 }  // namespace twinsight::tools

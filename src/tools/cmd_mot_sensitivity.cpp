@@ -3,27 +3,18 @@
 // tests/data/motchallenge (docs/tracking.md). A printout, not a check. Rows
 // name pixel and frame values at the mot: section's image size and frame rate.
 #include <cstdio>
-#include <exception>
 #include <string>
+#include <vector>
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/metrics/mot_io.hpp"
 #include "twinsight/metrics/mot_metrics.hpp"
 #include "twinsight/metrics/mot_tracking.hpp"
-#include "twinsight/tools/args.hpp"
+#include "twinsight/tools/cli.hpp"
+#include "twinsight/tools/figures.hpp"
 
 namespace twinsight::tools {
 namespace {
-
-void mot_sensitivity_usage(std::FILE* out) {
-  std::fprintf(out,
-      "usage: twinsight mot-sensitivity [--config FILE] [--data DIR]\n"
-      "Prints MOTA (percent) of the tracklet layer on TUD-Campus and TUD-Stadtmitte\n"
-      "for the config and for one-parameter changes of its tracker section.\n"
-      "  --config FILE  sections 'tracker:' and 'mot:' (default <source>/config/track_mot.yaml)\n"
-      "  --data DIR     folders TUD-Campus, TUD-Stadtmitte with det.txt and gt.txt\n"
-      "                 (default <source>/tests/data/motchallenge)\n");
-}
 
 double mota(const std::string& dir, const std::string& seq, const track::TrackerConfig& cfg,
             const track::SequenceOptions& opt) {
@@ -41,11 +32,19 @@ track::TrackerConfig pixel_form(const metrics::MotTrackingConfig& base) {
   return c;
 }
 
-void print_table(const std::string& dir, const metrics::MotTrackingConfig& cfg) {
+/// One row of the table: MOTA (percent) of a tracker config on both sequences.
+struct SensitivityRow {
+  std::string what;
+  double campus_pct = 0.0;
+  double stadtmitte_pct = 0.0;
+};
+
+std::vector<SensitivityRow> sensitivity_rows(const std::string& dir,
+                                             const metrics::MotTrackingConfig& cfg) {
+  std::vector<SensitivityRow> rows;
   auto row = [&](const std::string& what, const track::TrackerConfig& c) {
-    std::printf("%-28s Campus %.1f  Stadtmitte %.1f\n", what.c_str(),
-                100 * mota(dir, "TUD-Campus", c, cfg.sequence),
-                100 * mota(dir, "TUD-Stadtmitte", c, cfg.sequence));
+    rows.push_back({what, 100 * mota(dir, "TUD-Campus", c, cfg.sequence),
+                    100 * mota(dir, "TUD-Stadtmitte", c, cfg.sequence)});
   };
   row("track_mot.yaml", cfg.tracker);
   const metrics::MotTrackingConfig base{pixel_form(cfg), cfg.sequence};
@@ -88,34 +87,48 @@ void print_table(const std::string& dir, const metrics::MotTrackingConfig& cfg) 
   track::TrackerConfig c = base.tracker;
   c.min_hits_far_frames = 2;
   row("min_hits_far_frames 2", c);
+  return rows;
+}
+
+void print_rows(const std::vector<SensitivityRow>& rows, bool json) {
+  if (!json) {
+    for (const SensitivityRow& r : rows) {
+      std::printf("%-28s Campus %.1f  Stadtmitte %.1f\n", r.what.c_str(), r.campus_pct,
+                  r.stadtmitte_pct);
+    }
+    return;
+  }
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const SensitivityRow& r : rows) {
+    j.push_back({{"config", r.what},
+                 {"mota_tud_campus_pct", r.campus_pct},
+                 {"mota_tud_stadtmitte_pct", r.stadtmitte_pct}});
+  }
+  print_json({{"rows", j}});
 }
 
 }  // namespace
 
 int cmd_mot_sensitivity(int argc, char** argv) {
+  CLI::App app{
+      "Prints MOTA (percent) of the tracklet layer on TUD-Campus and TUD-Stadtmitte\n"
+      "for the config and for one-parameter changes of its tracker section.",
+      "twinsight mot-sensitivity"};
+  setup_app(app);
   std::string config_path = std::string(TWINSIGHT_SOURCE_DIR) + "/config/track_mot.yaml";
   std::string data_dir = std::string(TWINSIGHT_SOURCE_DIR) + "/tests/data/motchallenge";
-  const ArgsRead read =
-      read_args(argc, argv, {"twinsight mot-sensitivity", mot_sensitivity_usage}, [&](ArgReader& a) {
-        if (a.is("--config")) {
-          config_path = a.value();
-        } else if (a.is("--data")) {
-          data_dir = a.value();
-        } else {
-          return false;
-        }
-        return true;
-      });
-  if (read != ArgsRead::kRun) return exit_code(read);
-  try {
+  bool json = false;
+  add_config_option(app, config_path, "sections 'tracker:' and 'mot:'");
+  app.add_option("--data", data_dir, "folders TUD-Campus, TUD-Stadtmitte with det.txt and gt.txt")
+      ->type_name("DIR");
+  app.add_flag("--json", json, "print the rows as JSON");
+  if (const auto rc = parse(app, argc, argv)) return *rc;
+  return run_reporting(app, 1, [&] {
     const metrics::MotTrackingConfig base =
         metrics::parse_mot_tracking_config(config::Map::load_file(config_path));
-    print_table(data_dir, base);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight mot-sensitivity: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    print_rows(sensitivity_rows(data_dir, base), json);
+    return 0;
+  });
 }
 
 }  // namespace twinsight::tools

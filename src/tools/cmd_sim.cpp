@@ -5,7 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <exception>
+#include <limits>
+#include <memory>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -16,39 +17,11 @@
 #include "twinsight/sim/scenario.hpp"
 #include "twinsight/sim/sequence_writer.hpp"
 #include "twinsight/sim/world.hpp"
-#include "twinsight/tools/args.hpp"
+#include "twinsight/eval/runner.hpp"
+#include "twinsight/tools/cli.hpp"
 
 namespace twinsight::tools {
 namespace {
-
-void sim_usage(std::FILE* out) {
-  std::fprintf(
-      out,
-      "usage: twinsight sim --scenario FILE --out DIR [--seed N] [--frames N] [--every N]\n"
-      "                     [--size WxH] [--clean]\n"
-      "       twinsight sim --random --seed N --out DIR [--use train|eval] [...]\n"
-      "       twinsight sim --contact-sheet OUT.png [--seed N]\n"
-      "       twinsight sim --bench FILE [--frames N] [--size WxH]\n"
-      "  --scenario FILE  scenario YAML (config/scenarios/*.yaml); a file with a random:\n"
-      "                   block is a distribution: the scenario is drawn by --seed\n"
-      "  --random         draw the whole scenario from the documented ranges by --seed\n"
-      "                   (docs/sim.md); its YAML is written as DIR/scenario.yaml\n"
-      "  --use U          the drawn scenario's use, train or eval (default eval)\n"
-      "  --out DIR        sequence folder to write\n"
-      "  --seed N         override the scenario's seed\n"
-      "  --frames N       render at most N frames\n"
-      "  --every N        write the image of every N-th frame (CSV rows for all)\n"
-      "  --size WxH       render size (intrinsics scaled; default the scenario's)\n"
-      "  --clean          no noise/blur/JPEG\n"
-      "  --contact-sheet  one sample frame of every scenario in one PNG\n"
-      "  --bench FILE     render only; print the median ms per frame (one core)\n");
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 int contact_sheet(const std::string& out, long seed_override) {
   const auto files = sim::scenario_files();
@@ -103,116 +76,126 @@ int contact_sheet(const std::string& out, long seed_override) {
   return 0;
 }
 
+struct SimArgs {
+  std::string scenario, out, sheet, bench;
+  long seed = -1;    ///< -1: the scenario's.
+  long frames = -1;  ///< -1: all.
+  long every = 1;
+  cv::Size size{0, 0};  ///< 0 x 0: the scenario's.
+  bool clean = false, random = false;
+  std::string use = "eval";
+};
+
+void add_sim_options(CLI::App& app, SimArgs& a) {
+  app.add_option("--scenario", a.scenario,
+                 "scenario YAML (config/scenarios/*.yaml); a file with a random: block is a "
+                 "distribution: the scenario is drawn by --seed")
+      ->type_name("FILE");
+  app.add_flag("--random", a.random,
+               "draw the whole scenario from the documented ranges by --seed (docs/sim.md); its "
+               "YAML is written as DIR/scenario.yaml");
+  app.add_option("--use", a.use, "the drawn scenario's use")->check(CLI::IsMember({"train", "eval"}));
+  app.add_option("--out", a.out, "sequence folder to write")->type_name("DIR");
+  app.add_option("--seed", a.seed, "override the scenario's seed (-1: the scenario's)");
+  app.add_option("--frames", a.frames, "render at most N frames (-1: all)");
+  app.add_option("--every", a.every, "write the image of every N-th frame (CSV rows for all)")
+      ->check(CLI::Range(1L, std::numeric_limits<long>::max()));
+  add_size_option(app, "--size", a.size, {64, 48},
+                  "render size (intrinsics scaled; default the scenario's)");
+  app.add_flag("--clean", a.clean, "no noise/blur/JPEG");
+  app.add_option("--contact-sheet", a.sheet, "one sample frame of every scenario in one PNG")
+      ->type_name("OUT.png");
+  app.add_option("--bench", a.bench, "render only; print the median ms per frame (one core)")
+      ->type_name("FILE");
+}
+
+/// Empty when the inputs are one of the forms, else what is wrong.
+std::string check_inputs(const SimArgs& a) {
+  const std::string& file = !a.bench.empty() ? a.bench : a.scenario;
+  if ((file.empty() && !a.random) || (a.bench.empty() && a.out.empty())) {
+    return "give --scenario FILE --out DIR, --random --seed N --out DIR, --bench FILE "
+           "or --contact-sheet";
+  }
+  if ((a.random || (!file.empty() && sim::is_random_scenario_file(file))) && a.seed < 0) {
+    return "a randomized scenario needs --seed N";
+  }
+  return "";
+}
+
+sim::ScenarioSource scenario_of(const SimArgs& a) {
+  if (a.random) {
+    return sim::draw_random_scenario(
+        {}, static_cast<std::uint64_t>(a.seed),
+        a.use == "train" ? sim::ScenarioUse::kTrain : sim::ScenarioUse::kEval);
+  }
+  const std::string& file = !a.bench.empty() ? a.bench : a.scenario;
+  return sim::load_scenario_source(file, static_cast<std::uint64_t>(std::max(0L, a.seed)));
+}
+
+/// Renders the scenario (written as a sequence unless --bench) and prints the timing.
+int render(const SimArgs& a) {
+  const sim::ScenarioSource src = scenario_of(a);
+  const sim::Scenario& s = src.scenario;
+  const std::uint64_t sd = a.seed >= 0 ? static_cast<std::uint64_t>(a.seed) : s.seed;
+  sim::WorldOptions opt;
+  opt.width_px = a.size.width;
+  opt.height_px = a.size.height;
+  opt.effects = !a.clean;
+  const double b0 = thread_cpu_ms();
+  sim::World world(s, sd, opt);
+  const double build_ms = thread_cpu_ms() - b0;
+  const int n = a.frames >= 0 ? std::min<int>(static_cast<int>(a.frames), world.frame_count())
+                              : world.frame_count();
+  std::unique_ptr<sim::SequenceWriter> writer;
+  if (a.bench.empty()) {
+    writer = std::make_unique<sim::SequenceWriter>(
+        a.out, world, sd, sim::SequenceWriterOptions{static_cast<int>(a.every), true, src.yaml});
+  }
+  std::vector<double> ms, cpu_ms;
+  for (int i = 0; i < n; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = thread_cpu_ms();
+    const sim::SimFrame f = world.step();
+    cpu_ms.push_back(thread_cpu_ms() - c0);
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    if (writer) writer->write(f);
+  }
+  if (writer) writer->close();
+  const auto& k = world.camera().intrinsics();
+  std::printf("%s: %d frames %dx%d, seed %llu%s%s\n", s.name.c_str(), n, k.width_px, k.height_px,
+              static_cast<unsigned long long>(sd), writer ? " -> " : "",
+              writer ? a.out.c_str() : "");
+  std::printf("world build (model, background): %.0f ms thread CPU\n", build_ms);
+  std::printf(
+      "render: median %.2f ms wall, %.2f ms thread CPU per %dx%d frame (one thread, %zu "
+      "frames)\n",
+      eval::median(ms), eval::median(cpu_ms), k.width_px, k.height_px, ms.size());
+  return 0;
+}
+
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
-  std::string scenario, out, sheet, bench;
-  long seed = -1, frames = -1, every = 1;
-  int width = 0, height = 0;
-  bool clean = false, random = false;
-  std::string use = "eval";
-  const CommandInfo command{"twinsight sim", sim_usage};
-  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
-    if (a.is("--scenario")) {
-      scenario = a.value();
-    } else if (a.is("--out")) {
-      out = a.value();
-    } else if (a.is("--seed")) {
-      seed = a.integer<long>();
-    } else if (a.is("--frames")) {
-      frames = a.integer<long>();
-    } else if (a.is("--every")) {
-      every = std::max(1L, a.integer<long>());
-    } else if (a.is("--size")) {
-      const std::string v = a.value();
-      if (std::sscanf(v.c_str(), "%dx%d", &width, &height) != 2 || width < 64 || height < 48) {
-        a.bad_value(v, "WxH (at least 64x48)");
-      }
-    } else if (a.is("--clean")) {
-      clean = true;
-    } else if (a.is("--random")) {
-      random = true;
-    } else if (a.is("--use")) {
-      use = a.value();
-      if (use != "train" && use != "eval") a.bad_value(use, "train or eval");
-    } else if (a.is("--contact-sheet")) {
-      sheet = a.value();
-    } else if (a.is("--bench")) {
-      bench = a.value();
-    } else {
-      return false;
-    }
-    return true;
-  });
-  if (read != ArgsRead::kRun) return exit_code(read);
+  CLI::App app{
+      "Renders a scenario of the synthetic world:\n"
+      "  twinsight sim --scenario FILE --out DIR [--seed N] [--frames N] [--every N]\n"
+      "                [--size WxH] [--clean]\n"
+      "  twinsight sim --random --seed N --out DIR [--use train|eval] [...]\n"
+      "  twinsight sim --contact-sheet OUT.png [--seed N]\n"
+      "  twinsight sim --bench FILE [--frames N] [--size WxH]",
+      "twinsight sim"};
+  setup_app(app);
+  SimArgs a;
+  add_sim_options(app, a);
+  if (const auto rc = parse(app, argc, argv)) return *rc;
   // One core: OpenCV's own worker threads off, so the figures are single-threaded.
   cv::setNumThreads(0);
-  try {
-    if (!sheet.empty()) return contact_sheet(sheet, seed);
-    const std::string file = !bench.empty() ? bench : scenario;
-    if ((file.empty() && !random) || (bench.empty() && out.empty())) {
-      return usage_error(
-          command,
-          "give --scenario FILE --out DIR, --random --seed N --out DIR, --bench FILE "
-          "or --contact-sheet");
-    }
-    if ((random || (!file.empty() && sim::is_random_scenario_file(file))) && seed < 0) {
-      return usage_error(command, "a randomized scenario needs --seed N");
-    }
-    const sim::ScenarioSource src =
-        random ? sim::draw_random_scenario(
-                     {}, static_cast<std::uint64_t>(seed),
-                     use == "train" ? sim::ScenarioUse::kTrain : sim::ScenarioUse::kEval)
-               : sim::load_scenario_source(file, static_cast<std::uint64_t>(std::max(0L, seed)));
-    const sim::Scenario& s = src.scenario;
-    const std::uint64_t sd = seed >= 0 ? static_cast<std::uint64_t>(seed) : s.seed;
-    sim::WorldOptions opt;
-    opt.width_px = width;
-    opt.height_px = height;
-    opt.effects = !clean;
-    timespec b0{}, b1{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b0);
-    sim::World world(s, sd, opt);
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b1);
-    const double build_ms = static_cast<double>(b1.tv_sec - b0.tv_sec) * 1e3 +
-                            static_cast<double>(b1.tv_nsec - b0.tv_nsec) * 1e-6;
-    const int n = frames >= 0 ? std::min<int>(static_cast<int>(frames), world.frame_count())
-                              : world.frame_count();
-    std::unique_ptr<sim::SequenceWriter> writer;
-    if (bench.empty()) {
-      writer = std::make_unique<sim::SequenceWriter>(
-          out, world, sd, sim::SequenceWriterOptions{static_cast<int>(every), true, src.yaml});
-    }
-    std::vector<double> ms, cpu_ms;
-    auto thread_cpu_ms = [] {
-      timespec ts{};
-      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-      return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-    };
-    for (int i = 0; i < n; ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = thread_cpu_ms();
-      const sim::SimFrame f = world.step();
-      cpu_ms.push_back(thread_cpu_ms() - c0);
-      ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      if (writer) writer->write(f);
-    }
-    if (writer) writer->close();
-    const auto& k = world.camera().intrinsics();
-    std::printf("%s: %d frames %dx%d, seed %llu%s%s\n", s.name.c_str(), n, k.width_px, k.height_px,
-                static_cast<unsigned long long>(sd), writer ? " -> " : "",
-                writer ? out.c_str() : "");
-    std::printf("world build (model, background): %.0f ms thread CPU\n", build_ms);
-    std::printf(
-        "render: median %.2f ms wall, %.2f ms thread CPU per %dx%d frame (one thread, %zu "
-        "frames)\n",
-        median(ms), median(cpu_ms), k.width_px, k.height_px, ms.size());
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight sim: %s\n", e.what());
-    return 1;
-  }
+  return run_reporting(app, 1, [&] {
+    if (!a.sheet.empty()) return contact_sheet(a.sheet, a.seed);
+    if (const std::string wrong = check_inputs(a); !wrong.empty()) return usage_error(app, wrong);
+    return render(a);
+  });
 }
 
 }  // namespace twinsight::tools

@@ -6,7 +6,6 @@
 // sequence's seqinfo.ini (--seq, --mot-root, or --det SEQ/det/det.txt beside
 // SEQ/seqinfo.ini), --fps / --size.
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,41 +14,10 @@
 #include "twinsight/metrics/mot_io.hpp"
 #include "twinsight/metrics/mot_layout.hpp"
 #include "twinsight/metrics/mot_tracking.hpp"
-#include "twinsight/tools/args.hpp"
+#include "twinsight/tools/cli.hpp"
 
 namespace twinsight::tools {
 namespace {
-
-void track_usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: twinsight track (--det DET_FILE | --seq SEQ_DIR) --out RESULT_FILE [options]\n"
-               "       twinsight track --mot-root DIR [--seqmap FILE] --out-dir RES_DIR [options]\n"
-               "  Tracks box centres of a MOTChallenge det.txt with the tracklet layer\n"
-               "  (Kalman + Hungarian, lazy init/deletion) and writes MOTChallenge results.\n"
-               "  --det DET_FILE  detections; when it is SEQ/det/det.txt beside SEQ/seqinfo.ini,\n"
-               "                  frame rate and image size come from that file\n"
-               "  --seq SEQ_DIR   a MOTChallenge sequence folder: SEQ_DIR/det/det.txt, and\n"
-               "                  frameRate, imWidth, imHeight from SEQ_DIR/seqinfo.ini\n"
-               "  --mot-root DIR  every DIR/SEQ with det/det.txt and seqinfo.ini (or those of\n"
-               "                  --seqmap FILE), each written to RES_DIR/SEQ.txt\n"
-               "  --config FILE   YAML with sections 'tracker:' and 'mot:' "
-               "(e.g. config/track_mot.yaml)\n"
-               "  --fps N         frame rate for the stamps (frame / N s); overrides seqinfo.ini;\n"
-               "                  default 25 or mot.fps\n"
-               "  --size WxH      image size in px; overrides seqinfo.ini; default 640x480 or\n"
-               "                  mot.image_*_px\n"
-               "  Prints one line per sequence: detections, result rows, fps and image size used.\n");
-}
-
-/// "WxH" with both in [1, 100000].
-cv::Size parse_size(ArgReader& a) {
-  const std::string v = a.value();
-  const auto x = v.find('x');
-  if (x == std::string::npos) a.bad_value(v, "WxH, e.g. 1920x1080");
-  const auto w = parse_integer("--size", v.substr(0, x), 1, 100000);
-  const auto h = parse_integer("--size", v.substr(x + 1), 1, 100000);
-  return {static_cast<int>(w), static_cast<int>(h)};
-}
 
 struct TrackArgs {
   std::string det_path;
@@ -114,6 +82,33 @@ void run_job(const TrackJob& job, const metrics::MotTrackingConfig& file_cfg,
                job.seqinfo_path.empty() ? "" : ", seqinfo.ini");
 }
 
+void add_track_options(CLI::App& app, TrackArgs& a) {
+  app.add_option("--det", a.det_path,
+                 "detections; when it is SEQ/det/det.txt beside SEQ/seqinfo.ini, frame rate and "
+                 "image size come from that file")
+      ->type_name("DET_FILE");
+  app.add_option("--seq", a.seq_dir,
+                 "a MOTChallenge sequence folder: SEQ_DIR/det/det.txt, and frameRate, imWidth, "
+                 "imHeight from SEQ_DIR/seqinfo.ini")
+      ->type_name("SEQ_DIR");
+  app.add_option("--out", a.out_path, "result file (--det, --seq)")->type_name("RESULT_FILE");
+  app.add_option("--mot-root", a.mot_root,
+                 "every DIR/SEQ with det/det.txt and seqinfo.ini (or those of --seqmap FILE), "
+                 "each written to RES_DIR/SEQ.txt")
+      ->type_name("DIR");
+  app.add_option("--seqmap", a.seqmap, "sequences of --mot-root")->type_name("FILE");
+  app.add_option("--out-dir", a.out_dir, "result folder (--mot-root)")->type_name("RES_DIR");
+  add_config_option(app, a.config_path,
+                    "sections 'tracker:' and 'mot:' (e.g. config/track_mot.yaml)");
+  app.add_option("--fps", a.fps,
+                 "frame rate for the stamps (frame / N s); overrides seqinfo.ini; default 25 or "
+                 "mot.fps")
+      ->check(CLI::Range(1e-3, 1e4))  // mot.fps's range
+      ->default_str("");
+  add_size_option(app, "--size", a.size, {1, 1},
+                  "image size in px; overrides seqinfo.ini; default 640x480 or mot.image_*_px");
+}
+
 /// Empty when the inputs are one of the three forms, else what is wrong.
 const char* check_inputs(const TrackArgs& a) {
   const int forms = (a.det_path.empty() ? 0 : 1) + (a.seq_dir.empty() ? 0 : 1) +
@@ -132,37 +127,19 @@ const char* check_inputs(const TrackArgs& a) {
 }  // namespace
 
 int cmd_track(int argc, char** argv) {
+  CLI::App app{
+      "Tracks box centres of a MOTChallenge det.txt with the tracklet layer\n"
+      "(Kalman + Hungarian, lazy init/deletion) and writes MOTChallenge results:\n"
+      "  twinsight track (--det DET_FILE | --seq SEQ_DIR) --out RESULT_FILE [options]\n"
+      "  twinsight track --mot-root DIR [--seqmap FILE] --out-dir RES_DIR [options]\n"
+      "Prints one line per sequence: detections, result rows, fps and image size used.",
+      "twinsight track"};
+  setup_app(app);
   TrackArgs args;
-  const CommandInfo command{"twinsight track", track_usage};
-  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
-    if (a.is("--det")) {
-      args.det_path = a.value();
-    } else if (a.is("--seq")) {
-      args.seq_dir = a.value();
-    } else if (a.is("--out")) {
-      args.out_path = a.value();
-    } else if (a.is("--mot-root")) {
-      args.mot_root = a.value();
-    } else if (a.is("--seqmap")) {
-      args.seqmap = a.value();
-    } else if (a.is("--out-dir")) {
-      args.out_dir = a.value();
-    } else if (a.is("--config")) {
-      args.config_path = a.value();
-    } else if (a.is("--fps")) {
-      args.fps = a.real(1e-3, 1e4);  // mot.fps's range
-    } else if (a.is("--size")) {
-      args.size = parse_size(a);
-    } else {
-      return false;
-    }
-    return true;
-  });
-  if (read != ArgsRead::kRun) return exit_code(read);
-  if (const std::string wrong = check_inputs(args); !wrong.empty()) {
-    return usage_error(command, wrong);
-  }
-  try {
+  add_track_options(app, args);
+  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const std::string wrong = check_inputs(args); !wrong.empty()) return usage_error(app, wrong);
+  return run_reporting(app, 1, [&] {
     metrics::MotTrackingConfig file_cfg;
     if (!args.config_path.empty()) {
       file_cfg = metrics::parse_mot_tracking_config(config::Map::load_file(args.config_path));
@@ -170,11 +147,8 @@ int cmd_track(int argc, char** argv) {
     const std::vector<TrackJob> jobs = track_jobs(args);
     if (!args.out_dir.empty()) std::filesystem::create_directories(args.out_dir);
     for (const TrackJob& job : jobs) run_job(job, file_cfg, args);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight track: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }
 
 }  // namespace twinsight::tools

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <exception>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -14,40 +14,10 @@
 #include "twinsight/detect/labels.hpp"
 #include "twinsight/detect/synth.hpp"
 #include "twinsight/detect/trainer.hpp"
-#include "twinsight/tools/args.hpp"
+#include "twinsight/tools/cli.hpp"
 
 namespace twinsight::tools {
 namespace {
-
-void train_detector_usage(std::FILE* out) {
-  std::fprintf(out,
-      "usage: twinsight train-detector [--data SEQ_DIR]... [--csv LABELS.csv]... [--torso21 FILE]...\n"
-      "                                [--synthetic N] --out MODEL.yml [options]\n"
-      "  --data SEQ_DIR     sequence folder (docs/sequence_format.md); repeatable\n"
-      "  --frame-step K     use every K-th frame of each sequence (default 1)\n"
-      "  --csv FILE         image_path,x,y,w,h[,label] labels (docs/detector.md); repeatable\n"
-      "  --torso21 FILE     TORSO-21 annotations.yaml; repeatable\n"
-      "  --synthetic N      add N procedurally drawn scenes (640x360)\n"
-      "  --out FILE         cascade model to write (cv::FileStorage YAML)\n"
-      "  --baseline-out F   also train the OpenCV HOG + linear SVM baseline on the same crops\n"
-      "  --stages N         cascade stages (default 20)\n"
-      "  --positives N      positives per stage (default 500)\n"
-      "  --negatives N      negatives per stage (default 1000)\n"
-      "  --learner KIND     linear (Zhu's 36-D block classifier, default) | stump\n"
-      "  --max-weak N       weak learners per stage at most (default 80)\n"
-      "  --min-neg-h PX     smallest mined negative window height (default 104)\n"
-      "  --max-neg-h PX     largest mined negative window height (default 600)\n"
-      "  --max-mining-windows N  windows mining evaluates per stage at most (default 2000000000)\n"
-      "  --stage-threshold hit|fp  hit: keep min hit rate (default); fp: lowest threshold\n"
-      "                     with FP <= 0.5 (hit rate >= the minimum, often higher)\n"
-      "  --negative-reuse none|carry  carry: a stage's negatives that pass it start the\n"
-      "                     next stage's set (bootstrapping); none (default): all mined anew\n"
-      "  --shift-px F       jitter augmented positives' centres by +-F base-window px (0)\n"
-      "  --scale-jitter F   jitter their size by a factor up to 1 + F (0)\n"
-      "  --time-budget-s S  stop after S s of boosting/mining, keeping the stages done (0: none)\n"
-      "  --threads N        trainer threads (default 2)\n"
-      "  --seed N           random seed (default 1)\n");
-}
 
 // The 1, 5 and 15 minute load averages (Linux), for the timing log.
 std::string load_average() {
@@ -62,160 +32,183 @@ std::string load_average() {
   return buf;
 }
 
-}  // namespace
-
-int cmd_train_detector(int argc, char** argv) {
-  using namespace twinsight::detect;
+struct TrainDetectorArgs {
   std::vector<std::string> seqs, csvs, torsos;
   std::string out, baseline_out;
   int synthetic = 0;
   int frame_step = 1;
-  TrainerConfig cfg;
-  const CommandInfo command{"twinsight train-detector", train_detector_usage};
-  const ArgsRead read = read_args(argc, argv, command, [&](ArgReader& a) {
-    if (a.is("--data")) {
-      seqs.push_back(a.value());
-    } else if (a.is("--csv")) {
-      csvs.push_back(a.value());
-    } else if (a.is("--torso21")) {
-      torsos.push_back(a.value());
-    } else if (a.is("--synthetic")) {
-      synthetic = a.integer<int>(0);
-    } else if (a.is("--frame-step")) {
-      frame_step = a.integer<int>(1);
-    } else if (a.is("--out")) {
-      out = a.value();
-    } else if (a.is("--baseline-out")) {
-      baseline_out = a.value();
-    } else if (a.is("--stages")) {
-      cfg.stages = a.integer<int>(1);
-    } else if (a.is("--positives")) {
-      cfg.positives = a.integer<int>(10);
-    } else if (a.is("--negatives")) {
-      cfg.negatives = a.integer<int>(10);
-    } else if (a.is("--max-weak")) {
-      cfg.max_weak_per_stage = a.integer<int>(1);
-    } else if (a.is("--min-neg-h")) {
-      cfg.min_negative_window_h_px = a.integer<int>(1);
-    } else if (a.is("--max-neg-h")) {
-      cfg.max_negative_window_h_px = a.integer<int>(1);
-    } else if (a.is("--max-mining-windows")) {
-      cfg.max_mining_windows = a.integer<std::int64_t>(1);
-    } else if (a.is("--stage-threshold")) {
-      cfg.stage_threshold =
-          a.choice({"hit", "fp"}) == "fp" ? StageThreshold::kFpRate : StageThreshold::kHitRate;
-    } else if (a.is("--negative-reuse")) {
-      cfg.negative_reuse =
-          a.choice({"none", "carry"}) == "carry" ? NegativeReuse::kCarry : NegativeReuse::kNone;
-    } else if (a.is("--shift-px")) {
-      cfg.max_shift_px = a.real(0.0);
-    } else if (a.is("--scale-jitter")) {
-      cfg.max_scale_jitter = a.real(0.0);
-    } else if (a.is("--time-budget-s")) {
-      cfg.max_train_seconds = a.real(0.0);
-    } else if (a.is("--threads")) {
-      cfg.threads = a.integer<int>(1);
-    } else if (a.is("--seed")) {
-      cfg.seed = a.integer<std::uint64_t>();
-    } else if (a.is("--learner")) {
-      cfg.learner = a.choice({"linear", "stump"}) == "stump" ? WeakKind::kStump : WeakKind::kLinear;
-    } else {
-      return false;
-    }
-    return true;
+  std::string stage_threshold = "hit", negative_reuse = "none", learner = "linear";
+  detect::TrainerConfig cfg;
+};
+
+/// An int flag of the trainer's config, at least `min`.
+CLI::Option* add_at_least(CLI::App& app, const std::string& name, int& v, int min,
+                          const std::string& description) {
+  return app.add_option(name, v, description)->check(CLI::Range(min, std::numeric_limits<int>::max()));
+}
+
+void add_train_detector_options(CLI::App& app, TrainDetectorArgs& a) {
+  detect::TrainerConfig& c = a.cfg;
+  app.add_option("--data", a.seqs, "sequence folder (docs/sequence_format.md); repeatable")
+      ->type_name("SEQ_DIR")->allow_extra_args(false);
+  add_at_least(app, "--frame-step", a.frame_step, 1, "use every K-th frame of each sequence");
+  app.add_option("--csv", a.csvs, "image_path,x,y,w,h[,label] labels (docs/detector.md); repeatable")
+      ->type_name("FILE")->allow_extra_args(false);
+  app.add_option("--torso21", a.torsos, "TORSO-21 annotations.yaml; repeatable")
+      ->type_name("FILE")->allow_extra_args(false);
+  add_at_least(app, "--synthetic", a.synthetic, 0, "add N procedurally drawn scenes (640x360)");
+  app.add_option("--out", a.out, "cascade model to write (cv::FileStorage YAML)")
+      ->required()->type_name("MODEL.yml");
+  app.add_option("--baseline-out", a.baseline_out,
+                 "also train the OpenCV HOG + linear SVM baseline on the same crops")->type_name("F");
+  add_at_least(app, "--stages", c.stages, 1, "cascade stages");
+  add_at_least(app, "--positives", c.positives, 10, "positives per stage");
+  add_at_least(app, "--negatives", c.negatives, 10, "negatives per stage");
+  app.add_option("--learner", a.learner, "linear (Zhu's 36-D block classifier) or stump")
+      ->check(CLI::IsMember({"linear", "stump"}));
+  add_at_least(app, "--max-weak", c.max_weak_per_stage, 1, "weak learners per stage at most");
+  add_at_least(app, "--min-neg-h", c.min_negative_window_h_px, 1, "smallest mined negative window height, px");
+  add_at_least(app, "--max-neg-h", c.max_negative_window_h_px, 1, "largest mined negative window height, px");
+  app.add_option("--max-mining-windows", c.max_mining_windows, "windows mining evaluates per stage at most")
+      ->check(CLI::Range(std::int64_t{1}, std::numeric_limits<std::int64_t>::max()));
+  app.add_option("--stage-threshold", a.stage_threshold,
+                 "hit: keep min hit rate; fp: lowest threshold with FP <= 0.5 (hit rate >= the "
+                 "minimum, often higher)")
+      ->check(CLI::IsMember({"hit", "fp"}));
+  app.add_option("--negative-reuse", a.negative_reuse,
+                 "carry: a stage's negatives that pass it start the next stage's set "
+                 "(bootstrapping); none: all mined anew")
+      ->check(CLI::IsMember({"none", "carry"}));
+  app.add_option("--shift-px", c.max_shift_px, "jitter augmented positives' centres by +-F base-window px")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--scale-jitter", c.max_scale_jitter, "jitter their size by a factor up to 1 + F")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--time-budget-s", c.max_train_seconds,
+                 "stop after S s of boosting/mining, keeping the stages done (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  add_at_least(app, "--threads", c.threads, 1, "trainer threads");
+  app.add_option("--seed", c.seed, "random seed");
+}
+
+/// Every labelled image of the flags, and their description for the model's metadata.
+std::vector<detect::LabeledImage> load_training_data(const TrainDetectorArgs& a, std::string& description) {
+  std::vector<detect::LabeledImage> data;
+  auto append = [&](std::vector<detect::LabeledImage> v, const std::string& what) {
+    data.insert(data.end(), v.begin(), v.end());
+    description += what + " ";
+  };
+  for (const auto& s : a.seqs) append(detect::load_sequence_labels(s, a.frame_step), "seq:" + s);
+  for (const auto& c : a.csvs) append(detect::load_csv_labels(c), "csv:" + c);
+  for (const auto& t : a.torsos) append(detect::load_torso21_labels(t), "torso21:" + t);
+  if (a.synthetic > 0) {
+    detect::SynthOptions o;
+    o.size = {640, 360};
+    o.robots = 3;
+    o.fallen = 1;
+    o.min_h_px = 60;
+    o.max_h_px = 200;
+    std::vector<detect::LabeledImage> scenes;
+    for (int i = 0; i < a.synthetic; ++i) scenes.push_back(detect::make_synth_scene(a.cfg.seed * 100000 + i, o));
+    append(std::move(scenes), "synthetic:" + std::to_string(a.synthetic));
+  }
+  return data;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+detect::TrainResult train(const TrainDetectorArgs& a, const std::vector<detect::LabeledImage>& data) {
+  std::size_t boxes = 0;
+  for (const auto& li : data) boxes += li.robots.size();
+  std::fprintf(stderr,
+               "train-detector: %zu images, %zu labelled robots, learner %s, seed %llu, "
+               "load average %s\n",
+               data.size(), boxes, a.cfg.learner == detect::WeakKind::kLinear ? "linear" : "stump",
+               static_cast<unsigned long long>(a.cfg.seed), load_average().c_str());
+  return detect::train_cascade(data, a.cfg, [](const detect::StageReport& s, int total, double eta) {
+    std::fprintf(stderr,
+                 "stage %2d/%d  weak %3d  hit %.4f  fp %.3f  accept %.2e  pos %d neg %d"
+                 " (carried %d)  scanned %.3g  mining %.1f s  %.1f s  time left ~%.0f s\n",
+                 s.stage + 1, total, s.weak, s.hit_rate, s.fp_rate, s.acceptance, s.positives,
+                 s.negatives, s.carried_negatives, static_cast<double>(s.scanned_windows),
+                 s.mining_seconds, s.seconds, eta);
   });
-  if (read != ArgsRead::kRun) return exit_code(read);
-  if (out.empty()) return usage_error(command, "--out MODEL.yml is required");
-  if (const std::string w = clamp_warning("--min-neg-h", mining_min_window_h(cfg));
+}
+
+/// The cascade with its metadata, saved to --out; false when it cannot be written.
+bool save_model(const TrainDetectorArgs& a, const detect::TrainResult& r, const std::string& description,
+                std::chrono::steady_clock::time_point t_start) {
+  detect::CascadeModel model = r.model;
+  model.metadata["data"] = description;
+  model.metadata["frame_step"] = std::to_string(a.frame_step);
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  model.metadata["trained_at"] = stamp;
+  model.metadata["wall_seconds_with_loading"] = std::to_string(seconds_since(t_start));
+  const Status st = detect::save_cascade(model, a.out);
+  if (!st.is_ok()) {
+    std::fprintf(stderr, "twinsight train-detector: %s\n", st.message.c_str());
+    return false;
+  }
+  std::fprintf(stderr, "train-detector: %zu stages (%s), %zu blocks, %.1f s -> %s; load average %s\n",
+               model.stages.size(), r.stop_reason.c_str(), model.blocks.size(), r.seconds,
+               a.out.c_str(), load_average().c_str());
+  const double total_s = seconds_since(t_start);
+  std::fprintf(stderr, "train-detector: %.1f s wall in all (image loading included)\n", total_s);
+  std::printf("stages %zu\ntrain_seconds %.1f\ntotal_seconds %.1f\nstop_reason %s\n",
+              model.stages.size(), r.seconds, total_s, r.stop_reason.c_str());
+  return true;
+}
+
+/// --baseline-out: the HOG+SVM baseline on the same crops; false when it cannot be written.
+bool train_baseline(const TrainDetectorArgs& a, const std::vector<detect::LabeledImage>& data) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const detect::CropSet crops = detect::make_crops(data, a.cfg);
+  const detect::BaselineModel bm =
+      detect::train_baseline(crops, a.cfg.window_w_px, a.cfg.window_h_px, a.cfg.box_h_px);
+  const Status bs = detect::save_baseline(bm, a.baseline_out);
+  if (!bs.is_ok()) {
+    std::fprintf(stderr, "twinsight train-detector: %s\n", bs.message.c_str());
+    return false;
+  }
+  std::fprintf(stderr, "train-detector: baseline HOG+SVM on %zu+%zu crops, %.1f s -> %s\n",
+               crops.positives.size(), crops.negatives.size(), seconds_since(t0),
+               a.baseline_out.c_str());
+  return true;
+}
+
+}  // namespace
+
+int cmd_train_detector(int argc, char** argv) {
+  CLI::App app{
+      "Trains the HOG AdaBoost cascade detector (and the HOG+SVM baseline) from sequences,\n"
+      "CSV labels, TORSO-21 annotations or procedurally drawn scenes. Progress on stderr.",
+      "twinsight train-detector"};
+  setup_app(app);
+  TrainDetectorArgs a;
+  add_train_detector_options(app, a);
+  if (const auto rc = parse(app, argc, argv)) return *rc;
+  detect::TrainerConfig& cfg = a.cfg;
+  cfg.stage_threshold = a.stage_threshold == "fp" ? detect::StageThreshold::kFpRate
+                                                  : detect::StageThreshold::kHitRate;
+  cfg.negative_reuse = a.negative_reuse == "carry" ? detect::NegativeReuse::kCarry
+                                                   : detect::NegativeReuse::kNone;
+  cfg.learner = a.learner == "stump" ? detect::WeakKind::kStump : detect::WeakKind::kLinear;
+  if (const std::string w = detect::clamp_warning("--min-neg-h", detect::mining_min_window_h(cfg));
       !w.empty()) {
     std::fprintf(stderr, "train-detector: warning: %s for hard-negative mining\n", w.c_str());
   }
   const auto t_start = std::chrono::steady_clock::now();
-  try {
-    std::vector<LabeledImage> data;
+  return run_reporting(app, 1, [&] {
     std::string description;
-    for (const auto& s : seqs) {
-      auto v = load_sequence_labels(s, frame_step);
-      data.insert(data.end(), v.begin(), v.end());
-      description += "seq:" + s + " ";
-    }
-    for (const auto& c : csvs) {
-      auto v = load_csv_labels(c);
-      data.insert(data.end(), v.begin(), v.end());
-      description += "csv:" + c + " ";
-    }
-    for (const auto& t : torsos) {
-      auto v = load_torso21_labels(t);
-      data.insert(data.end(), v.begin(), v.end());
-      description += "torso21:" + t + " ";
-    }
-    if (synthetic > 0) {
-      SynthOptions o;
-      o.size = {640, 360};
-      o.robots = 3;
-      o.fallen = 1;
-      o.min_h_px = 60;
-      o.max_h_px = 200;
-      for (int i = 0; i < synthetic; ++i) data.push_back(make_synth_scene(cfg.seed * 100000 + i, o));
-      description += "synthetic:" + std::to_string(synthetic) + " ";
-    }
-    std::size_t boxes = 0;
-    for (const auto& li : data) boxes += li.robots.size();
-    std::fprintf(stderr,
-                 "train-detector: %zu images, %zu labelled robots, learner %s, seed %llu, "
-                 "load average %s\n",
-                 data.size(), boxes, cfg.learner == WeakKind::kLinear ? "linear" : "stump",
-                 static_cast<unsigned long long>(cfg.seed), load_average().c_str());
-    const TrainResult r = train_cascade(data, cfg, [](const StageReport& s, int total, double eta) {
-      std::fprintf(stderr,
-                   "stage %2d/%d  weak %3d  hit %.4f  fp %.3f  accept %.2e  pos %d neg %d"
-                   " (carried %d)  scanned %.3g  mining %.1f s  %.1f s  time left ~%.0f s\n",
-                   s.stage + 1, total, s.weak, s.hit_rate, s.fp_rate, s.acceptance, s.positives,
-                   s.negatives, s.carried_negatives, static_cast<double>(s.scanned_windows),
-                   s.mining_seconds, s.seconds, eta);
-    });
-    CascadeModel model = r.model;
-    model.metadata["data"] = description;
-    model.metadata["frame_step"] = std::to_string(frame_step);
-    const std::time_t now = std::time(nullptr);
-    char stamp[32];
-    std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-    model.metadata["trained_at"] = stamp;
-    model.metadata["wall_seconds_with_loading"] = std::to_string(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
-    const Status st = save_cascade(model, out);
-    if (!st.is_ok()) {
-      std::fprintf(stderr, "twinsight train-detector: %s\n", st.message.c_str());
-      return 1;
-    }
-    std::fprintf(stderr,
-                 "train-detector: %zu stages (%s), %zu blocks, %.1f s -> %s; load average %s\n",
-                 model.stages.size(), r.stop_reason.c_str(), model.blocks.size(), r.seconds,
-                 out.c_str(), load_average().c_str());
-    const double total_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    std::fprintf(stderr, "train-detector: %.1f s wall in all (image loading included)\n", total_s);
-    std::printf("stages %zu\ntrain_seconds %.1f\ntotal_seconds %.1f\nstop_reason %s\n",
-                model.stages.size(), r.seconds, total_s, r.stop_reason.c_str());
-    if (!baseline_out.empty()) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const CropSet crops = make_crops(data, cfg);
-      const BaselineModel bm = train_baseline(crops, cfg.window_w_px, cfg.window_h_px, cfg.box_h_px);
-      const Status bs = save_baseline(bm, baseline_out);
-      if (!bs.is_ok()) {
-        std::fprintf(stderr, "twinsight train-detector: %s\n", bs.message.c_str());
-        return 1;
-      }
-      std::fprintf(stderr, "train-detector: baseline HOG+SVM on %zu+%zu crops, %.1f s -> %s\n",
-                   crops.positives.size(), crops.negatives.size(),
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                   baseline_out.c_str());
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "twinsight train-detector: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    const std::vector<detect::LabeledImage> data = load_training_data(a, description);
+    const detect::TrainResult r = train(a, data);
+    if (!save_model(a, r, description, t_start)) return 1;
+    if (!a.baseline_out.empty() && !train_baseline(a, data)) return 1;
+    return 0;
+  });
 }
 
 }  // namespace twinsight::tools
