@@ -20,34 +20,38 @@ std::optional<int> whole_int(std::string_view text, int min, int max) {
 
 }  // namespace
 
-void setup_app(CLI::App& app, HelpFlags help) {
-  app.option_defaults()->always_capture_default();
-  if (help == HelpFlags::kLongOnly) app.set_help_flag("--help", "Print this help message and exit");
-  app.get_formatter()->column_width(32);
+Command::Command(const std::string& description, const std::string& name, HelpFlags help)
+    : CLI::App(description, name) {
+  option_defaults()->always_capture_default();
+  if (help == HelpFlags::kLongOnly) set_help_flag("--help", "Print this help message and exit");
+  get_formatter()->column_width(32);
 }
 
-std::optional<int> parse(CLI::App& app, int argc, char** argv) {
+std::optional<int> Command::read(int argc, char** argv, const std::function<std::string()>& check) {
   try {
-    app.parse(argc, argv);
+    parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
-    std::fputs(app.help().c_str(), stdout);
+    std::fputs(help().c_str(), stdout);
     return 0;
   } catch (const CLI::ParseError& e) {
-    return usage_error(app, e.what());
+    return usage_error(e.what());
+  }
+  if (check) {
+    if (const std::string wrong = check(); !wrong.empty()) return usage_error(wrong);
   }
   return std::nullopt;
 }
 
-int usage_error(const CLI::App& app, const std::string& message) {
-  std::fprintf(stderr, "%s: %s\n%s", app.get_name().c_str(), message.c_str(), app.help().c_str());
+int Command::usage_error(const std::string& message) const {
+  std::fprintf(stderr, "%s: %s\n%s", get_name().c_str(), message.c_str(), help().c_str());
   return kBadUsage;
 }
 
-int run_reporting(const CLI::App& app, int failure_code, const std::function<int()>& body) {
+int Command::run(int failure_code, const std::function<int()>& body) const {
   try {
     return body();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
+    std::fprintf(stderr, "%s: %s\n", get_name().c_str(), e.what());
     return failure_code;
   }
 }

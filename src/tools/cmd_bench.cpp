@@ -223,12 +223,11 @@ int run_bench(const BenchArgs& a) {
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Times, on one thread and the same frames: our cascade detector, the OpenCV\n"
       "HOG+SVM baseline, heading + foot per detection, and the whole chain per frame up\n"
       "to the encoded pose packet.",
-      "twinsight bench"};
-  setup_app(app, HelpFlags::kLongOnly);
+      "twinsight bench", HelpFlags::kLongOnly};
   BenchArgs a;
   app.add_option("--seq", a.seq_dir, "sequence folder")->required()->type_name("DIR");
   app.add_option("--frames", a.max_frames, "frames timed at most")
@@ -237,9 +236,9 @@ int cmd_bench(int argc, char** argv) {
   app.add_option("--baseline", a.baseline_path, "OpenCV HOG+SVM baseline model")
       ->type_name("MODEL");
   app.add_flag("--json", a.json, "print the figures as one JSON object");
-  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const auto rc = app.read(argc, argv)) return *rc;
   cv::setNumThreads(0);  // one thread: OpenCV's own parallel loops off (baseline included)
-  return run_reporting(app, 2, [&] { return run_bench(a); });
+  return app.run(2, [&] { return run_bench(a); });
 }
 
 }  // namespace twinsight::tools

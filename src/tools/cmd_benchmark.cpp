@@ -106,19 +106,18 @@ int run_benchmark(const BenchmarkArgs& a) {
 }  // namespace
 
 int cmd_benchmark(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Renders (once; later runs read the cache) and scores the benchmark suite:\n"
       "N randomized scenarios drawn with the evaluation seeds 900001.. (docs/evaluation.md)\n"
       "and every named eval scenario of config/scenarios/ at seed 900000. Prints the pooled\n"
       "figures, the worst scenario, every scenario and breakdowns by camera height, light\n"
       "level, robot count and distance; writes OUT/benchmark.{md,json,png}.",
       "twinsight benchmark"};
-  setup_app(app);
   BenchmarkArgs a;
   add_benchmark_options(app, a);
-  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const auto rc = app.read(argc, argv)) return *rc;
   cv::setNumThreads(0);  // one core per job
-  return run_reporting(app, 2, [&] { return run_benchmark(a); });
+  return app.run(2, [&] { return run_benchmark(a); });
 }
 
 }  // namespace twinsight::tools

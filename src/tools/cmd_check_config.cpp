@@ -10,15 +10,14 @@
 namespace twinsight::tools {
 
 int cmd_check_config(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Validates each twinsightd config file (unknown keys, types, ranges).\n"
       "Prints 'FILE: OK' or the error naming file, key path, value and what\n"
       "was expected. Exit 0 when all are valid, 2 otherwise.",
       "twinsight check-config"};
-  setup_app(app);
   std::vector<std::string> files;
   app.add_option("FILE", files, "twinsightd config files")->required();
-  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const auto rc = app.read(argc, argv)) return *rc;
   int rc = 0;
   for (const std::string& file : files) {
     const std::string err = daemon::check_config_file(file);

@@ -18,6 +18,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -152,7 +153,11 @@ CLI::Option* add_override(CLI::App& app, DetectArgs& a, const std::string& name,
   auto set = [&a, field](T v) {
     a.overrides.push_back([field, v](detect::DetectorConfig& c) { c.*field = v; });
   };
-  return app.add_option_function<T>(name, set, description)->check(CLI::Range(min, max));
+  std::ostringstream shown;  // the built-in default; --config's key comes first
+  shown << detect::DetectorConfig{}.*field;
+  return app.add_option_function<T>(name, set, description)
+      ->check(CLI::Range(min, max))
+      ->default_str(shown.str());
 }
 
 void add_detector_overrides(CLI::App& app, DetectArgs& a) {
@@ -467,24 +472,22 @@ int run_detect(DetectArgs& a, const detect::DetectorConfig& dc) {
 }  // namespace
 
 int cmd_detect(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Runs the cascade (or the HOG+SVM baseline) on images, a sequence or labelled photos;\n"
       "prints: frame x y w h score (one line per detection), then timing (median ms/frame).\n"
       "On photos (--image, --eval LABELS.csv) the smallest window defaults to the one of a\n"
       "24 px robot box (--min-h or the config's min_window_h_px set another).",
       "twinsight detect"};
-  setup_app(app);
   DetectArgs a;
   add_detect_options(app, a);
-  if (const auto rc = parse(app, argc, argv)) return *rc;
-  if (const std::string wrong = check_inputs(a); !wrong.empty()) return usage_error(app, wrong);
+  if (const auto rc = app.read(argc, argv, [&] { return check_inputs(a); })) return *rc;
   detect::DetectorConfig dc;
   try {
     dc = detector_config(a);
   } catch (const std::exception& e) {
-    return usage_error(app, e.what());
+    return app.usage_error(e.what());
   }
-  return run_reporting(app, 1, [&] { return run_detect(a, dc); });
+  return app.run(1, [&] { return run_detect(a, dc); });
 }
 
 }  // namespace twinsight::tools

@@ -97,10 +97,13 @@ nlohmann::ordered_json eval_sequence(const EvalArgs& a, const std::string& dir,
                 r.table.frames, r.median_frame_ms(), md.c_str());
   }
   if (!a.out_dir.empty()) write_outputs(a, name, r, md, js);
+  // eval::format_json's text; a figure it writes as nan (no JSON number) leaves it a string.
+  nlohmann::ordered_json table1 = nlohmann::ordered_json::parse(js, nullptr, false);
+  if (table1.is_discarded()) table1 = js;
   return {{"name", name},
           {"frames", r.table.frames},
           {"median_ms_per_frame", r.median_frame_ms()},
-          {"table1", nlohmann::ordered_json::parse(js)}};
+          {"table1", table1}};
 }
 
 int eval_sequences(const EvalArgs& a) {
@@ -115,7 +118,7 @@ int eval_sequences(const EvalArgs& a) {
 }  // namespace
 
 int cmd_eval(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Runs the pipeline offline over each sequence (docs/sequence_format.md) and\n"
       "prints the paper's Table 1 (markdown) and MOT metrics; --out writes\n"
       "DIR/<seq>.md, DIR/<seq>.json and the PNG plots DIR/<seq>/error_vs_distance.png,\n"
@@ -125,7 +128,6 @@ int cmd_eval(int argc, char** argv) {
       "(NimbRo reassembler) instead.\n"
       "--mot scores a MOTChallenge result file (twinsight eval-mot).",
       "twinsight eval"};
-  setup_app(app);
   EvalArgs a;
   app.add_option("--seq", a.seqs, "sequence folders")->type_name("DIR")->allow_extra_args(false);
   add_config_option(app, a.config_path,
@@ -139,9 +141,9 @@ int cmd_eval(int argc, char** argv) {
   app.add_option("--mot", a.mot, "score a MOTChallenge result file")
       ->expected(2)
       ->type_name("GT_FILE RESULT_FILE");
-  if (const auto rc = parse(app, argc, argv)) return *rc;
-  if (a.mot.empty() && a.seqs.empty()) return usage_error(app, "give --seq DIR or --mot GT RESULT");
-  return run_reporting(app, 2, [&] { return a.mot.empty() ? eval_sequences(a) : eval_mot(a); });
+  if (const auto rc = app.read(argc, argv)) return *rc;
+  if (a.mot.empty() && a.seqs.empty()) return app.usage_error("give --seq DIR or --mot GT RESULT");
+  return app.run(2, [&] { return a.mot.empty() ? eval_sequences(a) : eval_mot(a); });
 }
 
 }  // namespace twinsight::tools

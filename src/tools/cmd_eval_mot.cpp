@@ -87,21 +87,19 @@ std::vector<metrics::SequenceFiles> sequences_of(const EvalMotArgs& args) {
 }  // namespace
 
 int cmd_eval_mot(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Prints IDF1 IDP IDR Rcll Prcn GT MT PT ML FP FN IDs FM MOTA MOTP HOTA DetA AssA\n"
       "per sequence and, for several, COMBINED (TrackEval's way: summed counts, AssA\n"
       "weighted by TP per alpha). MOTP = mean 1 - IoU.\n"
       "MOT16/17/20 ground truth (9 columns) is preprocessed like the devkit.",
       "twinsight eval-mot"};
-  setup_app(app);
   EvalMotArgs args;
   add_eval_mot_options(app, args);
-  if (const auto rc = parse(app, argc, argv)) return *rc;
-  if (const std::string wrong = check_inputs(args); !wrong.empty()) return usage_error(app, wrong);
+  if (const auto rc = app.read(argc, argv, [&] { return check_inputs(args); })) return *rc;
   args.options.mt_convention = args.mt_convention == "motmetrics"
                                    ? metrics::MtConvention::kMotmetrics
                                    : metrics::MtConvention::kDevkit;
-  return run_reporting(app, 1, [&] {
+  return app.run(1, [&] {
     std::vector<metrics::SequenceReport> reports;
     for (const metrics::SequenceFiles& s : sequences_of(args)) {
       reports.push_back(metrics::evaluate_sequence(s.name, metrics::read_mot_file(s.gt_path),

@@ -38,15 +38,14 @@ void add_flood_options(CLI::App& app, net::FloodOptions& o) {
 }  // namespace
 
 int cmd_flood(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Sends one NimbRo RobotHeading datagram after another to ADDR:P at R per second.\n"
       "Prints 'flood: sent=N errors=E elapsed_s=T rate_hz=R'. SIGINT/SIGTERM stop early.\n"
       "Exits 0, 1 when the socket cannot be bound, 2 on bad usage.",
       "twinsight flood"};
-  setup_app(app);
   net::FloodOptions o;
   add_flood_options(app, o);
-  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const auto rc = app.read(argc, argv)) return *rc;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const net::FloodResult r = net::run_flood(o, &g_stop);

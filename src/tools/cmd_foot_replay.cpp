@@ -45,12 +45,11 @@ void report(const FootReplayArgs& a, const eval::FootReplay& r) {
 }  // namespace
 
 int cmd_foot_replay(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Runs the foot stage of FILE's 'foot:' section on the detector boxes of a\n"
       "`twinsight eval --out` run (DIR_OUT/<seq>/robot_frames.csv) over the frames of\n"
       "sequence DIR, and prints the foot success rate.",
       "twinsight foot-replay"};
-  setup_app(app);
   FootReplayArgs a;
   app.add_option("--seq", a.seq_dir, "sequence folder")->required()->type_name("DIR");
   app.add_option("--boxes", a.boxes_path, "robot_frames.csv of an eval run")
@@ -62,8 +61,8 @@ int cmd_foot_replay(int argc, char** argv) {
   app.add_option("--tolerance-px", a.tolerance_px, "foot success radius")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_flag("--json", a.json, "print the figures as JSON");
-  if (const auto rc = parse(app, argc, argv)) return *rc;
-  return run_reporting(app, 1, [&] {
+  if (const auto rc = app.read(argc, argv)) return *rc;
+  return app.run(1, [&] {
     const ChainConfig chain = load_chain_config(a.config_path);
     const dataset::Sequence seq = dataset::load_sequence(a.seq_dir);
     const eval::FootReplay r = eval::replay_foot(seq, eval::read_foot_boxes(a.boxes_path),

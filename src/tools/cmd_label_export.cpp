@@ -25,7 +25,7 @@ void print_export(const std::string& out, const replay::LabelExportResult& r, bo
 }  // namespace
 
 int cmd_label_export(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Runs detector, tracker and identifier over a recording and writes one row per\n"
       "detection: image_path,x,y,w,h,label,rel_heading_rad,heading_source,robot_id,score\n"
       "(heading from the identified robot's broadcast heading, else the heading SVM's).\n"
@@ -33,7 +33,6 @@ int cmd_label_export(int argc, char** argv) {
       "ones), then train: twinsight train-detector --csv F / train-heading --csv F, or\n"
       "scripts/retrain.",
       "twinsight label-export"};
-  setup_app(app);
   std::string rec, out, config_path;
   replay::LabelExportOptions opt;
   app.add_option("--rec", rec, "recording folder")->required()->type_name("DIR");
@@ -44,8 +43,8 @@ int cmd_label_export(int argc, char** argv) {
   app.add_flag("--correct-with-truth", opt.correct_with_truth,
                "synthetic recordings with gt.csv only: simulate the hand correction from the "
                "ground truth");
-  if (const auto rc = parse(app, argc, argv)) return *rc;
-  return run_reporting(app, 2, [&] {
+  if (const auto rc = app.read(argc, argv)) return *rc;
+  return app.run(2, [&] {
     const ChainConfig chain = load_chain_config(config_path);
     opt.reassembly = chain.reassembly;
     const replay::LabelExportResult r =

@@ -28,16 +28,15 @@ void add_listen_options(CLI::App& app, pose::ListenOptions& o) {
 }  // namespace
 
 int cmd_listen(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Prints the fused-pose packets multicast by twinsight daemons (docs/pose_packet.md).\n"
       "Only packets with a valid MAC under the team key and a fresh sequence number are shown;\n"
       "rejects are counted by reason and reported at the end (stderr).\n"
       "Exits 0 after N packets, the timeout or SIGINT; 1 on a start-up error; 2 on bad usage.",
       "twinsight listen"};
-  setup_app(app);
   pose::ListenOptions options;
   add_listen_options(app, options);
-  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const auto rc = app.read(argc, argv)) return *rc;
   return pose::run_listen(options, stdout, stderr, /*handle_signals=*/true);
 }
 

@@ -110,11 +110,10 @@ void print_rows(const std::vector<SensitivityRow>& rows, bool json) {
 }  // namespace
 
 int cmd_mot_sensitivity(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Prints MOTA (percent) of the tracklet layer on TUD-Campus and TUD-Stadtmitte\n"
       "for the config and for one-parameter changes of its tracker section.",
       "twinsight mot-sensitivity"};
-  setup_app(app);
   std::string config_path = std::string(TWINSIGHT_SOURCE_DIR) + "/config/track_mot.yaml";
   std::string data_dir = std::string(TWINSIGHT_SOURCE_DIR) + "/tests/data/motchallenge";
   bool json = false;
@@ -122,8 +121,8 @@ int cmd_mot_sensitivity(int argc, char** argv) {
   app.add_option("--data", data_dir, "folders TUD-Campus, TUD-Stadtmitte with det.txt and gt.txt")
       ->type_name("DIR");
   app.add_flag("--json", json, "print the rows as JSON");
-  if (const auto rc = parse(app, argc, argv)) return *rc;
-  return run_reporting(app, 1, [&] {
+  if (const auto rc = app.read(argc, argv)) return *rc;
+  return app.run(1, [&] {
     const metrics::MotTrackingConfig base =
         metrics::parse_mot_tracking_config(config::Map::load_file(config_path));
     print_rows(sensitivity_rows(data_dir, base), json);

@@ -163,17 +163,16 @@ void dump(const DumpArgs& a, const net::CaptureFile& cap) {
 }  // namespace
 
 int cmd_nimbro_dump(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Reassembles the NimbRo topic transport v1 datagrams of a capture file (one JSON\n"
       "object per line; its \"hex\" field is the datagram, \"t_recv\" its receive time in\n"
       "seconds) and prints each message, then the counters.",
       "twinsight nimbro-dump"};
-  setup_app(app);
   DumpArgs a;
   app.add_option("FILE", a.file, "capture file")->required()->type_name("FILE.jsonl");
   app.add_flag("--quiet", a.quiet, "counters only");
   app.add_flag("--json", a.json, "print one JSON object: the counters and the messages");
-  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const auto rc = app.read(argc, argv)) return *rc;
   net::CaptureFile cap;
   try {
     cap = net::read_capture_file(a.file);

@@ -8,12 +8,11 @@
 namespace twinsight::tools {
 
 int cmd_record_seq(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Writes the recording twinsightd would make of a sequence (docs/recording.md):\n"
       "frames through the recorder, headings.csv as the NimbRo datagrams the robots\n"
       "send (datagrams.jsonl), gt.csv as labels (unless --no-labels).",
       "twinsight record-seq"};
-  setup_app(app);
   std::string seq, out;
   replay::SequenceRecordingOptions opt;
   bool no_labels = false;
@@ -22,9 +21,9 @@ int cmd_record_seq(int argc, char** argv) {
   app.add_option("--max-size-mb", opt.recording.max_size_mb, "recording size bound (MB)")
       ->check(CLI::Range(1.0, 1e7));  // recording.max_size_mb's range
   app.add_flag("--no-labels", no_labels, "do not copy gt.csv");
-  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const auto rc = app.read(argc, argv)) return *rc;
   opt.copy_labels = !no_labels;
-  return run_reporting(app, 2, [&] {
+  return app.run(2, [&] {
     const replay::SequenceRecordingResult r = replay::record_sequence(seq, out, opt);
     std::printf("%s: %d frames, %d messages as %d datagrams; recorder %s: %llu frames, %llu "
                 "datagrams, %.1f MB\n",

@@ -29,7 +29,7 @@ void print_replay(const std::string& rec, const replay::ReplayResult& r) {
 }  // namespace
 
 int cmd_replay(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Runs the pipeline (detect, heading, foot, ground, track, identify) over a recording\n"
       "(docs/recording.md): datagrams.jsonl goes through the NimbRo reassembler and\n"
       "RobotHeading decoder into the heading store at the recorded arrival times (or\n"
@@ -38,7 +38,6 @@ int cmd_replay(int argc, char** argv) {
       "--out writes tracklets.csv, robots.csv, mot.txt and, when the folder has gt.csv,\n"
       "table1.md / table1.json.",
       "twinsight replay"};
-  setup_app(app);
   std::string rec, config_path, out_dir;
   replay::ReplayOptions opt;
   std::string speed = "max";
@@ -48,9 +47,9 @@ int cmd_replay(int argc, char** argv) {
   app.add_option("--frames", opt.max_frames, "frames to run at most (-1: all)");
   app.add_option("--speed", speed, "as fast as possible or paced to the recorded speed")
       ->check(CLI::IsMember({"realtime", "max"}));
-  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const auto rc = app.read(argc, argv)) return *rc;
   opt.speed = speed == "max" ? replay::Speed::kMax : replay::Speed::kRealtime;
-  return run_reporting(app, 2, [&] {
+  return app.run(2, [&] {
     const ChainConfig chain = load_chain_config(config_path);
     opt.reassembly = chain.reassembly;
     const replay::ReplayResult r =

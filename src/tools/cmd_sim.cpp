@@ -177,7 +177,7 @@ int render(const SimArgs& a) {
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Renders a scenario of the synthetic world:\n"
       "  twinsight sim --scenario FILE --out DIR [--seed N] [--frames N] [--every N]\n"
       "                [--size WxH] [--clean]\n"
@@ -185,15 +185,14 @@ int cmd_sim(int argc, char** argv) {
       "  twinsight sim --contact-sheet OUT.png [--seed N]\n"
       "  twinsight sim --bench FILE [--frames N] [--size WxH]",
       "twinsight sim"};
-  setup_app(app);
   SimArgs a;
   add_sim_options(app, a);
-  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const auto rc = app.read(argc, argv)) return *rc;
   // One core: OpenCV's own worker threads off, so the figures are single-threaded.
   cv::setNumThreads(0);
-  return run_reporting(app, 1, [&] {
+  return app.run(1, [&] {
     if (!a.sheet.empty()) return contact_sheet(a.sheet, a.seed);
-    if (const std::string wrong = check_inputs(a); !wrong.empty()) return usage_error(app, wrong);
+    if (const std::string wrong = check_inputs(a); !wrong.empty()) return app.usage_error(wrong);
     return render(a);
   });
 }

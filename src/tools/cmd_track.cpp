@@ -127,19 +127,17 @@ const char* check_inputs(const TrackArgs& a) {
 }  // namespace
 
 int cmd_track(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Tracks box centres of a MOTChallenge det.txt with the tracklet layer\n"
       "(Kalman + Hungarian, lazy init/deletion) and writes MOTChallenge results:\n"
       "  twinsight track (--det DET_FILE | --seq SEQ_DIR) --out RESULT_FILE [options]\n"
       "  twinsight track --mot-root DIR [--seqmap FILE] --out-dir RES_DIR [options]\n"
       "Prints one line per sequence: detections, result rows, fps and image size used.",
       "twinsight track"};
-  setup_app(app);
   TrackArgs args;
   add_track_options(app, args);
-  if (const auto rc = parse(app, argc, argv)) return *rc;
-  if (const std::string wrong = check_inputs(args); !wrong.empty()) return usage_error(app, wrong);
-  return run_reporting(app, 1, [&] {
+  if (const auto rc = app.read(argc, argv, [&] { return check_inputs(args); })) return *rc;
+  return app.run(1, [&] {
     metrics::MotTrackingConfig file_cfg;
     if (!args.config_path.empty()) {
       file_cfg = metrics::parse_mot_tracking_config(config::Map::load_file(args.config_path));

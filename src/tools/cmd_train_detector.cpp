@@ -182,14 +182,13 @@ bool train_baseline(const TrainDetectorArgs& a, const std::vector<detect::Labele
 }  // namespace
 
 int cmd_train_detector(int argc, char** argv) {
-  CLI::App app{
+  Command app{
       "Trains the HOG AdaBoost cascade detector (and the HOG+SVM baseline) from sequences,\n"
       "CSV labels, TORSO-21 annotations or procedurally drawn scenes. Progress on stderr.",
       "twinsight train-detector"};
-  setup_app(app);
   TrainDetectorArgs a;
   add_train_detector_options(app, a);
-  if (const auto rc = parse(app, argc, argv)) return *rc;
+  if (const auto rc = app.read(argc, argv)) return *rc;
   detect::TrainerConfig& cfg = a.cfg;
   cfg.stage_threshold = a.stage_threshold == "fp" ? detect::StageThreshold::kFpRate
                                                   : detect::StageThreshold::kHitRate;
@@ -201,7 +200,7 @@ int cmd_train_detector(int argc, char** argv) {
     std::fprintf(stderr, "train-detector: warning: %s for hard-negative mining\n", w.c_str());
   }
   const auto t_start = std::chrono::steady_clock::now();
-  return run_reporting(app, 1, [&] {
+  return app.run(1, [&] {
     std::string description;
     const std::vector<detect::LabeledImage> data = load_training_data(a, description);
     const detect::TrainResult r = train(a, data);

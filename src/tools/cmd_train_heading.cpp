@@ -517,14 +517,12 @@ heading::FeatureLayout feature_layout(const Args& a) {
 }  // namespace
 
 int cmd_train_heading(int argc, char** argv) {
-  CLI::App app{kDescription, "twinsight train-heading"};
-  setup_app(app);
+  Command app{kDescription, "twinsight train-heading"};
   Args a;
   add_data_options(app, a);
   add_training_options(app, a);
-  if (const auto rc = parse(app, argc, argv)) return *rc;
-  if (const std::string wrong = check_inputs(a); !wrong.empty()) return usage_error(app, wrong);
-  return run_reporting(app, 1, [&] {
+  if (const auto rc = app.read(argc, argv, [&] { return check_inputs(a); })) return *rc;
+  return app.run(1, [&] {
     if (!a.foot_config.empty()) {
       a.foot = foot::parse_foot_config(config::Map::load_file(a.foot_config).map("foot"));
     }

@@ -1,9 +1,10 @@
 // The command line of the `twinsight` subcommands, with CLI11: each subcommand
 // fills an options struct from a CLI::App whose --help CLI11 generates (the
 // defaults shown are the variables' values when the option is added).
-//   CLI::App app = make_app("eval", "Scores the pipeline on sequences ...");
+//   Command app{"Scores the pipeline on sequences ...", "twinsight eval"};
 //   app.add_option("--frames", opt.frames, "...")->check(CLI::Range(1, 1000000));
-//   if (const auto rc = parse(app, argc, argv)) return *rc;  // after --help or a bad line
+//   if (const auto rc = app.read(argc, argv)) return *rc;  // after --help or a bad line
+//   return app.run(2, [&] { ...; return 0; });             // an exception: exit 2
 // Bad command lines exit 2 with "twinsight NAME: MESSAGE" on stderr, the message
 // CLI11's (it names the flag: "--frames: Value 0 not in range 1 to 1000000"),
 // then the help. Thread-compatible; start-up only.
@@ -26,22 +27,27 @@ enum class HelpFlags : std::uint8_t {
   kLongOnly,      ///< --help only.
 };
 
-/// The app of `twinsight NAME`: `description` heads its --help; option defaults are shown.
-/// The app is configured in place (CLI::App can be neither copied nor moved).
-void setup_app(CLI::App& app, HelpFlags help = HelpFlags::kLongAndShort);
+/// The CLI11 app of `twinsight NAME`: `description` heads its generated --help, where
+/// option defaults are shown.
+class Command : public CLI::App {
+ public:
+  Command(const std::string& description, const std::string& name,
+          HelpFlags help = HelpFlags::kLongAndShort);
 
-/// Parses argv (argv[0] = the subcommand's name). Nothing: run the command. Else the
-/// exit code: 0 after --help (the help on stdout), kBadUsage after a bad command line
-/// ("NAME: message" and the help on stderr).
-std::optional<int> parse(CLI::App& app, int argc, char** argv);
+  /// Parses argv (argv[0] = the subcommand's name), then `check` (empty: the command line
+  /// is complete, else what is wrong with it). Nothing: run the command. Else the exit
+  /// code: 0 after --help (the help on stdout), kBadUsage after a bad command line
+  /// ("NAME: message" and the help on stderr).
+  std::optional<int> read(int argc, char** argv, const std::function<std::string()>& check = {});
 
-/// A bad command line found after parse(): "NAME: message" and the help on stderr;
-/// returns kBadUsage.
-int usage_error(const CLI::App& app, const std::string& message);
+  /// A bad command line found after read(): "NAME: message" and the help on stderr;
+  /// returns kBadUsage.
+  int usage_error(const std::string& message) const;
 
-/// Runs `body` and returns its exit code; an exception prints "NAME: what()" on
-/// stderr and gives `failure_code`.
-int run_reporting(const CLI::App& app, int failure_code, const std::function<int()>& body);
+  /// Runs `body` and returns its exit code; an exception prints "NAME: what()" on
+  /// stderr and gives `failure_code`.
+  int run(int failure_code, const std::function<int()>& body) const;
+};
 
 /// `--config FILE`: a twinsight YAML file; `what` says which of its sections are read.
 CLI::Option* add_config_option(CLI::App& app, std::string& path, const std::string& what);
