@@ -105,6 +105,7 @@ struct DetectArgs {
   std::vector<std::string> images;
   int first = 0, last = -1;  ///< --frames A:B; last -1: to the end.
   bool eval = false, quiet = false, errors = false, json = false;
+  CLI::Option* eval_option = nullptr;  ///< --eval, given alone or with a LABELS.csv.
   std::string min_h_flag = "detector.min_window_h_px";          ///< Where the value came from.
   bool min_h_given = false;                                     ///< By --min-h or --config.
   bool scale_given = false;                                     ///< By --scale or --config.
@@ -201,13 +202,12 @@ void add_detect_options(CLI::App& app, DetectArgs& a) {
   add_config_option(app, a.config_path, "detector keys (parse_detector_config)");
   app.add_option("--data", a.data, "every frame with an image of a sequence")->type_name("SEQ_DIR");
   add_int_pair_option(app, "--frames", a.first, a.last, "frames A to B of --data");
-  app.add_option("--eval", a.eval_csv,
+  a.eval_option = app.add_option("--eval", a.eval_csv,
                  "alone: score against gt.csv (with --data); with LABELS.csv: score labelled "
                  "photos (CSV labels robot|fallen|ignore, docs/detector.md): recall, precision, "
                  "AP at IoU 0.5, recall per box height band")
       ->expected(0, 1)
-      ->type_name("[LABELS.csv]")
-      ->each([&a](const std::string&) { a.eval = true; });
+      ->type_name("[LABELS.csv]");
   app.add_flag("--quiet", a.quiet, "no boxes");
   app.add_flag("--errors", a.errors, "with --eval: print each missed robot and false positive (stderr)");
   app.add_option("--draw", a.draw, "write images with boxes")->type_name("DIR");
@@ -480,7 +480,11 @@ int cmd_detect(int argc, char** argv) {
       "twinsight detect"};
   DetectArgs a;
   add_detect_options(app, a);
-  if (const auto rc = app.read(argc, argv, [&] { return check_inputs(a); })) return *rc;
+  auto check = [&] {
+    a.eval = a.eval_option->count() > 0;
+    return check_inputs(a);
+  };
+  if (const auto rc = app.read(argc, argv, check)) return *rc;
   detect::DetectorConfig dc;
   try {
     dc = detector_config(a);

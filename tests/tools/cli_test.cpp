@@ -215,5 +215,27 @@ TEST(CliJson, DetectEvalJsonHasTheFiguresOfTheText) {
   fs::remove_all(root);
 }
 
+TEST(CliJson, DetectSequenceEvalJsonHasTheFiguresOfTheText) {
+  const fs::path root = fs::path(::testing::TempDir()) / "twinsight_cli_detect_seq_json_test";
+  fs::remove_all(root);
+  const std::string seq = (root / "seq").string();
+  ASSERT_EQ(run({"sim", "--random", "--seed", "200401", "--frames", "2", "--size", "320x180",
+                 "--out", seq})
+                .rc,
+            0);
+  const Result text = run({"detect", "--data", seq, "--eval", "--quiet"});
+  const Result js = run({"detect", "--data", seq, "--eval", "--quiet", "--json"});
+  ASSERT_EQ(text.rc, 0) << text.err;
+  ASSERT_EQ(js.rc, 0) << js.err;
+  const nlohmann::json j = nlohmann::json::parse(js.out);
+  EXPECT_EQ(j.at("frames"), 2);
+  for (const char* key : {"frames", "eligible_robots", "detected", "detection_rate",
+                          "false_positives", "fallen_robot_frames"}) {
+    ASSERT_TRUE(j.contains(key)) << key << ": " << js.out;
+    EXPECT_NEAR(j.at(key).get<double>(), value_of(text.out, key), 1e-4) << key;
+  }
+  fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace twinsight::tools
