@@ -1,11 +1,11 @@
 #include "twinsight/record/datagram_log.hpp"
 
-#include <charconv>
-#include <cinttypes>
-#include <cstdio>
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
-#include <fstream>
+#include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "twinsight/net/capture.hpp"
@@ -14,64 +14,66 @@
 namespace twinsight::record {
 namespace {
 
-template <typename T>
-std::optional<T> parse_int(std::optional<std::string_view> s) {
-  if (!s) return std::nullopt;
-  T v{};
-  const auto [p, ec] = std::from_chars(s->data(), s->data() + s->size(), v);
-  if (ec != std::errc() || p != s->data() + s->size()) return std::nullopt;
-  return v;
+DatagramRecord record_of(const nlohmann::json& object) {
+  DatagramRecord r;
+  r.recv_ns = net::int_field(object, "t_recv_ns", std::numeric_limits<TimeNs>::min(),
+                             std::numeric_limits<TimeNs>::max());
+  r.bytes = net::hex_field(object, "hex");
+  if (net::has_field(object, "src")) r.src_address = net::string_field(object, "src");
+  if (net::has_field(object, "src_port")) {
+    r.src_port = static_cast<int>(net::int_field(object, "src_port", 0, 65535));
+  }
+  if (net::has_field(object, "robot")) {
+    r.robot_id =
+        static_cast<int>(net::int_field(object, "robot", -1, std::numeric_limits<int>::max()));
+  }
+  return r;
+}
+
+std::string hex_encode(std::span<const std::uint8_t> bytes) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  hex.reserve(2 * bytes.size());
+  for (const std::uint8_t b : bytes) {
+    hex.push_back(kHex[b >> 4]);
+    hex.push_back(kHex[b & 0xF]);
+  }
+  return hex;
 }
 
 }  // namespace
 
 std::string format_datagram_line(TimeNs recv_ns, const std::string& src_address, int src_port,
                                  int robot_id, std::span<const std::uint8_t> bytes) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  char head[256];
-  std::snprintf(head, sizeof head,
-                "{\"t_recv_ns\": %" PRId64 ", \"t_recv\": %.9f, \"src\": \"%s\", \"src_port\": %d, "
-                "\"robot\": %d, \"len\": %zu, \"hex\": \"",
-                static_cast<std::int64_t>(recv_ns), to_seconds(recv_ns), src_address.c_str(),
-                src_port, robot_id, bytes.size());
-  std::string line = head;
-  line.reserve(line.size() + 2 * bytes.size() + 2);
-  for (const std::uint8_t b : bytes) {
-    line.push_back(kHex[b >> 4]);
-    line.push_back(kHex[b & 0xF]);
-  }
-  line += "\"}";
-  return line;
+  nlohmann::ordered_json j;
+  j["t_recv_ns"] = recv_ns;
+  j["t_recv"] = static_cast<double>(recv_ns) / 1e9;  // the nearest double to the 9 decimals
+  j["src"] = src_address;
+  j["src_port"] = src_port;
+  j["robot"] = robot_id;
+  j["len"] = bytes.size();
+  j["hex"] = hex_encode(bytes);
+  return j.dump();
 }
 
-std::optional<DatagramRecord> parse_datagram_line(std::string_view line) {
-  DatagramRecord r;
-  const auto t = parse_int<std::int64_t>(net::json_field(line, "t_recv_ns"));
-  const auto hex = net::json_field(line, "hex");
-  if (!t || !hex) return std::nullopt;
-  auto bytes = net::hex_decode(*hex);
-  if (!bytes) return std::nullopt;
-  r.recv_ns = *t;
-  r.bytes = std::move(*bytes);
-  if (const auto src = net::json_field(line, "src")) r.src_address = std::string(*src);
-  if (const auto p = parse_int<int>(net::json_field(line, "src_port"))) r.src_port = *p;
-  if (const auto id = parse_int<int>(net::json_field(line, "robot"))) r.robot_id = *id;
-  return r;
+std::optional<DatagramRecord> parse_datagram_line(std::string_view line, std::string* error) {
+  try {
+    const nlohmann::json object = nlohmann::json::parse(line);
+    if (!object.is_object()) throw std::runtime_error("not a JSON object");
+    return record_of(object);
+  } catch (const std::exception& e) {
+    if (error != nullptr) *error = e.what();
+    return std::nullopt;
+  }
 }
 
 DatagramLog read_datagram_log(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open datagram log");
   DatagramLog log;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    if (auto r = parse_datagram_line(line)) {
-      log.datagrams.push_back(std::move(*r));
-    } else {
-      ++log.bad_lines;
-    }
-  }
+  net::read_jsonl(
+      path, "datagram log",
+      [&log](int, const nlohmann::json& object) { log.datagrams.push_back(record_of(object)); },
+      log.errors);
+  log.bad_lines = log.errors.count;
   return log;
 }
 
@@ -125,7 +127,12 @@ bool load_datagram_headings(const std::string& dir, dataset::Sequence& seq,
   const std::string path = dir + "/" + kDatagramLogName;
   if (fs::exists(dir + "/headings.csv") || !fs::exists(path)) return false;
   const DatagramLog log = read_datagram_log(path);
+  if (log.bad_lines > 0) {
+    spdlog::warn("{}: {} bad lines skipped; first: {}", path, log.bad_lines,
+                 log.errors.messages.front());
+  }
   seq.headings = decode_datagrams(log.datagrams, reassembly, counters);
+  if (counters != nullptr) counters->bad_lines = log.bad_lines;
   return true;
 }
 

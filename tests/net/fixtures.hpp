@@ -1,5 +1,6 @@
 // Test helpers: the real sender's captures in tests/data/nimbro (see its README.md).
 #pragma once
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,13 @@ namespace twinsight::net::testing {
 
 inline std::string nimbro_fixture(const std::string& name) {
   return std::string(TWINSIGHT_TEST_DATA_DIR) + "/nimbro/" + name;
+}
+
+/// Writes `text` to the file `name` under the build folder (overwritten); its path.
+inline std::string scratch_file(const std::string& name, const std::string& text) {
+  const std::string path = std::string(TWINSIGHT_BINARY_DIR) + "/" + name;
+  std::ofstream(path) << text;
+  return path;
 }
 
 /// Datagrams of NAME.jsonl.

@@ -7,6 +7,8 @@
 namespace twinsight::record {
 namespace {
 
+using net::testing::scratch_file;
+
 TEST(DatagramLog, LineRoundTripsAndNimbroDumpFieldsArePresent) {
   const std::vector<std::uint8_t> bytes = {0x00, 0x01, 0xab, 0xff};
   const std::string line = format_datagram_line(1'234'567'890'123, "127.0.0.1", 17101, 2, bytes);
@@ -18,8 +20,13 @@ TEST(DatagramLog, LineRoundTripsAndNimbroDumpFieldsArePresent) {
   EXPECT_EQ(r->robot_id, 2);
   EXPECT_EQ(r->bytes, bytes);
   // The NimbRo capture reader (twinsight nimbro-dump) reads the same line.
-  EXPECT_EQ(net::json_field(line, "hex").value(), "0001abff");
-  EXPECT_EQ(net::json_field(line, "t_recv").value(), "1234.567890123");
+  const net::CaptureFile cap =
+      net::read_capture_file(scratch_file("datagram_log_test_nimbro.jsonl", line + "\n"));
+  ASSERT_EQ(cap.datagrams.size(), 1U);
+  EXPECT_EQ(cap.skipped_lines, 0);
+  EXPECT_EQ(cap.datagrams[0].bytes, bytes);
+  EXPECT_EQ(cap.datagrams[0].t_recv_s, 1234.567890123);
+  EXPECT_EQ(cap.datagrams[0].src_port, 17101);
 }
 
 TEST(DatagramLog, MalformedLinesAreRejected) {
@@ -30,6 +37,32 @@ TEST(DatagramLog, MalformedLinesAreRejected) {
   const auto unknown = parse_datagram_line(R"({"t_recv_ns": 5, "hex": "ab"})");
   ASSERT_TRUE(unknown.has_value());
   EXPECT_EQ(unknown->robot_id, -1);
+  std::string error;
+  EXPECT_FALSE(parse_datagram_line(R"({"t_recv_ns": 5, "hex": "ab", "robot": "2"})", &error));
+  EXPECT_EQ(error, R"(field "robot": "2" is not an integer)");
+  EXPECT_FALSE(parse_datagram_line(R"({"t_recv_ns": 5.5, "hex": "ab"})", &error));
+  EXPECT_EQ(error, R"(field "t_recv_ns": 5.5 is not an integer)");
+  EXPECT_FALSE(parse_datagram_line(R"({"t_recv_ns": 5})", &error));
+  EXPECT_EQ(error, R"(field "hex": missing (a string of hex digit pairs))");
+}
+
+// A bad line is counted and named (file, line, field); the lines around it are read.
+TEST(DatagramLog, ReadingCountsAndNamesBadLines) {
+  const std::string path = scratch_file("datagram_log_test_bad.jsonl",
+                                        "{\"t_recv_ns\": 1, \"hex\": \"00\"}\n"
+                                        "\n"
+                                        "{\"t_recv_ns\": 2, \"hex\": \"0g\"}\n"
+                                        "[1, 2]\n"
+                                        "{\"t_recv_ns\": 3, \"hex\": \"ff\"}\n");
+  const DatagramLog log = read_datagram_log(path);
+  ASSERT_EQ(log.datagrams.size(), 2U);
+  EXPECT_EQ(log.datagrams[1].recv_ns, 3);
+  EXPECT_EQ(log.bad_lines, 2);
+  ASSERT_EQ(log.errors.messages.size(), 2U);
+  EXPECT_EQ(log.errors.messages[0],
+            path + R"(:3: field "hex": "0g" is not a string of hex digit pairs)");
+  EXPECT_EQ(log.errors.messages[1], path + ":4: not a JSON object");
+  EXPECT_THROW(read_datagram_log(path + ".absent"), std::runtime_error);
 }
 
 // The reference sender's captures decode through the real reassembler into its headings.

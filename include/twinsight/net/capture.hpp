@@ -1,9 +1,11 @@
-// Reading capture files (tests/data/nimbro/*.jsonl): one JSON object per line. A tiny
-// tolerant field extractor, no JSON library: it finds `"key": value` on a line and returns a
-// string's contents (no escape processing; hex and names need none) or a number's text.
-// Thread-compatible.
+// Reading JSON-lines files: the NimbRo captures (tests/data/nimbro/*.jsonl) and, through
+// read_jsonl() and the field readers, a recording's datagrams.jsonl. Each line is parsed with
+// nlohmann::json; a line that is not a JSON object, or lacks a field its reader needs, is
+// counted and described ("FILE:LINE: what"), never thrown. Thread-compatible.
 #pragma once
 #include <cstdint>
+#include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -11,12 +13,37 @@
 
 namespace twinsight::net {
 
-/// The raw value text of `key` on one JSON line: a string's contents without quotes, or the
-/// characters of a number/literal. nullopt when the key is absent or the line is malformed.
-std::optional<std::string_view> json_field(std::string_view line, std::string_view key);
-
 /// Hex text -> bytes; nullopt on an odd length or a non-hex character.
 std::optional<std::vector<std::uint8_t>> hex_decode(std::string_view hex);
+
+/// The lines of a JSON-lines file that gave no record.
+struct JsonlErrors {
+  static constexpr std::size_t kMaxMessages = 10;
+  int count = 0;                      ///< Non-empty lines skipped.
+  std::vector<std::string> messages;  ///< "FILE:LINE: what" of the first kMaxMessages.
+};
+
+/// Reads `path` line by line; each non-empty line must be a JSON object, handed to
+/// `read(line, object)` (line 1-based). A line that does not parse, or whose `read` throws
+/// (std::exception: its what() names the field), is counted in `errors` and skipped. Throws
+/// std::runtime_error "PATH: cannot open <what>" when the file cannot be opened.
+void read_jsonl(const std::string& path, const char* what,
+                const std::function<void(int line, const nlohmann::json& object)>& read,
+                JsonlErrors& errors);
+
+// Field readers for read_jsonl(): std::runtime_error naming the field and its value when the
+// field is absent or of the wrong kind.
+/// An integer field in [min, max].
+std::int64_t int_field(const nlohmann::json& object, const char* key, std::int64_t min,
+                       std::int64_t max);
+/// A number field (integer or not).
+double number_field(const nlohmann::json& object, const char* key);
+/// A string field.
+std::string string_field(const nlohmann::json& object, const char* key);
+/// A string field of hex digits, decoded.
+std::vector<std::uint8_t> hex_field(const nlohmann::json& object, const char* key);
+/// Whether `object` has `key` (not null).
+bool has_field(const nlohmann::json& object, const char* key);
 
 struct CaptureDatagram {
   int line = 0;                    ///< 1-based line number in the file.
@@ -27,11 +54,13 @@ struct CaptureDatagram {
 
 struct CaptureFile {
   std::vector<CaptureDatagram> datagrams;
-  int skipped_lines = 0;  ///< Non-empty lines without a valid "hex" field.
+  int skipped_lines = 0;  ///< Non-empty lines that are no JSON object or lack a valid "hex".
+  JsonlErrors errors;     ///< What was wrong with them.
 };
 
-/// Reads every line's "hex" (and t_recv, src_port when present). Throws std::runtime_error
-/// naming the file when it cannot be opened (tools and tests only, not the hot path).
+/// Reads every line's "hex" (and "t_recv" seconds, "src_port" when present). Throws
+/// std::runtime_error naming the file when it cannot be opened (tools and tests only, not the
+/// hot path).
 CaptureFile read_capture_file(const std::string& path);
 
 /// Every line's string field `key` decoded from hex (e.g. "serialized_hex" of a
