@@ -1,8 +1,9 @@
 #include "twinsight/pose/pose_packet.hpp"
 
 #include <charconv>
-#include <iterator>
 #include <cmath>
+#include <iterator>
+#include <nlohmann/json.hpp>
 #include <string_view>
 
 namespace twinsight::pose {
@@ -40,22 +41,11 @@ void append_float(std::string& s, float v) {
   s.append(buf, r.ptr);
 }
 
-void key(std::string& s, std::string_view k) {
-  if (s.back() != '{') s += ',';
-  s += '"';
-  s += k;
-  s += "\":";
-}
-
-template <typename T>
-void field_int(std::string& s, std::string_view k, T v) {
-  key(s, k);
-  s += std::to_string(v);
-}
-
-void field_float(std::string& s, std::string_view k, float v) {
-  key(s, k);
-  append_float(s, v);
+/// A float as its double value (printed as the shortest decimal that round-trips it);
+/// non-finite as null.
+nlohmann::ordered_json number(float v) {
+  if (!std::isfinite(v)) return nullptr;
+  return static_cast<double>(v);
 }
 
 void text_float(std::string& s, std::string_view k, float v) {
@@ -63,6 +53,25 @@ void text_float(std::string& s, std::string_view k, float v) {
   s += k;
   s += '=';
   append_float(s, v);
+}
+
+nlohmann::ordered_json robot_json(const RobotPose& r) {
+  nlohmann::ordered_json j;
+  j["robot_id"] = r.robot_id;
+  j["state"] = r.state;
+  j["x_m"] = number(r.x_m);
+  j["y_m"] = number(r.y_m);
+  j["field_x_m"] = number(r.field_x_m);
+  j["field_y_m"] = number(r.field_y_m);
+  j["heading_rad"] = number(r.heading_rad);
+  j["vx_m_s"] = number(r.vx_m_s);
+  j["vy_m_s"] = number(r.vy_m_s);
+  j["cov_xx_m2"] = number(r.cov_xx_m2);
+  j["cov_xy_m2"] = number(r.cov_xy_m2);
+  j["cov_yy_m2"] = number(r.cov_yy_m2);
+  j["confidence"] = number(r.confidence);
+  j["age_ms"] = r.age_ms;
+  return j;
 }
 
 constexpr std::string_view kInputNames[] = {"heading", "head_joints", "trunk", "field_pose"};
@@ -93,62 +102,32 @@ std::string packet_flag_names(std::uint32_t flags) {
 }
 
 std::string to_json(const PosePacket& p) {
-  std::string s = "{";
-  field_int(s, "version", unsigned{p.version});
-  field_int(s, "team_id", unsigned{p.team_id});
-  field_int(s, "observer_id", unsigned{p.observer_id});
-  field_int(s, "flags", p.flags);
-  field_int(s, "seq", p.seq);
-  field_int(s, "stamp_ns", p.stamp_ns);
-  field_float(s, "observer_field_x_m", p.observer_field_x_m);
-  field_float(s, "observer_field_y_m", p.observer_field_y_m);
-  field_float(s, "observer_field_heading_rad", p.observer_field_heading_rad);
+  nlohmann::ordered_json j;
+  j["version"] = p.version;
+  j["team_id"] = p.team_id;
+  j["observer_id"] = p.observer_id;
+  j["flags"] = p.flags;
+  j["seq"] = p.seq;
+  j["stamp_ns"] = p.stamp_ns;
+  j["observer_field_x_m"] = number(p.observer_field_x_m);
+  j["observer_field_y_m"] = number(p.observer_field_y_m);
+  j["observer_field_heading_rad"] = number(p.observer_field_heading_rad);
   if (p.version == kWireVersion) {
-    key(s, "frame");
-    s += '"';
-    s += frame_name(p.frame);
-    s += '"';
-    field_int(s, "inputs", unsigned{p.inputs});
-    key(s, "input_status");
-    s += '{';
+    j["frame"] = frame_name(p.frame);
+    j["inputs"] = p.inputs;
+    nlohmann::ordered_json& status = j["input_status"] = nlohmann::ordered_json::object();
     for (std::size_t i = 0; i < std::size(kInputNames); ++i) {
-      key(s, kInputNames[i]);
-      s += '"';
-      s += input_state_name(state_of(p, i));
-      s += '"';
+      status[std::string(kInputNames[i])] = input_state_name(state_of(p, i));
     }
-    s += '}';
-    key(s, "static_camera");
-    s += (p.inputs & kInputsStaticCamera) != 0 ? "true" : "false";
-    field_float(s, "observer_cov_xx_m2", p.observer_cov_xx_m2);
-    field_float(s, "observer_cov_xy_m2", p.observer_cov_xy_m2);
-    field_float(s, "observer_cov_yy_m2", p.observer_cov_yy_m2);
-    field_float(s, "observer_cov_theta_rad2", p.observer_cov_theta_rad2);
+    j["static_camera"] = (p.inputs & kInputsStaticCamera) != 0;
+    j["observer_cov_xx_m2"] = number(p.observer_cov_xx_m2);
+    j["observer_cov_xy_m2"] = number(p.observer_cov_xy_m2);
+    j["observer_cov_yy_m2"] = number(p.observer_cov_yy_m2);
+    j["observer_cov_theta_rad2"] = number(p.observer_cov_theta_rad2);
   }
-  key(s, "robots");
-  s += '[';
-  for (std::size_t i = 0; i < p.robots.size(); ++i) {
-    const RobotPose& r = p.robots[i];
-    if (i > 0) s += ',';
-    s += '{';
-    field_int(s, "robot_id", unsigned{r.robot_id});
-    field_int(s, "state", unsigned{r.state});
-    field_float(s, "x_m", r.x_m);
-    field_float(s, "y_m", r.y_m);
-    field_float(s, "field_x_m", r.field_x_m);
-    field_float(s, "field_y_m", r.field_y_m);
-    field_float(s, "heading_rad", r.heading_rad);
-    field_float(s, "vx_m_s", r.vx_m_s);
-    field_float(s, "vy_m_s", r.vy_m_s);
-    field_float(s, "cov_xx_m2", r.cov_xx_m2);
-    field_float(s, "cov_xy_m2", r.cov_xy_m2);
-    field_float(s, "cov_yy_m2", r.cov_yy_m2);
-    field_float(s, "confidence", r.confidence);
-    field_int(s, "age_ms", r.age_ms);
-    s += '}';
-  }
-  s += "]}";
-  return s;
+  nlohmann::ordered_json& robots = j["robots"] = nlohmann::ordered_json::array();
+  for (const RobotPose& r : p.robots) robots.push_back(robot_json(r));
+  return j.dump();
 }
 
 std::string to_text(const PosePacket& p) {

@@ -22,9 +22,10 @@ std::string frame_name(PoseFrame f);
 /// "not_used" | "missing" | "stale" | "fresh".
 std::string input_state_name(InputState s);
 
-/// One JSON object on one line (no trailing newline). Keys in wire order, integers exact,
-/// floats as the shortest decimal that round-trips their double value (Python's repr), non-finite
-/// floats as null. The same schema as `scripts/pose_listen.py --json`.
+/// One JSON object on one line (no trailing newline), written with nlohmann::ordered_json.
+/// Keys in wire order, integers exact, floats as the shortest decimal that round-trips their
+/// double value with a ".0" on whole numbers (as Python's repr), non-finite floats as null.
+/// The same schema as `scripts/pose_listen.py --json`.
 std::string to_json(const PosePacket& p);
 
 /// Text rendering: one line per robot (a packet without robots gives one line), '\n'-terminated:
