@@ -1,6 +1,9 @@
 #include "twinsight/daemon/status.hpp"
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "twinsight/core/decimal.hpp"
 
 namespace twinsight::daemon {
 namespace {
@@ -110,53 +113,63 @@ std::string format_systemd_status(const StatusSample& s) {
   return out;
 }
 
-std::string format_status_json(const StatusSample& s) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "{\"kind\":\"%s\",\"period_s\":%.3f,\"fps_in\":%.2f,\"fps_out\":%.2f,"
-                "\"drops\":%llu,\"drops_total\":%llu,\"config_generation\":%llu,"
-                "\"packets\":{\"in\":%llu,\"out\":%llu,\"bad\":%llu,\"unknown\":%llu},",
-                s.kind == StatusKind::kFinal ? "final" : "periodic", s.period_s,
-                rate(s.frames_in, s.period_s), rate(s.frames_out, s.period_s), ull(s.drops),
-                ull(s.drops_total), ull(s.config_generation), ull(s.packets_in), ull(s.packets_out),
-                ull(s.packets_bad), ull(s.packets_unknown));
-  std::string out = buf;
-  out += "\"heading_streams\":[";
-  for (std::size_t i = 0; i < s.heading_streams.size(); ++i) {
-    const net::HeadingStream& h = s.heading_streams[i];
-    std::snprintf(buf, sizeof buf,
-                  "%s{\"robot_id\":%d,\"state\":\"%s\",\"rate_hz\":%.2f,\"age_ms\":%.1f,"
-                  "\"headings\":%llu}",
-                  i ? "," : "", h.robot_id, net::to_string(h.state), h.rate_hz, h.age_ms,
-                  ull(h.headings));
-    out += buf;
-  }
-  out += "],\"robots\":[";
-  for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    const RobotSeen& r = s.robots[i];
-    char age[32] = "null";
-    if (r.seen_age_ms) std::snprintf(age, sizeof age, "%.1f", *r.seen_age_ms);
-    std::snprintf(buf, sizeof buf,
-                  "%s{\"robot_id\":%d,\"state\":\"%s\",\"seen_age_ms\":%s,\"x_m\":%.3f,"
-                  "\"y_m\":%.3f}",
-                  i ? "," : "", r.robot_id, ident::to_string(r.state), age, r.x_m, r.y_m);
-    out += buf;
-  }
-  out += "],\"observer\":{\"mode\":\"";
-  const ObserverStatus& o = s.observer;
-  out += o.mode == ObserverStatus::Mode::kStatic ? "static\"" : "state\"";
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json heading_stream_json(const net::HeadingStream& h) {
+  return Json{{"robot_id", h.robot_id},
+              {"state", net::to_string(h.state)},
+              {"rate_hz", round_decimals(h.rate_hz, 2)},
+              {"age_ms", round_decimals(h.age_ms, 1)},
+              {"headings", h.headings}};
+}
+
+Json robot_json(const RobotSeen& r) {
+  return Json{{"robot_id", r.robot_id},
+              {"state", ident::to_string(r.state)},
+              {"seen_age_ms", r.seen_age_ms ? Json(round_decimals(*r.seen_age_ms, 1)) : Json()},
+              {"x_m", round_decimals(r.x_m, 3)},
+              {"y_m", round_decimals(r.y_m, 3)}};
+}
+
+Json observer_json(const ObserverStatus& o) {
+  Json j{{"mode", o.mode == ObserverStatus::Mode::kStatic ? "static" : "state"}};
   for (std::size_t i = 0; i < net::kObserverInputs; ++i) {
-    std::snprintf(buf, sizeof buf,
-                  ",\"%s\":{\"status\":\"%s\",\"stale_frames\":%llu,\"missing_frames\":%llu,"
-                  "\"samples\":%llu}",
-                  net::to_string(static_cast<net::ObserverInput>(i)), net::to_string(o.last[i]),
-                  ull(o.stale_frames[i]), ull(o.missing_frames[i]), ull(o.samples[i]));
-    out += buf;
+    j[net::to_string(static_cast<net::ObserverInput>(i))] =
+        Json{{"status", net::to_string(o.last[i])},
+             {"stale_frames", o.stale_frames[i]},
+             {"missing_frames", o.missing_frames[i]},
+             {"samples", o.samples[i]}};
   }
-  std::snprintf(buf, sizeof buf,
-                ",\"frames\":%llu,\"datagrams\":%llu,\"bad\":%llu,\"unknown_sender\":%llu}}",
-                ull(o.frames), ull(o.datagrams), ull(o.bad), ull(o.unknown_sender));
-  return out + buf;
+  j["frames"] = o.frames;
+  j["datagrams"] = o.datagrams;
+  j["bad"] = o.bad;
+  j["unknown_sender"] = o.unknown_sender;
+  return j;
+}
+
+}  // namespace
+
+std::string format_status_json(const StatusSample& s) {
+  Json j;
+  j["kind"] = s.kind == StatusKind::kFinal ? "final" : "periodic";
+  j["period_s"] = round_decimals(s.period_s, 3);
+  j["fps_in"] = round_decimals(rate(s.frames_in, s.period_s), 2);
+  j["fps_out"] = round_decimals(rate(s.frames_out, s.period_s), 2);
+  j["drops"] = s.drops;
+  j["drops_total"] = s.drops_total;
+  j["config_generation"] = s.config_generation;
+  j["packets"] = Json{{"in", s.packets_in},
+                      {"out", s.packets_out},
+                      {"bad", s.packets_bad},
+                      {"unknown", s.packets_unknown}};
+  Json& streams = j["heading_streams"] = Json::array();
+  for (const net::HeadingStream& h : s.heading_streams) streams.push_back(heading_stream_json(h));
+  Json& robots = j["robots"] = Json::array();
+  for (const RobotSeen& r : s.robots) robots.push_back(robot_json(r));
+  j["observer"] = observer_json(s.observer);
+  return j.dump();
 }
 
 }  // namespace twinsight::daemon

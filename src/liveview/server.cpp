@@ -20,11 +20,13 @@
 #include <cstdio>
 #include <list>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <thread>
 #include <vector>
 
+#include "twinsight/core/decimal.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/liveview/access.hpp"
 #include "twinsight/liveview/latest_slot.hpp"
@@ -81,9 +83,9 @@ struct LiveViewServer::Impl {
     std::lock_guard<std::mutex> lock(status_mutex);
     return status_line;
   }
-  std::string daemon_json_copy() const {
+  nlohmann::ordered_json daemon_copy() const {
     std::lock_guard<std::mutex> lock(status_mutex);
-    return daemon_json;
+    return daemon;
   }
 
   /// A refused request: counted; logged at most once per 5 s (view thread).
@@ -115,7 +117,7 @@ struct LiveViewServer::Impl {
 
   mutable std::mutex status_mutex;
   std::string status_line;
-  std::string daemon_json;  ///< One JSON value, or empty.
+  nlohmann::ordered_json daemon;  ///< The daemon's figures; null: none.
   AtomicCounters c;
 };
 
@@ -475,44 +477,42 @@ void LiveViewServer::Impl::refuse(const std::string& peer, const std::string& ta
 }
 
 std::string LiveViewServer::Impl::status_json() const {
-  std::string s = "{\"live_view\":{";
-  auto field = [&s](const char* name, std::uint64_t v, bool last = false) {
-    s += "\"";
-    s += name;
-    s += "\":" + std::to_string(v) + (last ? "" : ",");
-  };
-  field("clients", c.clients_now.load());
-  field("streams", c.streams_now.load());
-  field("connections", c.connections.load());
-  field("rejected_busy", c.rejected_busy.load());
-  field("requests", c.requests.load());
-  field("bad_requests", c.bad_requests.load());
-  field("not_found", c.not_found.load());
-  field("client_timeouts", c.client_timeouts.load());
-  field("frames_offered", c.offered.load());
-  field("frames_skipped_no_client", c.skipped_no_client.load());
-  field("frames_skipped_rate", c.skipped_rate.load());
-  field("frames_accepted", c.accepted.load());
-  field("frames_replaced", c.replaced.load());
-  field("frames_rendered", c.rendered.load());
-  field("encode_failures", c.encode_failures.load());
-  field("frames_served", c.parts_sent.load());
-  field("frames_skipped_slow_client", c.parts_skipped.load());
-  field("frame_timeouts", c.frame_timeouts.load());
-  field("forbidden", c.forbidden.load(), true);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, ",\"render_ms_last\":%.3f", c.render_ms_last.load());
-  s += buf;
-  s += "},\"max_fps\":" + std::to_string(cfg.max_fps);
+  const std::pair<const char*, const std::atomic<std::uint64_t>*> counters[] = {
+      {"clients", &c.clients_now},
+      {"streams", &c.streams_now},
+      {"connections", &c.connections},
+      {"rejected_busy", &c.rejected_busy},
+      {"requests", &c.requests},
+      {"bad_requests", &c.bad_requests},
+      {"not_found", &c.not_found},
+      {"client_timeouts", &c.client_timeouts},
+      {"frames_offered", &c.offered},
+      {"frames_skipped_no_client", &c.skipped_no_client},
+      {"frames_skipped_rate", &c.skipped_rate},
+      {"frames_accepted", &c.accepted},
+      {"frames_replaced", &c.replaced},
+      {"frames_rendered", &c.rendered},
+      {"encode_failures", &c.encode_failures},
+      {"frames_served", &c.parts_sent},
+      {"frames_skipped_slow_client", &c.parts_skipped},
+      {"frame_timeouts", &c.frame_timeouts},
+      {"forbidden", &c.forbidden}};
+  nlohmann::ordered_json view;
+  for (const auto& [name, counter] : counters) view[name] = counter->load();
+  view["render_ms_last"] = round_decimals(c.render_ms_last.load(), 3);
+  nlohmann::ordered_json j;
+  j["live_view"] = std::move(view);
+  j["max_fps"] = round_decimals(cfg.max_fps, 6);  // the figure std::to_string printed
   if (latest) {
-    s += ",\"latest_frame\":{\"seq\":" + std::to_string(latest->seq) +
-         ",\"width_px\":" + std::to_string(latest->width_px) +
-         ",\"height_px\":" + std::to_string(latest->height_px) +
-         ",\"bytes\":" + std::to_string(latest->bytes.size()) + "}";
+    j["latest_frame"] = {{"seq", latest->seq},
+                         {"width_px", latest->width_px},
+                         {"height_px", latest->height_px},
+                         {"bytes", latest->bytes.size()}};
   }
-  if (std::string d = daemon_json_copy(); !d.empty()) s += ",\"daemon\":" + d;
-  s += ",\"status_line\":" + json_quote(status_line_copy()) + "}\n";
-  return s;
+  if (nlohmann::ordered_json d = daemon_copy(); !d.is_null()) j["daemon"] = std::move(d);
+  j["status_line"] = status_line_copy();
+  // A source name that is not UTF-8 (a file path) gets U+FFFD instead of failing the request.
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 LiveViewServer::LiveViewServer(LiveViewConfig config, double observer_heading_rad)
@@ -619,10 +619,19 @@ OfferResult LiveViewServer::offer(const cv::Mat& bgr, const pipeline::FrameOutpu
   return r == PublishResult::kReplaced ? OfferResult::kReplaced : OfferResult::kAccepted;
 }
 
-void LiveViewServer::set_status_line(std::string line, std::string daemon_json) {
+void LiveViewServer::set_status_line(std::string line, const std::string& daemon_json) {
+  nlohmann::ordered_json daemon;  // null: no figures
+  if (!daemon_json.empty()) {
+    try {
+      daemon = nlohmann::ordered_json::parse(daemon_json);
+    } catch (const nlohmann::json::exception& e) {
+      spdlog::warn("live_view: the daemon's status figures are not JSON ({}); served without them",
+                   e.what());
+    }
+  }
   std::lock_guard<std::mutex> lock(impl_->status_mutex);
   impl_->status_line = std::move(line);
-  impl_->daemon_json = std::move(daemon_json);
+  impl_->daemon = std::move(daemon);
 }
 
 LiveViewCounters LiveViewServer::counters() const {
@@ -665,39 +674,6 @@ std::string LiveViewServer::summary() const {
       static_cast<unsigned long long>(k.skipped_rate), static_cast<unsigned long long>(k.replaced),
       static_cast<unsigned long long>(k.parts_skipped), k.render_ms_last);
   return buf;
-}
-
-std::string json_quote(const std::string& s) {
-  std::string out = "\"";
-  for (const char ch : s) {
-    const auto u = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (u < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", u);
-          out += buf;
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out + "\"";
 }
 
 }  // namespace twinsight::liveview

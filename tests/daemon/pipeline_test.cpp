@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "twinsight/daemon/config_handover.hpp"
@@ -150,11 +151,17 @@ TEST(ConfigHandover, PipelineTakesNewSnapshotsOnlyWhenPublished) {
   EXPECT_EQ(seen, 11U);
 }
 
-TEST(Status, FormatsOneLine) {
+/// A streaming source's sample over `period_s`, all counts zero.
+StatusSample streaming(const char* source, double period_s) {
   StatusSample s;
-  s.source = "gst:x";
+  s.source = source;
   s.capture_state = "streaming";
-  s.period_s = 2.0;
+  s.period_s = period_s;
+  return s;
+}
+
+TEST(Status, FormatsOneLine) {
+  StatusSample s = streaming("gst:x", 2.0);
   s.frames_in = 60;
   s.frames_out = 58;
   s.drops = 2;
@@ -182,10 +189,7 @@ TEST(Status, FormatsOneLine) {
 TEST(Status, NamesEachHeadingStreamAndTheStaleOnes) {
   using net::HeadingStream;
   using net::StreamState;
-  StatusSample s;
-  s.source = "sim:crossing";
-  s.capture_state = "streaming";
-  s.period_s = 5.0;
+  StatusSample s = streaming("sim:crossing", 5.0);
   s.packets_in = 460;
   s.packets_bad = 2;
   s.packets_unknown = 7;
@@ -201,33 +205,43 @@ TEST(Status, NamesEachHeadingStreamAndTheStaleOnes) {
   EXPECT_EQ(format_heading_streams({HeadingStream{4, StreamState::kFresh, 10.0, 5.0, 3}}),
             " headings[4=10.0Hz,5ms] stale=none");
   EXPECT_EQ(format_heading_streams({}), "");  // no robots configured: no field
-  const std::string json = format_status_json(s);
-  EXPECT_NE(json.find(R"("packets":{"in":460,"out":0,"bad":2,"unknown":7})"), std::string::npos)
-      << json;
-  EXPECT_NE(json.find(R"({"robot_id":2,"state":"stale","rate_hz":0.00,"age_ms":2400.0,)"
-                      R"("headings":55})"),
-            std::string::npos)
-      << json;
-  EXPECT_NE(json.find(R"({"robot_id":3,"state":"never")"), std::string::npos) << json;
+  const auto json = nlohmann::ordered_json::parse(format_status_json(s));
+  EXPECT_EQ(json["packets"].dump(), R"({"in":460,"out":0,"bad":2,"unknown":7})");
+  EXPECT_EQ(json["heading_streams"][0].dump(),
+            R"({"robot_id":1,"state":"fresh","rate_hz":30.04,"age_ms":12.4,"headings":900})");
+  EXPECT_EQ(json["heading_streams"][1].dump(),
+            R"({"robot_id":2,"state":"stale","rate_hz":0.0,"age_ms":2400.0,"headings":55})");
+  EXPECT_EQ(json["heading_streams"][2]["robot_id"], 3);
+  EXPECT_EQ(json["heading_streams"][2]["state"], "never");
 }
 
 TEST(Status, JsonListsWhatTheCameraLastMadeOfEachRobot) {
   StatusSample s;
   s.robots = {RobotSeen{1, ident::IdState::kIdentified, 33.0, 1.25, -0.5},
               RobotSeen{3, ident::IdState::kLost, std::nullopt, 0.0, 0.0}};
-  const std::string json = format_status_json(s);
-  EXPECT_NE(json.find(R"("robots":[{"robot_id":1,"state":"identified","seen_age_ms":33.0,)"
-                      R"("x_m":1.250,"y_m":-0.500},{"robot_id":3,"state":"lost",)"
-                      R"("seen_age_ms":null,)"),
-            std::string::npos)
-      << json;
-  EXPECT_NE(format_status_json(StatusSample{}).find(R"("robots":[])"), std::string::npos);
+  const auto json = nlohmann::ordered_json::parse(format_status_json(s));
+  EXPECT_EQ(json["robots"].dump(),
+            R"([{"robot_id":1,"state":"identified","seen_age_ms":33.0,"x_m":1.25,"y_m":-0.5},)"
+            R"({"robot_id":3,"state":"lost","seen_age_ms":null,"x_m":0.0,"y_m":0.0}])");
+  EXPECT_EQ(nlohmann::json::parse(format_status_json(StatusSample{}))["robots"].dump(), "[]");
+}
+
+// Figures keep the precision of their text form (fps 2 decimals, ages 1, positions 3).
+TEST(Status, JsonFiguresKeepTheirPrecision) {
+  StatusSample s;
+  s.period_s = 3.0;
+  s.frames_in = 100;
+  s.robots = {RobotSeen{1, ident::IdState::kIdentified, 33.06, 1.23456, -0.0004}};
+  const auto json = nlohmann::json::parse(format_status_json(s));
+  EXPECT_EQ(json["period_s"].dump(), "3.0");
+  EXPECT_EQ(json["fps_in"].dump(), "33.33");
+  EXPECT_EQ(json["robots"][0]["seen_age_ms"].dump(), "33.1");
+  EXPECT_EQ(json["robots"][0]["x_m"].dump(), "1.235");
+  EXPECT_EQ(json["robots"][0]["y_m"].dump(), "-0.0");
 }
 
 TEST(Status, ObserverInputsAndTheirFallbacksAreShown) {
-  StatusSample s;
-  s.source = "sim:walk";
-  s.capture_state = "streaming";
+  StatusSample s = streaming("sim:walk", 0.0);
   EXPECT_EQ(format_observer_status(s.observer), "");  // a fixed camera: no field
   EXPECT_NE(format_status_json(s).find(R"("observer":{"mode":"static")"), std::string::npos);
   s.observer.mode = ObserverStatus::Mode::kState;
@@ -253,6 +267,7 @@ TEST(Status, ObserverInputsAndTheirFallbacksAreShown) {
             std::string::npos)
       << json;
   EXPECT_TRUE(json.ends_with(R"("frames":52,"datagrams":100,"bad":2,"unknown_sender":0}})")) << json;
+  EXPECT_TRUE(nlohmann::json::accept(json)) << json;
 }
 
 TEST(Status, TheFinalLineSaysItCoversTheWholeRun) {

@@ -286,6 +286,13 @@ TEST(LiveViewServer, StatusJsonHasCountersAndTheEscapedStatusLine) {
                           "\"frames_skipped_slow_client\":", "\"frames_rendered\":"}) {
     EXPECT_NE(r->body.find(key), std::string::npos) << key << " in " << r->body;
   }
+  s.set_status_line("a\"b\\c\nd\x01 \xff");  // controls too, and a byte that is not UTF-8
+  const auto controls = get(s.port(), "/status.json");
+  ASSERT_TRUE(controls);
+  EXPECT_EQ(controls->status, 200);
+  EXPECT_NE(controls->body.find("\"status_line\":\"a\\\"b\\\\c\\nd\\u0001 \xEF\xBF\xBD\"}"),
+            std::string::npos)
+      << controls->body;
 }
 
 TEST(LiveViewServer, StatusJsonCarriesTheDaemonsFigures) {
@@ -301,6 +308,11 @@ TEST(LiveViewServer, StatusJsonCarriesTheDaemonsFigures) {
   const auto r2 = get(s.port(), "/status.json");
   ASSERT_TRUE(r2);
   EXPECT_EQ(r2->body.find("\"daemon\""), std::string::npos) << r2->body;
+  s.set_status_line("status: z", R"({"heading_streams":[)");  // not JSON: left out
+  const auto r3 = get(s.port(), "/status.json");
+  ASSERT_TRUE(r3);
+  EXPECT_EQ(r3->body.find("\"daemon\""), std::string::npos) << r3->body;
+  EXPECT_NE(r3->body.find(R"("status_line":"status: z")"), std::string::npos) << r3->body;
 }
 
 TEST(LiveViewServer, PipelineCopiesNothingWithoutClientsAndRespectsMaxFps) {
@@ -412,11 +424,6 @@ TEST(LiveViewServer, StopsWithOpenClientsAndRestartsNothing) {
   s.reset();
   TcpClient after(port, 1.0);
   EXPECT_FALSE(after.connected());
-}
-
-TEST(JsonQuote, EscapesQuotesBackslashesAndControls) {
-  EXPECT_EQ(json_quote("a\"b\\c\nd\x01"), "\"a\\\"b\\\\c\\nd\\u0001\"");
-  EXPECT_EQ(json_quote(""), "\"\"");
 }
 
 }  // namespace

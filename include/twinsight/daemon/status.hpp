@@ -96,12 +96,15 @@ std::string format_heading_streams(const std::vector<net::HeadingStream>& stream
 std::string format_observer_status(const ObserverStatus& o);
 /// Shorter text for sd_notify STATUS=.
 std::string format_systemd_status(const StatusSample& s);
-/// The sample as one JSON object (the live view's /status.json "daemon" member): fps, drops,
+/// The sample as one JSON object on one line, written with nlohmann::ordered_json (keys in the
+/// order listed; the live view's /status.json "daemon" member): fps, drops,
 /// packets, each robot's heading stream {robot_id, state, rate_hz, age_ms, headings}, each
 /// robot the camera reported {robot_id, state (ident::to_string), seen_age_ms (null: never),
 /// x_m, y_m} as "robots", and
 /// "observer": {"mode", per input {"status", "stale_frames", "missing_frames", "samples"},
-/// "frames", "datagrams", "bad", "unknown_sender"}.
+/// "frames", "datagrams", "bad", "unknown_sender"}. Figures keep their precision: period_s 3
+/// decimals, fps and rate_hz 2, ages 1, positions 3 (printed as the shortest text of that
+/// value: 30.0, not 30.00).
 std::string format_status_json(const StatusSample& s);
 
 }  // namespace twinsight::daemon

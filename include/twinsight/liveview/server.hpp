@@ -93,9 +93,10 @@ class LiveViewServer {
   OfferResult offer(const cv::Mat& bgr, const pipeline::FrameOutput& out, std::uint64_t seq);
 
   /// The daemon's status line, drawn on the frames and served in /status.json; `daemon_json`
-  /// (one JSON value, served verbatim as the "daemon" member; empty = none) carries the same
-  /// figures for programs.
-  void set_status_line(std::string line, std::string daemon_json = {});
+  /// (one JSON value, parsed here and served, keys in their order, as the "daemon" member;
+  /// empty = none; text that does not parse is logged and left out) carries the same figures
+  /// for programs.
+  void set_status_line(std::string line, const std::string& daemon_json = {});
 
   [[nodiscard]] LiveViewCounters counters() const;
   /// One line for the daemon's log: "live_view: clients=1 streams=1 served=..".
@@ -109,7 +110,5 @@ class LiveViewServer {
 
 /// The page served at GET / (exposed for tests).
 const std::string& index_html();
-/// JSON string literal of `s` (quotes included; control characters escaped).
-std::string json_quote(const std::string& s);
 
 }  // namespace twinsight::liveview
