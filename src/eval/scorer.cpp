@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "twinsight/core/angle.hpp"
+#include "twinsight/core/decimal.hpp"
 #include "twinsight/eval/runner.hpp"
 
 namespace twinsight::eval {
@@ -209,28 +210,33 @@ std::string format_markdown(const Table1& t, const metrics::SequenceReport& mot)
 }
 
 std::string format_json(const Table1& t, const metrics::SequenceReport& mot) {
-  std::ostringstream s;
-  s.precision(6);
-  s << "{\"frames\": " << t.frames << ", \"detection_rate\": " << t.detection_rate()
-    << ", \"eligible\": " << t.eligible << ", \"false_positives\": " << t.false_positives
-    << ", \"fp_per_1000_frames\": " << t.fp_per_1000_frames()
-    << ", \"false_positives_strict\": " << t.false_positives_strict
-    << ", \"fp_strict_per_1000_frames\": " << t.fp_strict_per_1000_frames()
-    << ", \"ignored_detections\": " << t.ignored_detections
-    << ", \"fallen_rate\": " << t.fallen_rate() << ", \"foot_rate\": " << t.foot_rate()
-    << ", \"heading_rate\": " << t.heading_rate()
-    << ", \"heading_mae_deg\": " << rad_to_deg(t.heading_mae_rad())
-    << ", \"ground_median_rel_error\": " << t.ground_median_rel_error()
-    << ", \"id_rate\": " << t.id_rate() << ", \"id_frames\": " << t.id_frames
-    << ", \"id_switches\": " << t.total_id_switches() << ", \"mota\": " << mot.mot.mota
-    << ", \"motp\": " << mot.mot.motp << ", \"idf1\": " << mot.mot.idf1
-    << ", \"hota\": " << mot.hota.hota;
+  const auto fig = [](double v) { return round_significant(v, 6); };
+  nlohmann::ordered_json j;
+  j["frames"] = t.frames;
+  j["detection_rate"] = fig(t.detection_rate());
+  j["eligible"] = t.eligible;
+  j["false_positives"] = t.false_positives;
+  j["fp_per_1000_frames"] = fig(t.fp_per_1000_frames());
+  j["false_positives_strict"] = t.false_positives_strict;
+  j["fp_strict_per_1000_frames"] = fig(t.fp_strict_per_1000_frames());
+  j["ignored_detections"] = t.ignored_detections;
+  j["fallen_rate"] = fig(t.fallen_rate());
+  j["foot_rate"] = fig(t.foot_rate());
+  j["heading_rate"] = fig(t.heading_rate());
+  j["heading_mae_deg"] = fig(rad_to_deg(t.heading_mae_rad()));
+  j["ground_median_rel_error"] = fig(t.ground_median_rel_error());
+  j["id_rate"] = fig(t.id_rate());
+  j["id_frames"] = t.id_frames;
+  j["id_switches"] = t.total_id_switches();
+  j["mota"] = fig(mot.mot.mota);
+  j["motp"] = fig(mot.mot.motp);
+  j["idf1"] = fig(mot.mot.idf1);
+  j["hota"] = fig(mot.hota.hota);
   if (t.opponent_frames > 0) {
-    s << ", \"opponent_frames\": " << t.opponent_frames
-      << ", \"opponent_mislabel_rate\": " << t.opponent_mislabel_rate();
+    j["opponent_frames"] = t.opponent_frames;
+    j["opponent_mislabel_rate"] = fig(t.opponent_mislabel_rate());
   }
-  s << "}";
-  return s.str();
+  return j.dump();
 }
 
 }  // namespace twinsight::eval

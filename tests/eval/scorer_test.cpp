@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "eval/scorer_fixtures.hpp"
 
 namespace twinsight::eval {
@@ -75,8 +77,10 @@ TEST(Scorer, ReportsStrictAndRuleFalsePositivesInMarkdownAndJson) {
   const metrics::SequenceReport mot;
   EXPECT_NE(format_markdown(t, mot).find("| false positives per 1000 frames, strict | 2000.0 |"),
             std::string::npos);
-  EXPECT_NE(format_json(t, mot).find("\"false_positives_strict\": 4"), std::string::npos);
-  EXPECT_NE(format_json(t, mot).find("\"false_positives\": 2"), std::string::npos);
+  const auto json = nlohmann::json::parse(format_json(t, mot));
+  EXPECT_EQ(json["false_positives_strict"], 4);
+  EXPECT_EQ(json["false_positives"], 2);
+  EXPECT_EQ(json["fp_strict_per_1000_frames"], 2000.0);
 }
 
 }  // namespace

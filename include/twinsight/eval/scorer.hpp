@@ -140,7 +140,8 @@ class Scorer {
 
 /// Markdown table comparing with the paper's Table 1.
 std::string format_markdown(const Table1& t, const metrics::SequenceReport& mot);
-/// The same figures as one JSON object.
+/// The same figures as one JSON object on one line (nlohmann::ordered_json, keys in a fixed
+/// order): counts exact, rates and errors to 6 significant digits (fractions, not percent).
 std::string format_json(const Table1& t, const metrics::SequenceReport& mot);
 
 }  // namespace twinsight::eval
