@@ -104,6 +104,19 @@ PoseReceiverConfig receiver_config(int port) {
   return c;
 }
 
+/// A receiver on `port` that collects every accepted packet in `inbox` (not yet open).
+PoseReceiver inbox_receiver(NetworkThread& net, int port, Inbox& inbox) {
+  return PoseReceiver(net.io(), receiver_config(port), test::test_key(),
+                      [&inbox](const PosePacket& p, const std::string&) { inbox.push(p); });
+}
+
+/// Opens `rx` on the network thread (where its socket lives).
+void open_on(NetworkThread& net, PoseReceiver& rx) {
+  Status rs;
+  net.run_on([&] { rs = rx.open(); });
+  ASSERT_TRUE(rs.is_ok()) << rs.message;
+}
+
 PosePacket packet_with(int robots) {
   PosePacket p;
   p.stamp_ns = 1'000'000'000;
@@ -124,11 +137,8 @@ TEST(PoseMulticast, SenderToReceiverOverLoopback) {
   const int port = test::free_udp_port();
   NetworkThread net;
   Inbox inbox;
-  PoseReceiver rx(net.io(), receiver_config(port), test::test_key(),
-                  [&](const PosePacket& p, const std::string&) { inbox.push(p); });
-  Status rs;
-  net.run_on([&] { rs = rx.open(); });
-  ASSERT_TRUE(rs.is_ok()) << rs.message;
+  PoseReceiver rx = inbox_receiver(net, port, inbox);
+  ASSERT_NO_FATAL_FAILURE(open_on(net, rx));
   PoseSender tx(net.io(), loopback_config(port), test::test_key(), /*first_seq=*/100);
   const Status ts = tx.open();
   ASSERT_TRUE(ts.is_ok()) << ts.message;
@@ -162,11 +172,8 @@ TEST(PoseMulticast, ReceiverRejectsForgedAndReplayedDatagrams) {
   const int port = test::free_udp_port();
   NetworkThread net;
   Inbox inbox;
-  PoseReceiver rx(net.io(), receiver_config(port), test::test_key(),
-                  [&](const PosePacket& p, const std::string&) { inbox.push(p); });
-  Status rs;
-  net.run_on([&] { rs = rx.open(); });
-  ASSERT_TRUE(rs.is_ok()) << rs.message;
+  PoseReceiver rx = inbox_receiver(net, port, inbox);
+  ASSERT_NO_FATAL_FAILURE(open_on(net, rx));
 
   // A raw socket plays attacker: replays a captured packet, sends one signed with another key,
   // a tampered one and junk.
@@ -230,9 +237,7 @@ TEST(PoseMulticast, ConcurrentSendersGetUniqueSequenceNumbers) {
                     std::lock_guard<std::mutex> lock(mu);
                     if (!seen.insert(p.seq).second) ++duplicates;
                   });
-  Status rs;
-  net.run_on([&] { rs = rx.open(); });
-  ASSERT_TRUE(rs.is_ok()) << rs.message;
+  ASSERT_NO_FATAL_FAILURE(open_on(net, rx));
   PoseSender tx(net.io(), loopback_config(port), test::test_key(), 1);
   ASSERT_TRUE(tx.open().is_ok());
   constexpr int kThreads = 4;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <random>
 #include <string>
@@ -116,6 +117,15 @@ PosePacket golden_packet(std::uint8_t version) {
   return p;
 }
 
+/// `p` encodes to `golden` (of `size` bytes), which decodes into `back` equal to `p`.
+void expect_golden(const PosePacket& p, const std::vector<std::uint8_t>& golden, std::size_t size,
+                   PosePacket& back) {
+  ASSERT_EQ(golden.size(), size);
+  EXPECT_EQ(encoded(p), golden);
+  ASSERT_EQ(decode(golden.data(), golden.size(), key32(), back), DecodeResult::kOk);
+  EXPECT_EQ(back, p);
+}
+
 // Golden vectors computed independently with Python's struct + hmac (see docs/pose_packet.md):
 // a change of layout breaks these tests.
 TEST(PoseWire, MatchesGoldenVectorV2) {
@@ -125,11 +135,8 @@ TEST(PoseWire, MatchesGoldenVectorV2) {
       "0100df000000803d000000000000003e0000803e"
       "030025000000803f0000003f00002040000080bf000040400000803e000000be0000803d000000000000003e"
       "0000403f28000000f150949eb43849ed930f980e32718df9");
-  ASSERT_EQ(golden.size(), 132U);
-  EXPECT_EQ(encoded(p), golden);
   PosePacket back;
-  ASSERT_EQ(decode(golden.data(), golden.size(), key32(), back), DecodeResult::kOk);
-  EXPECT_EQ(back, p);
+  ASSERT_NO_FATAL_FAILURE(expect_golden(p, golden, 132, back));
   EXPECT_EQ(input_state(back.inputs, ObserverInputBit::kTrunk), InputState::kMissing);
   EXPECT_EQ(input_state(back.inputs, ObserverInputBit::kFieldPose), InputState::kFresh);
   EXPECT_EQ(back.inputs & kInputsStaticCamera, 0);
@@ -142,11 +149,8 @@ TEST(PoseWire, MatchesGoldenVectorV1) {
       "545753500101341242000000010000000807060504030201feffffffffffffff0000c03f000010c00000003f"
       "030025000000803f0000003f00002040000080bf000040400000803e000000be0000803d000000000000003e"
       "0000403f28000000532e0958819ece75cb3049683b00268b");
-  ASSERT_EQ(golden.size(), 112U);
-  EXPECT_EQ(encoded(p), golden);
   PosePacket back;
-  ASSERT_EQ(decode(golden.data(), golden.size(), key32(), back), DecodeResult::kOk);
-  EXPECT_EQ(back, p);
+  ASSERT_NO_FATAL_FAILURE(expect_golden(p, golden, 112, back));
   EXPECT_EQ(back.version, kWireVersionV1);
   EXPECT_EQ(back.frame, PoseFrame::kEgocentric);  // v2 fields at their defaults
   EXPECT_EQ(back.inputs, 0);
@@ -249,136 +253,85 @@ TEST(PoseWire, EncoderRefusesTooManyRobotsAndShortKeys) {
   EXPECT_EQ(encode(sample_packet(1), min_key, out), EncodeResult::kOk);
 }
 
+using Bytes = std::vector<std::uint8_t>;
+
 struct MalformedCase {
   const char* name;
-  std::vector<std::uint8_t> (*make)(std::vector<std::uint8_t> valid);
+  std::function<Bytes(Bytes valid)> make;
   DecodeResult expected;
 };
 
-const MalformedCase kMalformed[] = {
-    {"empty", [](std::vector<std::uint8_t>) { return std::vector<std::uint8_t>{}; },
-     DecodeResult::kTooShort},
-    {"one byte short of the minimum",
-     [](std::vector<std::uint8_t> v) {
-       v.resize(kMinPacketSize - 1);
-       return v;
-     },
-     DecodeResult::kTooShort},
-    {"magic only",
-     [](std::vector<std::uint8_t>) {
-       return std::vector<std::uint8_t>{'T', 'W', 'S', 'P'};
-     },
-     DecodeResult::kTooShort},
-    {"bad magic",
-     [](std::vector<std::uint8_t> v) {
-       v[0] = 'X';
-       return v;
-     },
-     DecodeResult::kBadMagic},
-    {"NimbRo-like zeros",
-     [](std::vector<std::uint8_t> v) { return std::vector<std::uint8_t>(v.size(), 0); },
-     DecodeResult::kBadMagic},
-    {"version 0",
-     [](std::vector<std::uint8_t> v) {
-       v[4] = 0;
-       return v;
-     },
-     DecodeResult::kBadVersion},
-    {"version 3",
-     [](std::vector<std::uint8_t> v) {
-       v[4] = 3;
-       return v;
-     },
-     DecodeResult::kBadVersion},
-    {"count 17",
-     [](std::vector<std::uint8_t> v) {
-       v[5] = 17;
-       return v;
-     },
-     DecodeResult::kTooManyRobots},
-    {"count 255",
-     [](std::vector<std::uint8_t> v) {
-       v[5] = 255;
-       return v;
-     },
-     DecodeResult::kTooManyRobots},
-    {"count says one more robot",
-     [](std::vector<std::uint8_t> v) {
-       ++v[5];
-       return v;
-     },
-     DecodeResult::kBadLength},
-    {"count says one robot fewer",
-     [](std::vector<std::uint8_t> v) {
-       --v[5];
-       return v;
-     },
-     DecodeResult::kBadLength},
-    {"truncated by one byte",
-     [](std::vector<std::uint8_t> v) {
-       v.pop_back();
-       return v;
-     },
-     DecodeResult::kBadLength},
-    {"truncated MAC",
-     [](std::vector<std::uint8_t> v) {
-       return std::vector<std::uint8_t>(v.begin(), v.begin() + (packet_size(3) - kMacSize));
-     },
-     DecodeResult::kBadLength},
-    {"one trailing byte",
-     [](std::vector<std::uint8_t> v) {
-       v.push_back(0);
-       return v;
-     },
-     DecodeResult::kBadLength},
-    {"oversized datagram",
-     [](std::vector<std::uint8_t> v) {
-       v.resize(65507, 0x55);
-       return v;
-     },
-     DecodeResult::kBadLength},
-    {"flipped header byte (seq)",
-     [](std::vector<std::uint8_t> v) {
-       v[16] ^= 0x01;
-       return v;
-     },
-     DecodeResult::kBadMac},
-    {"flipped reserved byte",
-     [](std::vector<std::uint8_t> v) {
-       v[10] ^= 0x80;
-       return v;
-     },
-     DecodeResult::kBadMac},
-    {"flipped robot byte",
-     [](std::vector<std::uint8_t> v) {
-       v[kHeaderSize + 8] ^= 0x10;
-       return v;
-     },
-     DecodeResult::kBadMac},
-    {"flipped MAC byte",
-     [](std::vector<std::uint8_t> v) {
-       v.back() ^= 0x01;
-       return v;
-     },
-     DecodeResult::kBadMac},
-    {"zeroed MAC",
-     [](std::vector<std::uint8_t> v) {
-       std::fill(v.end() - kMacSize, v.end(), 0);
-       return v;
-     },
-     DecodeResult::kBadMac},
-    {"robot removed, count fixed",
-     [](std::vector<std::uint8_t> v) {
-       v.erase(v.begin() + kHeaderSize, v.begin() + kHeaderSize + kRobotRecordSize);
-       --v[5];
-       return v;
-     },
-     DecodeResult::kBadMac},
-};
+/// The valid packet with byte `i` (counted from the end when negative) changed by `edit`.
+std::function<Bytes(Bytes)> with_byte(std::ptrdiff_t i, std::function<void(std::uint8_t&)> edit) {
+  return [i, edit](Bytes v) {
+    edit(v[i >= 0 ? static_cast<std::size_t>(i) : v.size() - static_cast<std::size_t>(-i)]);
+    return v;
+  };
+}
+std::function<Bytes(Bytes)> set_byte(std::ptrdiff_t i, std::uint8_t value) {
+  return with_byte(i, [value](std::uint8_t& b) { b = value; });
+}
+std::function<Bytes(Bytes)> flip_bits(std::ptrdiff_t i, std::uint8_t mask) {
+  return with_byte(i, [mask](std::uint8_t& b) { b ^= mask; });
+}
+std::function<Bytes(Bytes)> add_to_byte(std::ptrdiff_t i, int delta) {
+  return with_byte(i, [delta](std::uint8_t& b) { b = static_cast<std::uint8_t>(b + delta); });
+}
+/// The valid packet cut or padded (with `fill`) to `size` bytes.
+std::function<Bytes(Bytes)> resized(std::size_t size, std::uint8_t fill = 0) {
+  return [size, fill](Bytes v) {
+    v.resize(size, fill);
+    return v;
+  };
+}
+
+const std::vector<MalformedCase>& malformed_cases() {
+  static const std::vector<MalformedCase> k = {
+      {"empty", resized(0), DecodeResult::kTooShort},
+      {"one byte short of the minimum", resized(kMinPacketSize - 1), DecodeResult::kTooShort},
+      {"magic only",
+       [](Bytes) {
+         return Bytes{'T', 'W', 'S', 'P'};
+       },
+       DecodeResult::kTooShort},
+      {"bad magic", set_byte(0, 'X'), DecodeResult::kBadMagic},
+      {"NimbRo-like zeros", [](Bytes v) { return Bytes(v.size(), 0); }, DecodeResult::kBadMagic},
+      {"version 0", set_byte(4, 0), DecodeResult::kBadVersion},
+      {"version 3", set_byte(4, 3), DecodeResult::kBadVersion},
+      {"count 17", set_byte(5, 17), DecodeResult::kTooManyRobots},
+      {"count 255", set_byte(5, 255), DecodeResult::kTooManyRobots},
+      {"count says one more robot", add_to_byte(5, 1), DecodeResult::kBadLength},
+      {"count says one robot fewer", add_to_byte(5, -1), DecodeResult::kBadLength},
+      {"truncated by one byte", [](Bytes v) { return resized(v.size() - 1)(v); },
+       DecodeResult::kBadLength},
+      {"truncated MAC", resized(packet_size(3) - kMacSize), DecodeResult::kBadLength},
+      {"one trailing byte", [](Bytes v) { return resized(v.size() + 1)(v); },
+       DecodeResult::kBadLength},
+      {"oversized datagram", resized(65507, 0x55), DecodeResult::kBadLength},
+      {"flipped header byte (seq)", flip_bits(16, 0x01), DecodeResult::kBadMac},
+      {"flipped reserved byte", flip_bits(10, 0x80), DecodeResult::kBadMac},
+      {"flipped robot byte", flip_bits(kHeaderSize + 8, 0x10), DecodeResult::kBadMac},
+      {"flipped MAC byte", flip_bits(-1, 0x01), DecodeResult::kBadMac},
+      {"zeroed MAC",
+       [](Bytes v) {
+         std::fill(v.end() - kMacSize, v.end(), 0);
+         return v;
+       },
+       DecodeResult::kBadMac},
+      {"robot removed, count fixed",
+       [](Bytes v) {
+         v.erase(v.begin() + kHeaderSize, v.begin() + kHeaderSize + kRobotRecordSize);
+         --v[5];
+         return v;
+       },
+       DecodeResult::kBadMac},
+  };
+  return k;
+}
 
 TEST(PoseWire, MalformedInputsGiveTheRightResult) {
   const auto valid = encoded(sample_packet(3));
-  for (const MalformedCase& c : kMalformed) {
+  for (const MalformedCase& c : malformed_cases()) {
     const auto bytes = c.make(valid);
     PosePacket out = sample_packet(0);
     out.seq = 42;
@@ -452,37 +405,56 @@ TEST(PoseWire, NoMutationDecodes) {
   EXPECT_EQ(ok, 0);
 }
 
+/// One call on a ReplayWindow and what it must answer.
+struct WindowStep {
+  enum class Call : std::uint8_t { kCheck, kCheckAndUpdate };
+  Call call;
+  std::uint64_t seq;
+  DecodeResult expected;
+};
+
+void run_steps(ReplayWindow& w, const std::vector<WindowStep>& steps) {
+  for (const WindowStep& s : steps) {
+    const bool update = s.call == WindowStep::Call::kCheckAndUpdate;
+    EXPECT_EQ(update ? w.check_and_update(s.seq) : w.check(s.seq), s.expected)
+        << (update ? "check_and_update(" : "check(") << s.seq << ")";
+  }
+}
+
 TEST(ReplayWindow, AcceptsEachNumberOnceWithinTheWindow) {
+  using C = WindowStep::Call;
+  constexpr DecodeResult kOk = DecodeResult::kOk, kReplayed = DecodeResult::kReplayed;
   ReplayWindow w;
   EXPECT_TRUE(w.empty());
-  EXPECT_EQ(w.check_and_update(0), DecodeResult::kOk);
-  EXPECT_EQ(w.check_and_update(0), DecodeResult::kReplayed);
-  EXPECT_EQ(w.check_and_update(10), DecodeResult::kOk);
-  EXPECT_EQ(w.check_and_update(10), DecodeResult::kReplayed);
-  // Out of order but inside the window: accepted once.
-  EXPECT_EQ(w.check_and_update(12), DecodeResult::kOk);
-  EXPECT_EQ(w.check_and_update(11), DecodeResult::kOk);
-  EXPECT_EQ(w.check_and_update(11), DecodeResult::kReplayed);
-  EXPECT_EQ(w.check_and_update(5), DecodeResult::kOk);
-  EXPECT_EQ(w.check_and_update(5), DecodeResult::kReplayed);
+  run_steps(w, {{C::kCheckAndUpdate, 0, kOk},
+                {C::kCheckAndUpdate, 0, kReplayed},
+                {C::kCheckAndUpdate, 10, kOk},
+                {C::kCheckAndUpdate, 10, kReplayed},
+                // Out of order but inside the window: accepted once.
+                {C::kCheckAndUpdate, 12, kOk},
+                {C::kCheckAndUpdate, 11, kOk},
+                {C::kCheckAndUpdate, 11, kReplayed},
+                {C::kCheckAndUpdate, 5, kOk},
+                {C::kCheckAndUpdate, 5, kReplayed}});
   EXPECT_EQ(w.highest(), 12U);
-  // Slide so that 12 is exactly 64 behind: out of the window.
-  EXPECT_EQ(w.check_and_update(76), DecodeResult::kOk);
-  EXPECT_EQ(w.check(12), DecodeResult::kReplayed);
-  EXPECT_EQ(w.check(13), DecodeResult::kOk);  // 63 behind, never seen
-  EXPECT_EQ(w.check(11), DecodeResult::kReplayed);
-  // check() does not change the window.
-  EXPECT_EQ(w.check(13), DecodeResult::kOk);
-  EXPECT_EQ(w.check_and_update(13), DecodeResult::kOk);
-  EXPECT_EQ(w.check(13), DecodeResult::kReplayed);
-  // A jump beyond the window clears it.
-  EXPECT_EQ(w.check_and_update(1000), DecodeResult::kOk);
-  EXPECT_EQ(w.check(936), DecodeResult::kReplayed);
-  EXPECT_EQ(w.check(937), DecodeResult::kOk);
-  EXPECT_EQ(w.check(999), DecodeResult::kOk);
-  EXPECT_EQ(w.check(76), DecodeResult::kReplayed);
-  EXPECT_EQ(w.check_and_update(std::numeric_limits<std::uint64_t>::max()), DecodeResult::kOk);
-  EXPECT_EQ(w.check_and_update(std::numeric_limits<std::uint64_t>::max()), DecodeResult::kReplayed);
+  constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+  run_steps(w, {// Slide so that 12 is exactly 64 behind: out of the window.
+                {C::kCheckAndUpdate, 76, kOk},
+                {C::kCheck, 12, kReplayed},
+                {C::kCheck, 13, kOk},  // 63 behind, never seen
+                {C::kCheck, 11, kReplayed},
+                // check() does not change the window.
+                {C::kCheck, 13, kOk},
+                {C::kCheckAndUpdate, 13, kOk},
+                {C::kCheck, 13, kReplayed},
+                // A jump beyond the window clears it.
+                {C::kCheckAndUpdate, 1000, kOk},
+                {C::kCheck, 936, kReplayed},
+                {C::kCheck, 937, kOk},
+                {C::kCheck, 999, kOk},
+                {C::kCheck, 76, kReplayed},
+                {C::kCheckAndUpdate, kMax, kOk},
+                {C::kCheckAndUpdate, kMax, kReplayed}});
 }
 
 TEST(ReplayWindow, EveryOrderOfAWindowIsAcceptedExactlyOnce) {
