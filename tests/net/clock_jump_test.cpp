@@ -8,6 +8,7 @@
 #include <cmath>
 #include <thread>
 
+#include "net/udp_test_util.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/net/heading_receiver.hpp"
 #include "twinsight/net/heading_store.hpp"
@@ -19,13 +20,7 @@ namespace {
 
 namespace asio = boost::asio;
 
-template <typename F>
-bool wait_until(F done) {  // hang guard, not a timing check
-  for (int i = 0; i < 2000 && !done(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return done();
-}
+using testing::wait_for;  // a hang guard, not a timing check
 
 TEST(SenderClockJump, PlusAndMinusOneHourAreCountedAndResynced) {
   asio::io_context net_io;
@@ -70,7 +65,7 @@ TEST(SenderClockJump, PlusAndMinusOneHourAreCountedAndResynced) {
       ++sent;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    ASSERT_TRUE(wait_until([&] { return rx.counters().headings >= sent; }))
+    ASSERT_TRUE(wait_for([&] { return rx.counters().headings >= sent; }))
         << rx.counters().headings << " of " << sent;
     rx.drain(store);  // as the pipeline does once per frame
     const std::optional<TimeNs> last = store.last_recv_ns(7);

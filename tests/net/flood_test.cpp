@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "net/udp_test_util.hpp"
 #include "twinsight/net/heading_receiver.hpp"
 
 namespace twinsight::net {
@@ -16,13 +17,7 @@ namespace {
 
 namespace asio = boost::asio;
 
-template <typename F>
-bool wait_until(F done) {  // hang guard, not a timing check
-  for (int i = 0; i < 2000 && !done(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return done();
-}
+using testing::wait_for;  // a hang guard, not a timing check
 
 int free_port() {
   asio::io_context io;
@@ -53,8 +48,7 @@ TEST(Flood, ConfiguredSenderHeadingsArriveUnknownSenderIsCounted) {
   ASSERT_TRUE(r.status.is_ok()) << r.status.message;
   EXPECT_EQ(r.sent, 200U);
   EXPECT_EQ(r.errors, 0U);
-  ASSERT_TRUE(wait_until([&] { return rx.counters().headings >= 200; }))
-      << rx.counters().headings;
+  ASSERT_TRUE(wait_for([&] { return rx.counters().headings >= 200; })) << rx.counters().headings;
   std::vector<HeadingUpdate> got;
   rx.drain(got);
   ASSERT_EQ(got.size(), 200U);
@@ -67,7 +61,7 @@ TEST(Flood, ConfiguredSenderHeadingsArriveUnknownSenderIsCounted) {
   o.count = 50;
   const FloodResult stranger = run_flood(o);
   ASSERT_TRUE(stranger.status.is_ok()) << stranger.status.message;
-  ASSERT_TRUE(wait_until([&] { return rx.counters().unknown_sender >= 50; }));
+  ASSERT_TRUE(wait_for([&] { return rx.counters().unknown_sender >= 50; }));
   EXPECT_EQ(rx.counters().unknown_sender, 50U);
   EXPECT_EQ(rx.counters().headings, 200U);
 
