@@ -73,14 +73,27 @@ std::vector<DistanceBand> distance_bands(const Table1& pooled) {
   return bands;
 }
 
-WorstCase worst_of(const std::vector<ScenarioResult>& results, const std::string& metric,
-                   const std::function<double(const Table1&)>& rate,
-                   const std::function<bool(const Table1&)>& has) {
-  WorstCase w{metric, "", 1.0};
+/// A rate of Table 1 and the count of cases it is over.
+struct RateFigure {
+  const char* name;
+  double (Table1::*rate)() const;
+  int Table1::*cases;
+};
+
+/// The four rates of the worst-case table and the per-scenario chart, in that order.
+constexpr RateFigure kRateFigures[] = {
+    {"detection", &Table1::detection_rate, &Table1::eligible},
+    {"foot", &Table1::foot_rate, &Table1::foot_total},
+    {"heading", &Table1::heading_rate, &Table1::heading_total},
+    {"identification", &Table1::id_rate, &Table1::id_frames},
+};
+
+WorstCase worst_of(const std::vector<ScenarioResult>& results, const RateFigure& f) {
+  WorstCase w{f.name, "", 1.0};
   for (const ScenarioResult& r : results) {
-    if (!has(r.table)) continue;
-    const double v = rate(r.table);
-    if (w.scenario.empty() || v < w.value) w = {metric, r.entry.name, v};
+    if (r.table.*f.cases <= 0) continue;
+    const double v = (r.table.*f.rate)();
+    if (w.scenario.empty() || v < w.value) w = {f.name, r.entry.name, v};
   }
   return w;
 }
@@ -145,20 +158,7 @@ BenchmarkReport make_report(const std::vector<ScenarioResult>& results) {
     ++r.random_pooled.scenarios;
     accumulate(r.random_pooled.pooled, s.table);
   }
-  r.worst = {
-      worst_of(
-          random, "detection", [](const Table1& t) { return t.detection_rate(); },
-          [](const Table1& t) { return t.eligible > 0; }),
-      worst_of(
-          random, "foot", [](const Table1& t) { return t.foot_rate(); },
-          [](const Table1& t) { return t.foot_total > 0; }),
-      worst_of(
-          random, "heading", [](const Table1& t) { return t.heading_rate(); },
-          [](const Table1& t) { return t.heading_total > 0; }),
-      worst_of(
-          random, "identification", [](const Table1& t) { return t.id_rate(); },
-          [](const Table1& t) { return t.id_frames > 0; }),
-  };
+  for (const RateFigure& f : kRateFigures) r.worst.push_back(worst_of(random, f));
   const std::vector<double> heights{0.6, 0.9, 1.2, 1.5}, light{0.5, 0.8, 1.1, 1.4};
   r.by_camera_height = bin_by(random, labelled_bins(heights, " m"), heights,
                               [](const ScenarioTraits& t) { return t.camera_height_m; });
@@ -289,19 +289,16 @@ cv::Mat render_report_png(const BenchmarkReport& r) {
   per.y.min = 0.0;
   per.y.max = 100.0;
   const cv::Scalar colors[] = {{178, 114, 0}, {0, 140, 230}, {60, 160, 60}, {40, 40, 200}};
-  const char* names[] = {"detection", "foot", "heading", "identification"};
   // A rate over no case is NaN: not drawn.
-  auto rate = [](double r, int n) { return n > 0 ? r : std::numeric_limits<double>::quiet_NaN(); };
-  const std::function<double(const Table1&)> rates[] = {
-      [&](const Table1& t) { return rate(t.detection_rate(), t.eligible); },
-      [&](const Table1& t) { return rate(t.foot_rate(), t.foot_total); },
-      [&](const Table1& t) { return rate(t.heading_rate(), t.heading_total); },
-      [&](const Table1& t) { return rate(t.id_rate(), t.id_frames); }};
+  const auto rate = [](const Table1& t, const RateFigure& f) {
+    return t.*f.cases > 0 ? (t.*f.rate)() : std::numeric_limits<double>::quiet_NaN();
+  };
   for (int k = 0; k < 4; ++k) {
-    plot::Series s{names[k], plot::SeriesKind::kLineWithDots, {}, {}, colors[k], 1, 3};
+    const RateFigure& f = kRateFigures[k];
+    plot::Series s{f.name, plot::SeriesKind::kLineWithDots, {}, {}, colors[k], 1, 3};
     for (std::size_t i = 0; i < r.scenarios.size(); ++i) {
       s.x.push_back(static_cast<double>(i + 1));
-      s.y.push_back(100.0 * rates[k](r.scenarios[i].table));
+      s.y.push_back(100.0 * rate(r.scenarios[i].table, f));
     }
     per.series.push_back(s);
   }
@@ -314,7 +311,7 @@ cv::Mat render_report_png(const BenchmarkReport& r) {
   dist.x.label = "distance (m)";
   dist.y = per.y;
   for (int k = 0; k < 3; ++k) {
-    plot::Series s{names[k], plot::SeriesKind::kLineWithDots, {}, {}, colors[k], 2, 3};
+    plot::Series s{kRateFigures[k].name, plot::SeriesKind::kLineWithDots, {}, {}, colors[k], 2, 3};
     for (const DistanceBand& b : r.by_distance) {
       s.x.push_back(0.5 * (b.min_m + b.max_m));
       s.y.push_back(k == 0   ? pct(b.detected, b.counted)
