@@ -97,10 +97,8 @@ twinsight_component(geometry DEPS core config)
 twinsight_component(dataset  DEPS core config)
 twinsight_component(plot     DEPS core dataset)
 twinsight_component(net      DEPS core config)
-target_link_libraries(twinsight_net PUBLIC nlohmann_json::nlohmann_json)  # capture.hpp: JSON lines
 target_link_libraries(net_tests PRIVATE nlohmann_json::nlohmann_json)  # reads the published JointState values
 twinsight_component(pose     DEPS core config)
-target_link_libraries(twinsight_pose PRIVATE nlohmann_json::nlohmann_json)  # to_json
 twinsight_component(team     DEPS core config)
 twinsight_component(track    DEPS core config)
 twinsight_component(metrics  DEPS core track)
@@ -116,12 +114,8 @@ twinsight_component(eval     DEPS core config dataset geometry metrics track ide
 twinsight_component(io       DEPS core config sim)
 twinsight_component(view     DEPS core config geometry track ident pipeline)
 twinsight_component(liveview DEPS core config view pipeline)
-target_link_libraries(twinsight_liveview PRIVATE nlohmann_json::nlohmann_json)  # /status.json
 twinsight_component(record   DEPS core config dataset net)
-target_link_libraries(twinsight_record PRIVATE nlohmann_json::nlohmann_json)  # datagrams.jsonl
 twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io)
-target_link_libraries(twinsight_daemon PRIVATE nlohmann_json::nlohmann_json)  # status JSON
-target_link_libraries(daemon_tests PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(twinsight_daemon PUBLIC twinsight_liveview)  # live view (docs/live_view.md)
 twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon)
 # eval writes its PNG plots with the plot component (kept as a separate line for easy merges).
@@ -131,6 +125,13 @@ twinsight_component(replay   DEPS core config dataset geometry net track metrics
 target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
 target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)  # parses --json back
+# Components that read or write JSON (nlohmann) themselves.
+target_link_libraries(twinsight_net PUBLIC nlohmann_json::nlohmann_json)  # capture.hpp: JSON lines
+target_link_libraries(twinsight_pose PRIVATE nlohmann_json::nlohmann_json)  # to_json
+target_link_libraries(twinsight_liveview PRIVATE nlohmann_json::nlohmann_json)  # /status.json
+target_link_libraries(twinsight_record PRIVATE nlohmann_json::nlohmann_json)  # datagrams.jsonl
+target_link_libraries(twinsight_daemon PRIVATE nlohmann_json::nlohmann_json)  # status JSON
+target_link_libraries(daemon_tests PRIVATE nlohmann_json::nlohmann_json)  # parses it back
 
 # TSan build: the per-pixel kernels are compiled without TSan instrumentation, as OpenCV and
 # libsvm (Debian's builds) already are. Each runs on one thread over buffers that thread owns
