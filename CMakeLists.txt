@@ -145,6 +145,13 @@ target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
 target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
 target_link_libraries(twinsight_tools PUBLIC CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)  # command lines, --json
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)  # parses --json back
+# Components that read or write JSON (nlohmann) themselves.
+target_link_libraries(twinsight_net PUBLIC nlohmann_json::nlohmann_json)  # capture.hpp: JSON lines
+target_link_libraries(twinsight_pose PRIVATE nlohmann_json::nlohmann_json)  # to_json
+target_link_libraries(twinsight_liveview PRIVATE nlohmann_json::nlohmann_json)  # /status.json
+target_link_libraries(twinsight_record PRIVATE nlohmann_json::nlohmann_json)  # datagrams.jsonl
+target_link_libraries(twinsight_daemon PRIVATE nlohmann_json::nlohmann_json)  # status JSON
+target_link_libraries(daemon_tests PRIVATE nlohmann_json::nlohmann_json)  # parses it back
 
 # TSan build: the per-pixel kernels are compiled without TSan instrumentation, as OpenCV and
 # libsvm (Debian's builds) already are. Each runs on one thread over buffers that thread owns
