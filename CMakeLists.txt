@@ -116,9 +116,9 @@ twinsight_component(config   DEPS core LIBS yaml)
 twinsight_component(geometry DEPS core config LIBS OpenCV)
 twinsight_component(dataset  DEPS core config LIBS OpenCV yaml)
 twinsight_component(plot     DEPS core dataset LIBS OpenCV)
-twinsight_component(net      DEPS core config LIBS Boost spdlog bzip2 threads)
+twinsight_component(net      DEPS core config LIBS Boost spdlog bzip2 threads json)
 target_link_libraries(net_tests PRIVATE nlohmann_json::nlohmann_json)  # reads the published JointState values
-twinsight_component(pose     DEPS core config LIBS Boost OpenSSL threads)
+twinsight_component(pose     DEPS core config LIBS Boost OpenSSL threads json)
 twinsight_component(team     DEPS core config LIBS OpenCV)
 twinsight_component(track    DEPS core config LIBS OpenCV Eigen)
 twinsight_component(metrics  DEPS core track LIBS Eigen json)
@@ -132,9 +132,9 @@ twinsight_component(sim      DEPS core config dataset geometry net LIBS OpenCV E
 twinsight_component(eval     DEPS core config dataset geometry metrics track ident detect heading foot pipeline sim LIBS OpenCV Eigen json threads)
 twinsight_component(io       DEPS core config sim LIBS OpenCV spdlog threads)
 twinsight_component(view     DEPS core config geometry track ident pipeline LIBS OpenCV)
-twinsight_component(liveview DEPS core config view pipeline LIBS OpenCV Boost spdlog threads)
-twinsight_component(record   DEPS core config dataset net LIBS OpenCV spdlog threads)
-twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io LIBS OpenCV Boost yaml spdlog systemd CLI11 threads)
+twinsight_component(liveview DEPS core config view pipeline LIBS OpenCV Boost spdlog threads json)
+twinsight_component(record   DEPS core config dataset net LIBS OpenCV spdlog threads json)
+twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io LIBS OpenCV Boost yaml spdlog systemd CLI11 threads json)
 target_link_libraries(twinsight_daemon PUBLIC twinsight_liveview)  # live view (docs/live_view.md)
 twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon LIBS OpenCV libsvm json CLI11 threads)
 # eval writes its PNG plots with the plot component (kept as a separate line for easy merges).
@@ -143,14 +143,7 @@ twinsight_component(replay   DEPS core config dataset geometry net track metrics
 # Recording: the daemon records, the tools replay, export labels, convert sequences.
 target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
 target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
-target_link_libraries(twinsight_tools PUBLIC CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)  # command lines, --json
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)  # parses --json back
-# Components that read or write JSON (nlohmann) themselves.
-target_link_libraries(twinsight_net PUBLIC nlohmann_json::nlohmann_json)  # capture.hpp: JSON lines
-target_link_libraries(twinsight_pose PRIVATE nlohmann_json::nlohmann_json)  # to_json
-target_link_libraries(twinsight_liveview PRIVATE nlohmann_json::nlohmann_json)  # /status.json
-target_link_libraries(twinsight_record PRIVATE nlohmann_json::nlohmann_json)  # datagrams.jsonl
-target_link_libraries(twinsight_daemon PRIVATE nlohmann_json::nlohmann_json)  # status JSON
 target_link_libraries(daemon_tests PRIVATE nlohmann_json::nlohmann_json)  # parses it back
 
 # TSan build: the per-pixel kernels are compiled without TSan instrumentation, as OpenCV and
