@@ -82,6 +82,70 @@ struct Candidate {
   std::vector<float> out;  // f(x_i) per sample
 };
 
+// A weighted histogram over kStumpBins bins: per bin the sum of the sample
+// weights (W) and of the weighted labels (Y), for the split search.
+struct BinStats {
+  double W[kStumpBins];
+  double Y[kStumpBins];
+
+  void clear() {
+    std::fill(W, W + kStumpBins, 0.0);
+    std::fill(Y, Y + kStumpBins, 0.0);
+  }
+  void add(int k, double w, float y) {
+    W[k] += w;
+    Y[k] += w * y;
+  }
+  // The split (bins 0..split left) with the highest gain, or -1 where none splits.
+  void best_split(double& gain, int& split) const {
+    double wt = 0.0;
+    double yt = 0.0;
+    for (int k = 0; k < kStumpBins; ++k) {
+      wt += W[k];
+      yt += Y[k];
+    }
+    gain = -1.0;
+    split = -1;
+    double wl = 0.0;
+    double yl = 0.0;
+    for (int k = 0; k + 1 < kStumpBins; ++k) {
+      wl += W[k];
+      yl += Y[k];
+      const double wr = wt - wl;
+      if (wl <= 1e-12 || wr <= 1e-12) continue;
+      const double g = yl * yl / wl + (yt - yl) * (yt - yl) / wr;
+      if (g > gain) {
+        gain = g;
+        split = k;
+      }
+    }
+  }
+  // The best split if it beats `best`: its gain set there, best.weak reset; else -1.
+  int take_split(Candidate& best) const {
+    double gain = 0.0;
+    int split = 0;
+    best_split(gain, split);
+    if (split < 0 || gain <= best.gain) return -1;
+    best.gain = gain;
+    best.weak = WeakLearner{};
+    return split;
+  }
+  // The weighted mean label left (bins 0..split) and right of a split.
+  void left_right(int split, float& l, float& rr) const {
+    double wl = 0.0, yl = 0.0, wt = 0.0, yt = 0.0;
+    for (int k = 0; k < kStumpBins; ++k) {
+      if (k <= split) {
+        wl += W[k];
+        yl += Y[k];
+      }
+      wt += W[k];
+      yt += Y[k];
+    }
+    l = static_cast<float>(yl / wl);
+    rr = static_cast<float>((yt - yl) / (wt - wl));
+  }
+};
+
 class Trainer {
  public:
   Trainer(const std::vector<LabeledImage>& data, const TrainerConfig& cfg) : cfg_(cfg) {
@@ -293,111 +357,151 @@ class Trainer {
             MineOut& out) const {
     cv::RNG rng(cfg_.seed * 1000003ULL + static_cast<std::uint64_t>(stage) * 7919ULL + thread * 104729ULL + 5);
     const int per_visit = std::max(1, quota / 25);
-    const int W = cfg_.window_w_px;
-    const int H = cfg_.window_h_px;
-    const int nstages = static_cast<int>(model_.stages.size());
-    std::vector<IntegralHog> hogs;
-    std::vector<int> hog_visit;  // visit that computed hogs[k]
-    std::vector<std::uint8_t> pass;
-    std::vector<ScaledModel> sms;
-    std::vector<int> sm_octave;
-    struct Pick {
-      int sm = 0;
-      int x = 0;
-      int y = 0;
-    };
-    std::vector<Pick> picks;
-    std::vector<float> f(dims_);
-    const double sf = std::max(1.01, cfg_.mining_scale_factor);
+    MineScratch m;
+    m.f.resize(dims_);
     int idle_visits = 0;
     int visit = 0;
     while (out.count < quota && out.scanned < max_windows && idle_visits < 1000) {
       if (deadline_s > 0.0 && now_s() > deadline_s) break;
       ++visit;
-      const GreyImage& gi = images_[rng.uniform(0, static_cast<int>(images_.size()))];
-      const bool fallen_visit = !gi.fallen.empty() && rng.uniform(0.0, 1.0) < 0.3;
-      const cv::Rect2f target =
-          fallen_visit ? gi.fallen[rng.uniform(0, static_cast<int>(gi.fallen.size()))] : cv::Rect2f();
-      const double phase = std::pow(sf, rng.uniform(0.0, 1.0));
-      const double max_h = std::min<double>(cfg_.max_negative_window_h_px, gi.grey.rows);
-      sms.clear();
-      sm_octave.clear();
-      picks.clear();
-      std::int64_t passed = 0;
-      std::int64_t scanned = 0;
-      for (double wh = mining_min_window_h(cfg_).used_px * phase; wh <= max_h + 1e-9; wh *= sf) {
-        int octave = 0;
-        double s = 1.0;
-        octave_of(wh / H, octave, s);
-        if (octave >= static_cast<int>(gi.levels.size())) break;
-        const cv::Mat& level = gi.levels[static_cast<std::size_t>(octave)];
-        if (static_cast<int>(hogs.size()) <= octave) {
-          hogs.resize(static_cast<std::size_t>(octave) + 1);
-          hog_visit.resize(static_cast<std::size_t>(octave) + 1, 0);
-        }
-        IntegralHog& hog = hogs[static_cast<std::size_t>(octave)];
-        int span_x = 0;
-        int span_y = 0;
-        window_span(model_, s, level.cols, level.rows, span_x, span_y);
-        if (span_x < 0 || span_y < 0) continue;
-        if (hog_visit[static_cast<std::size_t>(octave)] != visit) {
-          hog.compute(level);
-          hog_visit[static_cast<std::size_t>(octave)] = visit;
-        }
-        sms.push_back(scale_model(model_, s, hog.row_stride()));
-        sm_octave.push_back(octave);
-        const ScaledModel& sm = sms.back();
-        const int smi = static_cast<int>(sms.size()) - 1;
-        ScanGrid grid;
-        grid.step = std::max(1, static_cast<int>(std::lround(cfg_.mining_stride_px * s)));
-        grid.coarse_step =
-            cfg_.mining_coarse_stride_px > 0
-                ? std::max(1, static_cast<int>(std::lround(cfg_.mining_coarse_stride_px * s)))
-                : 0;
-        grid.refine_stages = cfg_.mining_refine_stages;
-        const int cell = std::max(grid.step, grid.coarse_step);
-        grid.offset_x = rng.uniform(0, cell);
-        grid.offset_y = rng.uniform(0, cell);
-        const float to_img = static_cast<float>(std::ldexp(1.0, octave));
-        const float wsw = static_cast<float>(W * s) * to_img;
-        const float wsh = static_cast<float>(H * s) * to_img;
-        auto full = [&](int x, int y) {
-          ++scanned;
-          float score = 0.0F;
-          if (eval_cascade(model_, sm, hog.at(x, y), -1, score) < nstages) return;
-          const cv::Rect2f win(x * to_img, y * to_img, wsw, wsh);
-          if (fallen_visit &&
-              !target.contains(cv::Point2f(win.x + win.width * 0.5F, win.y + win.height * 0.5F))) {
-            return;
-          }
-          if (near_labelled(gi, window_to_box(model_, win))) return;
-          ++passed;
-          if (static_cast<int>(picks.size()) < per_visit) {
-            picks.push_back({smi, x, y});
-          } else {
-            const std::int64_t j = static_cast<std::int64_t>(rng.uniform(0.0, 1.0) * passed);
-            if (j < per_visit) picks[static_cast<std::size_t>(j)] = {smi, x, y};
-          }
-        };
-        scanned += scan_level(model_, sm, hog, span_x, span_y, grid, pass, full);
-      }
+      const std::int64_t scanned = mine_visit(visit, per_visit, rng, m);
       out.scanned += scanned;
       if (scanned == 0) {
         ++idle_visits;
         continue;
       }
       idle_visits = 0;
-      for (const Pick& p : picks) {
-        if (out.count >= quota) break;
-        const ScaledModel& sm = sms[static_cast<std::size_t>(p.sm)];
-        const std::uint32_t* origin =
-            hogs[static_cast<std::size_t>(sm_octave[static_cast<std::size_t>(p.sm)])].at(p.x, p.y);
-        for (std::size_t b = 0; b < pool_.size(); ++b) {
-          block_feature(origin, sm.blocks[b], f.data() + b * kBlockDims);
-        }
-        out.feats.insert(out.feats.end(), f.begin(), f.end());
-        ++out.count;
+      keep_picks(m, quota, out);
+    }
+  }
+
+  // One kept window: scaled model sms[sm], HOG cell (x, y) of its octave.
+  struct MinePick {
+    int sm = 0;
+    int x = 0;
+    int y = 0;
+  };
+  // A mining thread's buffers, reused across visits.
+  struct MineScratch {
+    std::vector<IntegralHog> hogs;
+    std::vector<int> hog_visit;  // visit that computed hogs[k]
+    std::vector<std::uint8_t> pass;
+    std::vector<ScaledModel> sms;
+    std::vector<int> sm_octave;
+    std::vector<MinePick> picks;
+    std::vector<float> f;
+  };
+  // What one visit scans: the image, the fallen robot it keeps to (if any) and its counts.
+  struct MineVisit {
+    const GreyImage& gi;
+    bool fallen_visit;
+    cv::Rect2f target;
+    int per_visit;
+    std::int64_t passed = 0;
+    std::int64_t scanned = 0;
+  };
+
+  // Scans one random training image at every window height; returns the windows scanned.
+  std::int64_t mine_visit(int visit, int per_visit, cv::RNG& rng, MineScratch& m) const {
+    const int H = cfg_.window_h_px;
+    const double sf = std::max(1.01, cfg_.mining_scale_factor);
+    const GreyImage& gi = images_[rng.uniform(0, static_cast<int>(images_.size()))];
+    const bool fallen_visit = !gi.fallen.empty() && rng.uniform(0.0, 1.0) < 0.3;
+    const cv::Rect2f target =
+        fallen_visit ? gi.fallen[rng.uniform(0, static_cast<int>(gi.fallen.size()))] : cv::Rect2f();
+    const double phase = std::pow(sf, rng.uniform(0.0, 1.0));
+    const double max_h = std::min<double>(cfg_.max_negative_window_h_px, gi.grey.rows);
+    m.sms.clear();
+    m.sm_octave.clear();
+    m.picks.clear();
+    MineVisit v{gi, fallen_visit, target, per_visit};
+    for (double wh = mining_min_window_h(cfg_).used_px * phase; wh <= max_h + 1e-9; wh *= sf) {
+      int octave = 0;
+      double s = 1.0;
+      octave_of(wh / H, octave, s);
+      if (octave >= static_cast<int>(gi.levels.size())) break;
+      mine_level(visit, octave, s, rng, m, v);
+    }
+    return v.scanned;
+  }
+
+  // Scans pyramid level `octave` at scale s for one window height: the passing windows
+  // go to the reservoir m.picks (at most v.per_visit).
+  void mine_level(int visit, int octave, double s, cv::RNG& rng, MineScratch& m,
+                  MineVisit& v) const {
+    const int W = cfg_.window_w_px;
+    const int H = cfg_.window_h_px;
+    const int nstages = static_cast<int>(model_.stages.size());
+    const cv::Mat& level = v.gi.levels[static_cast<std::size_t>(octave)];
+    if (static_cast<int>(m.hogs.size()) <= octave) {
+      m.hogs.resize(static_cast<std::size_t>(octave) + 1);
+      m.hog_visit.resize(static_cast<std::size_t>(octave) + 1, 0);
+    }
+    IntegralHog& hog = m.hogs[static_cast<std::size_t>(octave)];
+    int span_x = 0;
+    int span_y = 0;
+    window_span(model_, s, level.cols, level.rows, span_x, span_y);
+    if (span_x < 0 || span_y < 0) return;
+    if (m.hog_visit[static_cast<std::size_t>(octave)] != visit) {
+      hog.compute(level);
+      m.hog_visit[static_cast<std::size_t>(octave)] = visit;
+    }
+    m.sms.push_back(scale_model(model_, s, hog.row_stride()));
+    m.sm_octave.push_back(octave);
+    const ScaledModel& sm = m.sms.back();
+    const int smi = static_cast<int>(m.sms.size()) - 1;
+    const ScanGrid grid = mining_grid(s, rng);
+    const float to_img = static_cast<float>(std::ldexp(1.0, octave));
+    const float wsw = static_cast<float>(W * s) * to_img;
+    const float wsh = static_cast<float>(H * s) * to_img;
+    auto full = [&](int x, int y) {
+      ++v.scanned;
+      float score = 0.0F;
+      if (eval_cascade(model_, sm, hog.at(x, y), -1, score) < nstages) return;
+      const cv::Rect2f win(x * to_img, y * to_img, wsw, wsh);
+      if (v.fallen_visit &&
+          !v.target.contains(cv::Point2f(win.x + win.width * 0.5F, win.y + win.height * 0.5F))) {
+        return;
       }
+      if (near_labelled(v.gi, window_to_box(model_, win))) return;
+      ++v.passed;
+      if (static_cast<int>(m.picks.size()) < v.per_visit) {
+        m.picks.push_back({smi, x, y});
+      } else {
+        const std::int64_t j = static_cast<std::int64_t>(rng.uniform(0.0, 1.0) * v.passed);
+        if (j < v.per_visit) m.picks[static_cast<std::size_t>(j)] = {smi, x, y};
+      }
+    };
+    v.scanned += scan_level(model_, sm, hog, span_x, span_y, grid, m.pass, full);
+  }
+
+  // The mining grid at scale s, its offset drawn from rng.
+  ScanGrid mining_grid(double s, cv::RNG& rng) const {
+    ScanGrid grid;
+    grid.step = std::max(1, static_cast<int>(std::lround(cfg_.mining_stride_px * s)));
+    grid.coarse_step =
+        cfg_.mining_coarse_stride_px > 0
+            ? std::max(1, static_cast<int>(std::lround(cfg_.mining_coarse_stride_px * s)))
+            : 0;
+    grid.refine_stages = cfg_.mining_refine_stages;
+    const int cell = std::max(grid.step, grid.coarse_step);
+    grid.offset_x = rng.uniform(0, cell);
+    grid.offset_y = rng.uniform(0, cell);
+    return grid;
+  }
+
+  // Appends the features of the visit's picks to `out`, up to `quota` in all.
+  void keep_picks(MineScratch& m, int quota, MineOut& out) const {
+    for (const MinePick& p : m.picks) {
+      if (out.count >= quota) break;
+      const ScaledModel& sm = m.sms[static_cast<std::size_t>(p.sm)];
+      const std::uint32_t* origin =
+          m.hogs[static_cast<std::size_t>(m.sm_octave[static_cast<std::size_t>(p.sm)])].at(p.x, p.y);
+      for (std::size_t b = 0; b < pool_.size(); ++b) {
+        block_feature(origin, sm.blocks[b], m.f.data() + b * kBlockDims);
+      }
+      out.feats.insert(out.feats.end(), m.f.begin(), m.f.end());
+      ++out.count;
     }
   }
 
@@ -407,133 +511,106 @@ class Trainer {
                 const std::vector<int>& blocks) const {
     const int n = static_cast<int>(rows.size());
     Candidate best;
-    double W[kStumpBins];
-    double Y[kStumpBins];
-    auto best_split = [&](double& gain, int& split) {
-      double wt = 0.0;
-      double yt = 0.0;
-      for (int k = 0; k < kStumpBins; ++k) {
-        wt += W[k];
-        yt += Y[k];
-      }
-      gain = -1.0;
-      split = -1;
-      double wl = 0.0;
-      double yl = 0.0;
-      for (int k = 0; k + 1 < kStumpBins; ++k) {
-        wl += W[k];
-        yl += Y[k];
-        const double wr = wt - wl;
-        if (wl <= 1e-12 || wr <= 1e-12) continue;
-        const double g = yl * yl / wl + (yt - yl) * (yt - yl) / wr;
-        if (g > gain) {
-          gain = g;
-          split = k;
-        }
-      }
-    };
-    auto left_right = [&](int split, float& l, float& rr) {
-      double wl = 0.0, yl = 0.0, wt = 0.0, yt = 0.0;
-      for (int k = 0; k < kStumpBins; ++k) {
-        if (k <= split) {
-          wl += W[k];
-          yl += Y[k];
-        }
-        wt += W[k];
-        yt += Y[k];
-      }
-      l = static_cast<float>(yl / wl);
-      rr = static_cast<float>((yt - yl) / (wt - wl));
-    };
+    BinStats hist;
     std::vector<float> proj(n);
     for (int b : blocks) {
       if (cfg_.learner == WeakKind::kStump) {
-        for (int c = 0; c < kBlockDims; ++c) {
-          const int j = b * kBlockDims + c;
-          std::fill(W, W + kStumpBins, 0.0);
-          std::fill(Y, Y + kStumpBins, 0.0);
-          for (int i = 0; i < n; ++i) {
-            const int k = bins[static_cast<std::size_t>(i) * dims_ + j];
-            W[k] += w[i];
-            Y[k] += w[i] * y[i];
-          }
-          double gain = 0.0;
-          int split = 0;
-          best_split(gain, split);
-          if (split < 0 || gain <= best.gain) continue;
-          best.gain = gain;
-          best.weak = WeakLearner{};
-          best.weak.kind = WeakKind::kStump;
-          best.weak.block = b;
-          best.weak.component = c;
-          best.weak.threshold = static_cast<float>(split + 1) / kStumpBins;
-          left_right(split, best.weak.left, best.weak.right);
-        }
-        continue;
+        fit_stumps(y, w, bins, b, hist, best);
+      } else {
+        fit_linear(rows, y, w, b, proj, hist, best);
       }
-      // Weighted LDA on the 36-D block.
-      Eigen::Matrix<double, kBlockDims, 1> mp = Eigen::Matrix<double, kBlockDims, 1>::Zero();
-      Eigen::Matrix<double, kBlockDims, 1> mn = mp;
-      double wp = 0.0;
-      double wn = 0.0;
-      for (int i = 0; i < n; ++i) {
-        const Eigen::Map<const Eigen::Matrix<float, kBlockDims, 1>> x(rows[i] + b * kBlockDims);
-        if (y[i] > 0) {
-          mp += w[i] * x.cast<double>();
-          wp += w[i];
-        } else {
-          mn += w[i] * x.cast<double>();
-          wn += w[i];
-        }
-      }
-      mp /= std::max(wp, 1e-12);
-      mn /= std::max(wn, 1e-12);
-      Eigen::MatrixXd Xc(n, kBlockDims);
-      for (int i = 0; i < n; ++i) {
-        const Eigen::Map<const Eigen::Matrix<float, kBlockDims, 1>> x(rows[i] + b * kBlockDims);
-        Xc.row(i) = (std::sqrt(w[i]) * (x.cast<double>() - (y[i] > 0 ? mp : mn))).transpose();
-      }
-      Eigen::Matrix<double, kBlockDims, kBlockDims> S = Xc.transpose() * Xc;
-      S.diagonal().array() += 1e-3 * S.trace() / kBlockDims + 1e-9;
-      Eigen::Matrix<double, kBlockDims, 1> dir = S.ldlt().solve(mp - mn);
-      const double norm = dir.norm();
-      if (!(norm > 0.0) || !std::isfinite(norm)) continue;
-      dir /= norm;
-      Eigen::Matrix<float, kBlockDims, 1> dirf = dir.cast<float>();
-      float pmin = std::numeric_limits<float>::max();
-      float pmax = std::numeric_limits<float>::lowest();
-      for (int i = 0; i < n; ++i) {
-        const float p = linear_projection(dirf.data(), rows[i] + b * kBlockDims);
-        proj[i] = p;
-        pmin = std::min(pmin, p);
-        pmax = std::max(pmax, p);
-      }
-      if (!(pmax > pmin)) continue;
-      const float scale = kStumpBins / (pmax - pmin);
-      std::fill(W, W + kStumpBins, 0.0);
-      std::fill(Y, Y + kStumpBins, 0.0);
-      for (int i = 0; i < n; ++i) {
-        const int k = std::clamp(static_cast<int>((proj[i] - pmin) * scale), 0, kStumpBins - 1);
-        W[k] += w[i];
-        Y[k] += w[i] * y[i];
-      }
-      double gain = 0.0;
-      int split = 0;
-      best_split(gain, split);
-      if (split < 0 || gain <= best.gain) continue;
-      best.gain = gain;
-      best.weak = WeakLearner{};
-      best.weak.kind = WeakKind::kLinear;
-      best.weak.block = b;
-      best.weak.weights.assign(dirf.data(), dirf.data() + kBlockDims);
-      best.weak.threshold = pmin + static_cast<float>(split + 1) / scale;
-      left_right(split, best.weak.left, best.weak.right);
     }
     if (best.gain >= 0.0) {
       best.out.resize(n);
       for (int i = 0; i < n; ++i) best.out[i] = weak_from_features(best.weak, rows[i]);
     }
     return best;
+  }
+
+  // A stump on each component of block b (its samples' bins in `bins`) that beats `best`.
+  void fit_stumps(const std::vector<float>& y, const std::vector<double>& w,
+                  const std::vector<std::uint8_t>& bins, int b, BinStats& hist,
+                  Candidate& best) const {
+    const int n = static_cast<int>(y.size());
+    for (int c = 0; c < kBlockDims; ++c) {
+      const int j = b * kBlockDims + c;
+      hist.clear();
+      for (int i = 0; i < n; ++i) hist.add(bins[static_cast<std::size_t>(i) * dims_ + j], w[i], y[i]);
+      const int split = hist.take_split(best);
+      if (split < 0) continue;
+      best.weak.kind = WeakKind::kStump;
+      best.weak.block = b;
+      best.weak.component = c;
+      best.weak.threshold = static_cast<float>(split + 1) / kStumpBins;
+      hist.left_right(split, best.weak.left, best.weak.right);
+    }
+  }
+
+  // A threshold on the weighted-LDA projection of block b, kept in `best` if it beats it;
+  // `proj` is scratch of one value per sample.
+  void fit_linear(const std::vector<const float*>& rows, const std::vector<float>& y,
+                  const std::vector<double>& w, int b, std::vector<float>& proj, BinStats& hist,
+                  Candidate& best) const {
+    const int n = static_cast<int>(rows.size());
+    Eigen::Matrix<float, kBlockDims, 1> dirf;
+    if (!lda_direction(rows, y, w, b, dirf)) return;
+    float pmin = std::numeric_limits<float>::max();
+    float pmax = std::numeric_limits<float>::lowest();
+    for (int i = 0; i < n; ++i) {
+      const float p = linear_projection(dirf.data(), rows[i] + b * kBlockDims);
+      proj[i] = p;
+      pmin = std::min(pmin, p);
+      pmax = std::max(pmax, p);
+    }
+    if (!(pmax > pmin)) return;
+    const float scale = kStumpBins / (pmax - pmin);
+    hist.clear();
+    for (int i = 0; i < n; ++i) {
+      hist.add(std::clamp(static_cast<int>((proj[i] - pmin) * scale), 0, kStumpBins - 1), w[i], y[i]);
+    }
+    const int split = hist.take_split(best);
+    if (split < 0) return;
+    best.weak.kind = WeakKind::kLinear;
+    best.weak.block = b;
+    best.weak.weights.assign(dirf.data(), dirf.data() + kBlockDims);
+    best.weak.threshold = pmin + static_cast<float>(split + 1) / scale;
+    hist.left_right(split, best.weak.left, best.weak.right);
+  }
+
+  // The unit direction of weighted LDA on the 36-D block b; false when it degenerates.
+  static bool lda_direction(const std::vector<const float*>& rows, const std::vector<float>& y,
+                            const std::vector<double>& w, int b,
+                            Eigen::Matrix<float, kBlockDims, 1>& dirf) {
+    const int n = static_cast<int>(rows.size());
+    Eigen::Matrix<double, kBlockDims, 1> mp = Eigen::Matrix<double, kBlockDims, 1>::Zero();
+    Eigen::Matrix<double, kBlockDims, 1> mn = mp;
+    double wp = 0.0;
+    double wn = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Map<const Eigen::Matrix<float, kBlockDims, 1>> x(rows[i] + b * kBlockDims);
+      if (y[i] > 0) {
+        mp += w[i] * x.cast<double>();
+        wp += w[i];
+      } else {
+        mn += w[i] * x.cast<double>();
+        wn += w[i];
+      }
+    }
+    mp /= std::max(wp, 1e-12);
+    mn /= std::max(wn, 1e-12);
+    Eigen::MatrixXd Xc(n, kBlockDims);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Map<const Eigen::Matrix<float, kBlockDims, 1>> x(rows[i] + b * kBlockDims);
+      Xc.row(i) = (std::sqrt(w[i]) * (x.cast<double>() - (y[i] > 0 ? mp : mn))).transpose();
+    }
+    Eigen::Matrix<double, kBlockDims, kBlockDims> S = Xc.transpose() * Xc;
+    S.diagonal().array() += 1e-3 * S.trace() / kBlockDims + 1e-9;
+    Eigen::Matrix<double, kBlockDims, 1> dir = S.ldlt().solve(mp - mn);
+    const double norm = dir.norm();
+    if (!(norm > 0.0) || !std::isfinite(norm)) return false;
+    dir /= norm;
+    dirf = dir.cast<float>();
+    return true;
   }
 
   // Keeps the negatives (rows after n_pos) that the finished stage accepts:
@@ -575,16 +652,8 @@ class Trainer {
       y[i] = i < n_pos ? 1.0F : -1.0F;
       w[i] = i < n_pos ? 0.5 / n_pos : 0.5 / n_neg;
     }
-    std::vector<std::uint8_t> bins;
-    if (cfg_.learner == WeakKind::kStump) {
-      bins.resize(static_cast<std::size_t>(n) * dims_);
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < dims_; ++j) {
-          bins[static_cast<std::size_t>(i) * dims_ + j] = static_cast<std::uint8_t>(
-              std::min(kStumpBins - 1, static_cast<int>(rows[i][j] * kStumpBins)));
-        }
-      }
-    }
+    const std::vector<std::uint8_t> bins =
+        cfg_.learner == WeakKind::kStump ? stump_bins(rows) : std::vector<std::uint8_t>{};
     cv::RNG rng(cfg_.seed * 31337ULL + static_cast<std::uint64_t>(stage_idx) + 11);
     std::vector<float> F(n, 0.0F);
     Stage st;
@@ -592,25 +661,11 @@ class Trainer {
     std::iota(all.begin(), all.end(), 0);
     const int per_round = std::min<int>(static_cast<int>(pool_.size()),
         cfg_.learner == WeakKind::kStump ? 3 * cfg_.candidates_per_round : cfg_.candidates_per_round);
-    const int threads = std::max(1, cfg_.threads);
     std::vector<float> fpos(n_pos);
     for (int round = 0; round < cfg_.max_weak_per_stage; ++round) {
       shuffle(all, rng);
-      std::vector<std::vector<int>> parts(threads);
-      for (int k = 0; k < per_round; ++k) parts[k % threads].push_back(all[k]);
-      std::vector<Candidate> res(threads);
-      std::vector<std::thread> pool;
-      for (int t = 1; t < threads; ++t) {
-        pool.emplace_back([&, t] { res[t] = fit(rows, y, w, bins, parts[t]); });
-      }
-      res[0] = fit(rows, y, w, bins, parts[0]);
-      for (auto& th : pool) th.join();
-      int bi = 0;
-      for (int t = 1; t < threads; ++t) {
-        if (res[t].gain > res[bi].gain) bi = t;
-      }
-      if (res[bi].gain < 0.0) break;
-      const Candidate& c = res[bi];
+      const Candidate c = fit_parallel(rows, y, w, bins, all, per_round);
+      if (c.gain < 0.0) break;
       double wsum = 0.0;
       for (int i = 0; i < n; ++i) {
         F[i] += c.out[i];
@@ -631,7 +686,49 @@ class Trainer {
         break;
       }
     }
-    // Measured rates with the stored stage (same float path as the model).
+    measure_stage(rows, n_pos, st, rep);
+    return st;
+  }
+
+  // Each feature of each row quantized to kStumpBins bins (features in [0, 1]).
+  std::vector<std::uint8_t> stump_bins(const std::vector<const float*>& rows) const {
+    const int n = static_cast<int>(rows.size());
+    std::vector<std::uint8_t> bins(static_cast<std::size_t>(n) * dims_);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < dims_; ++j) {
+        bins[static_cast<std::size_t>(i) * dims_ + j] = static_cast<std::uint8_t>(
+            std::min(kStumpBins - 1, static_cast<int>(rows[i][j] * kStumpBins)));
+      }
+    }
+    return bins;
+  }
+
+  // The best weak learner over the first `per_round` blocks of `order`, dealt round-robin
+  // to cfg_.threads threads (the first thread's wins ties).
+  Candidate fit_parallel(const std::vector<const float*>& rows, const std::vector<float>& y,
+                         const std::vector<double>& w, const std::vector<std::uint8_t>& bins,
+                         const std::vector<int>& order, int per_round) const {
+    const int threads = std::max(1, cfg_.threads);
+    std::vector<std::vector<int>> parts(threads);
+    for (int k = 0; k < per_round; ++k) parts[k % threads].push_back(order[k]);
+    std::vector<Candidate> res(threads);
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) {
+      pool.emplace_back([&, t] { res[t] = fit(rows, y, w, bins, parts[t]); });
+    }
+    res[0] = fit(rows, y, w, bins, parts[0]);
+    for (auto& th : pool) th.join();
+    int bi = 0;
+    for (int t = 1; t < threads; ++t) {
+      if (res[t].gain > res[bi].gain) bi = t;
+    }
+    return std::move(res[static_cast<std::size_t>(bi)]);
+  }
+
+  // Measured rates with the stored stage (same float path as the model) into `rep`.
+  static void measure_stage(const std::vector<const float*>& rows, int n_pos, const Stage& st,
+                            StageReport& rep) {
+    const int n = static_cast<int>(rows.size());
     int hits = 0;
     int fps = 0;
     for (int i = 0; i < n; ++i) {
@@ -646,8 +743,7 @@ class Trainer {
     }
     rep.weak = static_cast<int>(st.weak.size());
     rep.hit_rate = static_cast<double>(hits) / n_pos;
-    rep.fp_rate = static_cast<double>(fps) / n_neg;
-    return st;
+    rep.fp_rate = static_cast<double>(fps) / (n - n_pos);
   }
 
   TrainResult run(const TrainProgress& progress) {
@@ -668,36 +764,19 @@ class Trainer {
       const double ts = now_s();
       StageReport rep;
       rep.stage = s;
-      std::vector<const float*> rows;
-      for (int i = 0; i < pos_n_ && static_cast<int>(rows.size()) < cfg_.positives; ++i) {
-        const float* x = pos_feat_.data() + static_cast<std::size_t>(i) * dims_;
-        if (passes_features(model_, x)) rows.push_back(x);
-      }
+      std::vector<const float*> rows = passing_positives();
       const int n_pos = static_cast<int>(rows.size());
       if (n_pos < std::max(10, cfg_.positives / 2)) {
         result.stop_reason = "too few positives pass the cascade";
         break;
       }
-      const int threads = std::max(1, cfg_.threads);
       const int n_carried = std::min(cfg_.negatives, carried_n_);
       for (int i = 0; i < n_carried; ++i) {
         rows.push_back(carried_.data() + static_cast<std::size_t>(i) * dims_);
       }
       const int to_mine = cfg_.negatives - n_carried;
-      std::vector<MineOut> mined(threads);
       const double tm = now_s();
-      {
-        std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t) {
-          const int quota = to_mine / threads + (t < to_mine % threads ? 1 : 0);
-          const std::int64_t maxw = cfg_.max_mining_windows / threads;
-          if (t == 0) continue;
-          pool.emplace_back([&, t, quota, maxw] { mine(s, t, quota, maxw, deadline, mined[t]); });
-        }
-        mine(s, 0, to_mine / threads + (0 < to_mine % threads ? 1 : 0),
-             cfg_.max_mining_windows / threads, deadline, mined[0]);
-        for (auto& th : pool) th.join();
-      }
+      const std::vector<MineOut> mined = mine_parallel(s, to_mine, deadline);
       rep.mining_seconds = now_s() - tm;
       std::int64_t scanned = 0;
       int n_mined = 0;
@@ -732,7 +811,40 @@ class Trainer {
       if (progress) progress(rep, cfg_.stages, eta);
     }
     result.seconds = now_s() - t0;
-    // Keep only the blocks the stages use.
+    result.model = finished_model(result);
+    return result;
+  }
+
+  // The positives that pass the cascade so far, at most cfg_.positives.
+  std::vector<const float*> passing_positives() const {
+    std::vector<const float*> rows;
+    for (int i = 0; i < pos_n_ && static_cast<int>(rows.size()) < cfg_.positives; ++i) {
+      const float* x = pos_feat_.data() + static_cast<std::size_t>(i) * dims_;
+      if (passes_features(model_, x)) rows.push_back(x);
+    }
+    return rows;
+  }
+
+  // Mines `to_mine` negatives for stage s on cfg_.threads threads (quota and window
+  // budget split evenly; this thread is thread 0).
+  std::vector<MineOut> mine_parallel(int s, int to_mine, double deadline) const {
+    const int threads = std::max(1, cfg_.threads);
+    std::vector<MineOut> mined(threads);
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) {
+      const int quota = to_mine / threads + (t < to_mine % threads ? 1 : 0);
+      const std::int64_t maxw = cfg_.max_mining_windows / threads;
+      if (t == 0) continue;
+      pool.emplace_back([&, t, quota, maxw] { mine(s, t, quota, maxw, deadline, mined[t]); });
+    }
+    mine(s, 0, to_mine / threads + (0 < to_mine % threads ? 1 : 0),
+         cfg_.max_mining_windows / threads, deadline, mined[0]);
+    for (auto& th : pool) th.join();
+    return mined;
+  }
+
+  // The trained model with only the blocks its stages use, and the training's metadata.
+  CascadeModel finished_model(const TrainResult& result) const {
     std::vector<int> remap(pool_.size(), -1);
     CascadeModel m = model_;
     m.blocks.clear();
@@ -764,8 +876,7 @@ class Trainer {
     m.metadata["max_shift_px"] = std::to_string(cfg_.max_shift_px);
     m.metadata["max_train_seconds"] = std::to_string(cfg_.max_train_seconds);
     m.metadata["max_scale_jitter"] = std::to_string(cfg_.max_scale_jitter);
-    result.model = std::move(m);
-    return result;
+    return m;
   }
 
   CropSet crops() {

@@ -60,6 +60,74 @@ UrdfVisual parse_visual(const pt::ptree& v, const Urdf& urdf, const std::string&
   return out;
 }
 
+UrdfLink parse_link(const pt::ptree& node, const Urdf& urdf, const UrdfOptions& options) {
+  UrdfLink link;
+  link.name = node.get<std::string>("<xmlattr>.name");
+  for (const auto& [ltag, lnode] : node) {
+    if (ltag == "visual") {
+      link.visuals.push_back(parse_visual(lnode, urdf, "link " + link.name));
+    } else if (ltag == "<xmlcomment>" && options.restore_commented_visuals) {
+      // A commented-out block "<!--visual> ... </collision-->": restore the
+      // tags the comment markers swallowed and parse it as XML.
+      const std::string text = lnode.data();
+      if (text.rfind("visual>", 0) != 0) continue;
+      std::istringstream s("<root><" + text + "></root>");
+      pt::ptree frag;
+      pt::read_xml(s, frag);
+      for (const auto& [ftag, fnode] : frag.get_child("root")) {
+        if (ftag != "visual") continue;
+        UrdfVisual v = parse_visual(fnode, urdf, "link " + link.name + " (comment)");
+        v.from_comment = true;
+        link.visuals.push_back(v);
+      }
+    }
+  }
+  return link;
+}
+
+UrdfJoint parse_joint(const pt::ptree& node) {
+  UrdfJoint j;
+  j.name = node.get<std::string>("<xmlattr>.name");
+  const std::string type = node.get<std::string>("<xmlattr>.type");
+  if (type == "fixed")
+    j.type = JointType::kFixed;
+  else if (type == "continuous")
+    j.type = JointType::kContinuous;
+  else if (type == "revolute")
+    j.type = JointType::kRevolute;
+  else if (type == "prismatic")
+    j.type = JointType::kPrismatic;
+  else
+    throw std::runtime_error("joint " + j.name + ": unknown type '" + type + "'");
+  j.parent = node.get<std::string>("parent.<xmlattr>.link");
+  j.child = node.get<std::string>("child.<xmlattr>.link");
+  j.origin = parse_origin(node, "joint " + j.name);
+  const auto ax =
+      numbers(node.get<std::string>("axis.<xmlattr>.xyz", "1 0 0"), 3, "joint " + j.name + " axis");
+  j.axis = Eigen::Vector3d(ax[0], ax[1], ax[2]);
+  if (j.axis.norm() > 0) j.axis.normalize();
+  return j;
+}
+
+/// The materials, then the links and joints in file order, of the `robot` element.
+void parse_robot_element(const pt::ptree& robot, const UrdfOptions& options, Urdf& urdf) {
+  urdf.name = robot.get<std::string>("<xmlattr>.name", "");
+  for (const auto& [tag, node] : robot) {
+    if (tag == "material") {
+      if (const auto c = node.get_optional<std::string>("color.<xmlattr>.rgba")) {
+        urdf.materials[node.get<std::string>("<xmlattr>.name")] = parse_rgba(*c, "material");
+      }
+    }
+  }
+  for (const auto& [tag, node] : robot) {
+    if (tag == "link") {
+      urdf.links.push_back(parse_link(node, urdf, options));
+    } else if (tag == "joint") {
+      urdf.joints.push_back(parse_joint(node));
+    }
+  }
+}
+
 }  // namespace
 
 Urdf parse_urdf(const std::string& path, const UrdfOptions& options) {
@@ -71,63 +139,7 @@ Urdf parse_urdf(const std::string& path, const UrdfOptions& options) {
   }
   Urdf urdf;
   try {
-    const pt::ptree& robot = tree.get_child("robot");
-    urdf.name = robot.get<std::string>("<xmlattr>.name", "");
-    for (const auto& [tag, node] : robot) {
-      if (tag == "material") {
-        if (const auto c = node.get_optional<std::string>("color.<xmlattr>.rgba")) {
-          urdf.materials[node.get<std::string>("<xmlattr>.name")] = parse_rgba(*c, "material");
-        }
-      }
-    }
-    for (const auto& [tag, node] : robot) {
-      if (tag == "link") {
-        UrdfLink link;
-        link.name = node.get<std::string>("<xmlattr>.name");
-        for (const auto& [ltag, lnode] : node) {
-          if (ltag == "visual") {
-            link.visuals.push_back(parse_visual(lnode, urdf, "link " + link.name));
-          } else if (ltag == "<xmlcomment>" && options.restore_commented_visuals) {
-            // A commented-out block "<!--visual> ... </collision-->": restore the
-            // tags the comment markers swallowed and parse it as XML.
-            const std::string text = lnode.data();
-            if (text.rfind("visual>", 0) != 0) continue;
-            std::istringstream s("<root><" + text + "></root>");
-            pt::ptree frag;
-            pt::read_xml(s, frag);
-            for (const auto& [ftag, fnode] : frag.get_child("root")) {
-              if (ftag != "visual") continue;
-              UrdfVisual v = parse_visual(fnode, urdf, "link " + link.name + " (comment)");
-              v.from_comment = true;
-              link.visuals.push_back(v);
-            }
-          }
-        }
-        urdf.links.push_back(std::move(link));
-      } else if (tag == "joint") {
-        UrdfJoint j;
-        j.name = node.get<std::string>("<xmlattr>.name");
-        const std::string type = node.get<std::string>("<xmlattr>.type");
-        if (type == "fixed")
-          j.type = JointType::kFixed;
-        else if (type == "continuous")
-          j.type = JointType::kContinuous;
-        else if (type == "revolute")
-          j.type = JointType::kRevolute;
-        else if (type == "prismatic")
-          j.type = JointType::kPrismatic;
-        else
-          throw std::runtime_error("joint " + j.name + ": unknown type '" + type + "'");
-        j.parent = node.get<std::string>("parent.<xmlattr>.link");
-        j.child = node.get<std::string>("child.<xmlattr>.link");
-        j.origin = parse_origin(node, "joint " + j.name);
-        const auto ax = numbers(node.get<std::string>("axis.<xmlattr>.xyz", "1 0 0"), 3,
-                                "joint " + j.name + " axis");
-        j.axis = Eigen::Vector3d(ax[0], ax[1], ax[2]);
-        if (j.axis.norm() > 0) j.axis.normalize();
-        urdf.joints.push_back(j);
-      }
-    }
+    parse_robot_element(tree.get_child("robot"), options, urdf);
   } catch (const pt::ptree_error& e) {
     throw std::runtime_error(path + ": malformed URDF: " + e.what());
   } catch (const std::runtime_error& e) {

@@ -302,6 +302,239 @@ struct RobotSlot {
   RobotState prev;
 };
 
+// ---- the hall (static background) -------------------------------------------
+struct WallRect {  // a poster or door on a wall: wall index, span along it and height, m
+  int wall;
+  double s0, s1, z0, z1;
+  Eigen::Vector3d c;  // BGR 0..1
+};
+struct SunPatch {  // window light on the floor: centre, half sizes, skew (field frame, m)
+  double x, y, a, b, skew;
+};
+struct LineSeg {  // a field line segment (field frame, m)
+  double x0, y0, x1, y1;
+};
+
+/// What build_background() draws once per camera placement, in field-frame metres
+/// and BGR 0..1 colours.
+struct HallLayout {
+  double fl = 0, fw = 0;  // field half length / half width
+  double cx = 0, cy = 0;  // carpet half sizes
+  double hx = 0, hy = 0;  // hall walls
+  double wall_h = 3.2;
+  std::uint32_t s_noise = 0;
+  Eigen::Vector3d grass, floor_col;
+  std::array<Eigen::Vector3d, 4> wall_col;
+  std::vector<WallRect> rects;
+  std::vector<SunPatch> patches;
+  std::vector<LineSeg> segs;
+  double line_half = 0, circle_r = 0.75;
+
+  /// Distance from (x, y) to the nearest field line or the centre circle, m.
+  [[nodiscard]] double line_dist(double x, double y) const {
+    double d = std::abs(std::hypot(x, y) - circle_r);
+    for (const LineSeg& s : segs) {
+      const double vx = s.x1 - s.x0, vy = s.y1 - s.y0;
+      const double l2 = vx * vx + vy * vy;
+      double t = l2 > 0 ? ((x - s.x0) * vx + (y - s.y0) * vy) / l2 : 0.0;
+      t = std::clamp(t, 0.0, 1.0);
+      d = std::min(d, std::hypot(x - (s.x0 + t * vx), y - (s.y0 + t * vy)));
+    }
+    return d;
+  }
+};
+
+std::vector<WallRect> draw_wall_rects(const HallLayout& H, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<WallRect> rects;
+  for (int i = 0; i < 14; ++i) {
+    WallRect r;
+    r.wall = static_cast<int>(u(rng) * 4) % 4;
+    const double len = r.wall < 2 ? 2 * H.hy : 2 * H.hx;
+    r.s0 = (u(rng) - 0.5) * len;
+    const bool door = u(rng) < 0.3;
+    r.s1 = r.s0 + (door ? 1.0 : 0.4 + 1.5 * u(rng));
+    r.z0 = door ? 0.0 : 0.8 + u(rng);
+    r.z1 = door ? 2.1 : r.z0 + 0.3 + 0.9 * u(rng);
+    r.c = door ? Eigen::Vector3d(0.25, 0.35, 0.5) * (0.5 + u(rng))
+               : Eigen::Vector3d(u(rng), u(rng), u(rng));
+    rects.push_back(r);
+  }
+  return rects;
+}
+
+std::vector<SunPatch> draw_sun_patches(const HallLayout& H, int count, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<SunPatch> patches;
+  for (int i = 0; i < count; ++i) {
+    patches.push_back({(u(rng) - 0.5) * 2 * H.cx, (u(rng) - 0.5) * 2 * H.cy, 0.5 + 1.0 * u(rng),
+                       0.3 + 0.6 * u(rng), (u(rng) - 0.5) * 1.2});
+  }
+  return patches;
+}
+
+/// The field's line segments: outline, halfway line, goal areas, penalty marks.
+std::vector<LineSeg> field_lines(double fl, double fw) {
+  std::vector<LineSeg> segs = {{-fl, -fw, fl, -fw},
+                               {-fl, fw, fl, fw},
+                               {-fl, -fw, -fl, fw},
+                               {fl, -fw, fl, fw},
+                               {0, -fw, 0, fw}};
+  const double ga = 1.0, gw = 2.5;  // goal area depth / half width
+  for (int sgn = -1; sgn <= 1; sgn += 2) {
+    const double x0 = sgn * fl, x1 = sgn * (fl - ga);
+    segs.push_back({x1, -gw, x1, gw});
+    segs.push_back({x0, -gw, x1, -gw});
+    segs.push_back({x0, gw, x1, gw});
+    const double px = sgn * (fl - 2.1);
+    segs.push_back({px - 0.05, 0, px + 0.05, 0});
+  }
+  return segs;
+}
+
+/// Draws the hall's sizes, colours, posters and sun patches from `rng`, in this order.
+HallLayout draw_hall(const Scenario& sc, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto& S = sc.scene;
+  HallLayout H;
+  H.fl = S.field_length_m / 2;
+  H.fw = S.field_width_m / 2;
+  H.cx = H.fl + S.border_m;
+  H.cy = H.fw + S.border_m;
+  H.hx = H.cx + 2.5 + 3.0 * u(rng);
+  H.hy = H.cy + 2.0 + 3.0 * u(rng);
+  H.s_noise = static_cast<std::uint32_t>(rng());
+  // Carpet colour (BGR 0..1), with a scenario hue shift.
+  const double hs = S.grass_hue_shift;
+  H.grass = saturate(
+      Eigen::Vector3d(0.14 + 0.08 * hs, 0.40 + 0.06 * u(rng), 0.15 - 0.05 * hs),  // b, g, r
+      S.grass_saturation);
+  for (auto& c : H.wall_col)
+    c = Eigen::Vector3d::Constant(0.3 + 0.35 * u(rng)) +
+        Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.12;
+  H.floor_col = Eigen::Vector3d(0.42, 0.45, 0.48) + Eigen::Vector3d::Constant(0.15 * u(rng));
+  H.rects = draw_wall_rects(H, rng);
+  H.patches = draw_sun_patches(H, sc.lighting.sun_patches, rng);
+  H.segs = field_lines(H.fl, H.fw);
+  H.line_half = S.line_width_m / 2;
+  return H;
+}
+
+/// The nearest hall wall along the ray cpos + t d (0/1: +y/-y, 2/3: +x/-x) and its t in
+/// `t_wall`; -1 and infinity when the ray hits none.
+int nearest_wall(const HallLayout& H, const Eigen::Vector3d& cpos, const Eigen::Vector3d& d,
+                 double& t_wall) {
+  t_wall = std::numeric_limits<double>::infinity();
+  int wall = -1;
+  if (std::abs(d.x()) > 1e-9) {
+    const double t = ((d.x() > 0 ? H.hx : -H.hx) - cpos.x()) / d.x();
+    if (t > 0 && t < t_wall) {
+      t_wall = t;
+      wall = d.x() > 0 ? 2 : 3;
+    }
+  }
+  if (std::abs(d.y()) > 1e-9) {
+    const double t = ((d.y() > 0 ? H.hy : -H.hy) - cpos.y()) / d.y();
+    if (t > 0 && t < t_wall) {
+      t_wall = t;
+      wall = d.y() > 0 ? 0 : 1;
+    }
+  }
+  return wall;
+}
+
+/// The carpet at ground point p with its lines; `foot` is metres per pixel (roughly).
+Eigen::Vector3d carpet_color(const HallLayout& H, const SceneConfig& S, const Eigen::Vector3d& p,
+                             double foot) {
+  const double n1 = value_noise(p.x() * 60.0, p.y() * 60.0, H.s_noise);    // carpet grain
+  const double n2 = value_noise(p.x() * 3.0, p.y() * 3.0, H.s_noise + 1);  // blotches
+  const double n3 = value_noise(p.x() * 0.6, p.y() * 0.6, H.s_noise + 2);  // wear
+  const double stripe =
+      (static_cast<int>(std::floor((p.x() + 10.0) / 0.75)) % 2 == 0) ? 1.05 : 0.96;
+  const double grain_w = std::clamp(0.02 / foot, 0.0, 1.0);  // fades where it aliases
+  const double tex = S.carpet_texture;
+  const double k = stripe * (0.88 + 0.16 * tex * n2 + 0.1 * S.carpet_wear * (n3 - 0.5)) *
+                   (1.0 + 0.22 * tex * (n1 - 0.5) * grain_w);
+  Eigen::Vector3d col = H.grass * k;
+  const double dl = H.line_dist(p.x(), p.y());
+  const double cover = std::clamp((H.line_half - dl) / std::max(foot, 1e-4) + 0.5, 0.0, 1.0);
+  if (cover > 0) {
+    const Eigen::Vector3d white = Eigen::Vector3d::Constant(0.86 + 0.08 * n1);
+    col = col * (1 - cover) + white * cover;
+  }
+  return col;
+}
+
+/// Adds the sun patches' light on carpet colour `col` at ground point p to `sa`.
+void add_sun(const HallLayout& H, const LightingConfig& lighting, const Eigen::Vector3d& p,
+             const Eigen::Vector3d& col, cv::Vec3b& sa) {
+  for (const SunPatch& pa : H.patches) {
+    const double lx = p.x() - pa.x - pa.skew * (p.y() - pa.y), ly = p.y() - pa.y;
+    const double e = std::min(pa.a - std::abs(lx), pa.b - std::abs(ly));
+    const double m = std::clamp(e / 0.08, 0.0, 1.0);
+    if (m > 0) {
+      for (int c = 0; c < 3; ++c) {
+        const double add = std::min(255.0, sa[c] + 255.0 * col[c] * m * lighting.sun_strength);
+        sa[c] = static_cast<std::uint8_t>(add);
+      }
+    }
+  }
+}
+
+/// The hall floor (tiles) beyond the carpet at ground point p.
+Eigen::Vector3d floor_color(const HallLayout& H, const Eigen::Vector3d& p) {
+  const double n1 = value_noise(p.x() * 8.0, p.y() * 8.0, H.s_noise + 3);
+  const double tile =
+      (static_cast<int>(std::floor(p.x() / 0.6) + std::floor(p.y() / 0.6)) % 2 == 0) ? 1.0 : 0.94;
+  return H.floor_col * tile * (0.9 + 0.2 * n1);
+}
+
+/// Wall `wall` (with its posters and doors) or the ceiling above it, at point p.
+Eigen::Vector3d wall_color(const HallLayout& H, const Eigen::Vector3d& p, int wall) {
+  Eigen::Vector3d col;
+  if (p.z() > H.wall_h) {
+    col = Eigen::Vector3d::Constant(0.3 + 0.05 * value_noise(p.x(), p.y(), H.s_noise + 4));
+    if (std::fmod(std::abs(p.x() + p.y()) + 100.0, 2.0) < 0.15)
+      col = Eigen::Vector3d::Constant(0.9);  // lamps
+    return col;
+  }
+  const double s = wall < 2 ? p.x() : p.y();
+  col = H.wall_col[static_cast<std::size_t>(wall)] *
+        (0.92 + 0.12 * value_noise(s * 4.0, p.z() * 4.0, H.s_noise + 5));
+  if (p.z() < 0.12) col *= 0.45;
+  for (const WallRect& r : H.rects) {
+    if (r.wall == wall && s >= r.s0 && s <= r.s1 && p.z() >= r.z0 && p.z() <= r.z1) {
+      col = r.c * (0.9 + 0.2 * value_noise(s * 10, p.z() * 10, H.s_noise + 6));
+    }
+  }
+  return col;
+}
+
+/// The hall's colour (BGR 0..1) along the ray cpos + t d, and the t of the hit in `t_hit`;
+/// the sun's light on the carpet there is added to `sun`. `f_px`: the focal length.
+Eigen::Vector3d hall_pixel(const HallLayout& H, const Scenario& sc, const Eigen::Vector3d& cpos,
+                           const Eigen::Vector3d& d, double f_px, double& t_hit, cv::Vec3b& sun) {
+  double t_wall = 0;
+  const int wall = nearest_wall(H, cpos, d, t_wall);
+  const double t_ground =
+      d.z() < -1e-9 ? -cpos.z() / d.z() : std::numeric_limits<double>::infinity();
+  if (t_ground < t_wall) {
+    t_hit = t_ground;
+    const Eigen::Vector3d p = cpos + d * t_ground;
+    const double foot = t_ground / f_px * 1.5;  // metres per pixel (roughly)
+    if (!(std::abs(p.x()) <= H.cx && std::abs(p.y()) <= H.cy)) return floor_color(H, p);
+    const Eigen::Vector3d col = carpet_color(H, sc.scene, p, foot);
+    add_sun(H, sc.lighting, p, col, sun);
+    return col;
+  }
+  if (std::isfinite(t_wall)) {
+    t_hit = t_wall;
+    return wall_color(H, cpos + d * t_wall, wall);
+  }
+  t_hit = 1e3;
+  return Eigen::Vector3d::Constant(0.3);
+}
+
 }  // namespace
 
 struct World::Impl {
@@ -335,7 +568,25 @@ struct World::Impl {
   std::vector<std::array<float, 2>> shadow_extent;  // per robot: body extent along its heading
 
   void build_background();
+  void render_hall(const HallLayout& hall);
+  void draw_goals(const HallLayout& hall);
+  void draw_tables(const HallLayout& hall, std::mt19937_64& rng);
+  void draw_people(const HallLayout& hall, std::mt19937_64& rng);
+  void draw_boxes(const HallLayout& hall, std::mt19937_64& rng);
+  void init_noise();
+  void init_vignette();
+  void init_robots();
+  void init_referee();
+  void init_ball();
   SimFrame advance(bool render);
+  void move_camera(double t);
+  void step_world(double t);
+  void compose_background(double t);
+  void draw_ball();
+  [[nodiscard]] std::vector<cv::Rect> occluder_boxes() const;
+  void render_robots(SimFrame& f);
+  void apply_light(cv::Mat& img, double t) const;
+  void apply_effects(cv::Mat& img);
   /// The teammates' broadcasts sent in (prev_ns, now_ns]; opponents send nothing.
   void broadcast(TimeNs prev_ns, TimeNs now_ns, std::vector<HeadingMessage>& out);
   void pose_robot(std::size_t slot, const RobotState& s);
@@ -348,172 +599,31 @@ void World::Impl::build_background() {
   bg.reset(w, h);
   sun_add = cv::Mat3b::zeros(h, w);
   std::mt19937_64 rng(derive_seed(seed, 11, 0));
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const auto& S = sc.scene;
-  const double fl = S.field_length_m / 2, fw = S.field_width_m / 2;
-  const double cx = fl + S.border_m, cy = fw + S.border_m;                  // carpet half sizes
-  const double hx = cx + 2.5 + 3.0 * u(rng), hy = cy + 2.0 + 3.0 * u(rng);  // hall walls
-  const double wall_h = 3.2;
+  const HallLayout hall = draw_hall(sc, rng);
+  render_hall(hall);
+  // Clutter in 3D: goals, tables, spectators, boxes.
+  const cv::Mat1f depth_before = bg.depth.clone();
+  if (sc.scene.goals) draw_goals(hall);
+  draw_tables(hall, rng);
+  draw_people(hall, rng);
+  draw_boxes(hall, rng);
+  // Static clutter occludes through the depth buffer; the ID buffer holds only
+  // dynamic objects. Remember where clutter is, to know which robots it may hide.
+  bg.id.setTo(kIdNone);
+  cv::Mat1b clutter = (bg.depth < depth_before) / 255;
+  cv::integral(clutter, clutter_integral, CV_32S);
+}
+
+void World::Impl::render_hall(const HallLayout& hall) {
+  const int w = cam.intrinsics().width_px, h = cam.intrinsics().height_px;
   const Eigen::Vector3d cpos = cam.position_world();
   const Eigen::Vector3d axis = cam.camera_from_world().linear().cast<double>().row(2).transpose();
-  const auto s_noise = static_cast<std::uint32_t>(rng());
-  // Carpet colour (BGR 0..1), with a scenario hue shift.
-  const double hs = S.grass_hue_shift;
-  const Eigen::Vector3d grass = saturate(
-      Eigen::Vector3d(0.14 + 0.08 * hs, 0.40 + 0.06 * u(rng), 0.15 - 0.05 * hs),  // b, g, r
-      S.grass_saturation);
-  std::array<Eigen::Vector3d, 4> wall_col;
-  for (auto& c : wall_col)
-    c = Eigen::Vector3d::Constant(0.3 + 0.35 * u(rng)) +
-        Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.12;
-  const Eigen::Vector3d floor_col =
-      Eigen::Vector3d(0.42, 0.45, 0.48) + Eigen::Vector3d::Constant(0.15 * u(rng));
-  // Posters/doors on the walls: (wall, s0, s1, z0, z1, colour).
-  struct Rect {
-    int wall;
-    double s0, s1, z0, z1;
-    Eigen::Vector3d c;
-  };
-  std::vector<Rect> rects;
-  for (int i = 0; i < 14; ++i) {
-    Rect r;
-    r.wall = static_cast<int>(u(rng) * 4) % 4;
-    const double len = r.wall < 2 ? 2 * hy : 2 * hx;
-    r.s0 = (u(rng) - 0.5) * len;
-    const bool door = u(rng) < 0.3;
-    r.s1 = r.s0 + (door ? 1.0 : 0.4 + 1.5 * u(rng));
-    r.z0 = door ? 0.0 : 0.8 + u(rng);
-    r.z1 = door ? 2.1 : r.z0 + 0.3 + 0.9 * u(rng);
-    r.c = door ? Eigen::Vector3d(0.25, 0.35, 0.5) * (0.5 + u(rng))
-               : Eigen::Vector3d(u(rng), u(rng), u(rng));
-    rects.push_back(r);
-  }
-  // Sun patches on the floor: parallelograms (window light) with soft edges.
-  struct Patch {
-    double x, y, a, b, skew;
-  };
-  std::vector<Patch> patches;
-  for (int i = 0; i < sc.lighting.sun_patches; ++i) {
-    patches.push_back({(u(rng) - 0.5) * 2 * cx, (u(rng) - 0.5) * 2 * cy, 0.5 + 1.0 * u(rng),
-                       0.3 + 0.6 * u(rng), (u(rng) - 0.5) * 1.2});
-  }
-  // Lines: segments and circles in the field frame.
-  struct Seg {
-    double x0, y0, x1, y1;
-  };
-  std::vector<Seg> segs = {{-fl, -fw, fl, -fw},
-                           {-fl, fw, fl, fw},
-                           {-fl, -fw, -fl, fw},
-                           {fl, -fw, fl, fw},
-                           {0, -fw, 0, fw}};
-  const double ga = 1.0, gw = 2.5;  // goal area depth / half width
-  for (int sgn = -1; sgn <= 1; sgn += 2) {
-    const double x0 = sgn * fl, x1 = sgn * (fl - ga);
-    segs.push_back({x1, -gw, x1, gw});
-    segs.push_back({x0, -gw, x1, -gw});
-    segs.push_back({x0, gw, x1, gw});
-    const double px = sgn * (fl - 2.1);
-    segs.push_back({px - 0.05, 0, px + 0.05, 0});
-  }
-  const double line_half = S.line_width_m / 2, circle_r = 0.75;
-  auto line_dist = [&](double x, double y) {
-    double d = std::abs(std::hypot(x, y) - circle_r);
-    for (const Seg& s : segs) {
-      const double vx = s.x1 - s.x0, vy = s.y1 - s.y0;
-      const double l2 = vx * vx + vy * vy;
-      double t = l2 > 0 ? ((x - s.x0) * vx + (y - s.y0) * vy) / l2 : 0.0;
-      t = std::clamp(t, 0.0, 1.0);
-      d = std::min(d, std::hypot(x - (s.x0 + t * vx), y - (s.y0 + t * vy)));
-    }
-    return d;
-  };
   const double f_px = cam.intrinsics().fx_px;
   for (int v = 0; v < h; ++v) {
     for (int x = 0; x < w; ++x) {
       const Eigen::Vector3d d = cam.pixel_ray_world(x, v);
-      double t_wall = std::numeric_limits<double>::infinity();
-      int wall = -1;
-      if (std::abs(d.x()) > 1e-9) {
-        const double t = ((d.x() > 0 ? hx : -hx) - cpos.x()) / d.x();
-        if (t > 0 && t < t_wall) {
-          t_wall = t;
-          wall = d.x() > 0 ? 2 : 3;
-        }
-      }
-      if (std::abs(d.y()) > 1e-9) {
-        const double t = ((d.y() > 0 ? hy : -hy) - cpos.y()) / d.y();
-        if (t > 0 && t < t_wall) {
-          t_wall = t;
-          wall = d.y() > 0 ? 0 : 1;
-        }
-      }
-      const double t_ground =
-          d.z() < -1e-9 ? -cpos.z() / d.z() : std::numeric_limits<double>::infinity();
-      Eigen::Vector3d col;
-      double t_hit;
-      if (t_ground < t_wall) {
-        t_hit = t_ground;
-        const Eigen::Vector3d p = cpos + d * t_ground;
-        const double foot = t_ground / f_px * 1.5;  // metres per pixel (roughly)
-        if (std::abs(p.x()) <= cx && std::abs(p.y()) <= cy) {
-          const double n1 = value_noise(p.x() * 60.0, p.y() * 60.0, s_noise);    // carpet grain
-          const double n2 = value_noise(p.x() * 3.0, p.y() * 3.0, s_noise + 1);  // blotches
-          const double n3 = value_noise(p.x() * 0.6, p.y() * 0.6, s_noise + 2);  // wear
-          const double stripe =
-              (static_cast<int>(std::floor((p.x() + 10.0) / 0.75)) % 2 == 0) ? 1.05 : 0.96;
-          const double grain_w = std::clamp(0.02 / foot, 0.0, 1.0);  // fades where it aliases
-          const double tex = S.carpet_texture;
-          const double k = stripe * (0.88 + 0.16 * tex * n2 + 0.1 * S.carpet_wear * (n3 - 0.5)) *
-                           (1.0 + 0.22 * tex * (n1 - 0.5) * grain_w);
-          col = grass * k;
-          const double dl = line_dist(p.x(), p.y());
-          const double cover = std::clamp((line_half - dl) / std::max(foot, 1e-4) + 0.5, 0.0, 1.0);
-          if (cover > 0) {
-            const Eigen::Vector3d white = Eigen::Vector3d::Constant(0.86 + 0.08 * n1);
-            col = col * (1 - cover) + white * cover;
-          }
-          for (const Patch& pa : patches) {
-            const double lx = p.x() - pa.x - pa.skew * (p.y() - pa.y), ly = p.y() - pa.y;
-            const double e = std::min(pa.a - std::abs(lx), pa.b - std::abs(ly));
-            const double m = std::clamp(e / 0.08, 0.0, 1.0);
-            if (m > 0) {
-              cv::Vec3b& sa = sun_add(v, x);
-              for (int c = 0; c < 3; ++c) {
-                const double add =
-                    std::min(255.0, sa[c] + 255.0 * col[c] * m * sc.lighting.sun_strength);
-                sa[c] = static_cast<std::uint8_t>(add);
-              }
-            }
-          }
-        } else {
-          const double n1 = value_noise(p.x() * 8.0, p.y() * 8.0, s_noise + 3);
-          const double tile =
-              (static_cast<int>(std::floor(p.x() / 0.6) + std::floor(p.y() / 0.6)) % 2 == 0) ? 1.0
-                                                                                             : 0.94;
-          col = floor_col * tile * (0.9 + 0.2 * n1);
-        }
-      } else if (std::isfinite(t_wall)) {
-        t_hit = t_wall;
-        const Eigen::Vector3d p = cpos + d * t_wall;
-        if (p.z() > wall_h) {
-          col = Eigen::Vector3d::Constant(0.3 + 0.05 * value_noise(p.x(), p.y(), s_noise + 4));
-          if (std::fmod(std::abs(p.x() + p.y()) + 100.0, 2.0) < 0.15)
-            col = Eigen::Vector3d::Constant(0.9);  // lamps
-        } else {
-          const double s = wall < 2 ? p.x() : p.y();
-          col = wall_col[static_cast<std::size_t>(wall)] *
-                (0.92 + 0.12 * value_noise(s * 4.0, p.z() * 4.0, s_noise + 5));
-          if (p.z() < 0.12) col *= 0.45;
-          for (const Rect& r : rects) {
-            if (r.wall == wall && s >= r.s0 && s <= r.s1 && p.z() >= r.z0 && p.z() <= r.z1) {
-              col = r.c * (0.9 + 0.2 * value_noise(s * 10, p.z() * 10, s_noise + 6));
-            }
-          }
-        }
-      } else {
-        t_hit = 1e3;
-        col = Eigen::Vector3d::Constant(0.3);
-      }
+      double t_hit = 0;
+      const Eigen::Vector3d col = hall_pixel(hall, sc, cpos, d, f_px, t_hit, sun_add(v, x));
       const double depth = t_hit * d.dot(axis);
       bg.depth(v, x) = static_cast<float>(depth);
       bg.color(v, x) = cv::Vec3b(static_cast<std::uint8_t>(std::clamp(col[0] * 255.0, 0.0, 255.0)),
@@ -521,40 +631,48 @@ void World::Impl::build_background() {
                                  static_cast<std::uint8_t>(std::clamp(col[2] * 255.0, 0.0, 255.0)));
     }
   }
-  // Clutter in 3D: goals, tables, spectators, boxes.
-  const cv::Mat1f depth_before = bg.depth.clone();
+}
+
+void World::Impl::draw_goals(const HallLayout& hall) {
   const Eigen::Vector3f white(0.9F, 0.9F, 0.9F);
-  if (S.goals) {
-    const TriMesh post = make_cylinder(0.05F, 1.1F, 10);
-    const float gy = 1.3F;
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-      const auto gx = static_cast<float>(sgn * fl);
-      for (int side = -1; side <= 1; side += 2) {
-        Eigen::Isometry3f tf = Eigen::Isometry3f::Identity();
-        tf.translate(Eigen::Vector3f(gx, gy * static_cast<float>(side), 0.0F));
-        draw_mesh(bg, cam, post, tf, white, light, kIdClutter, scratch);
-        Eigen::Isometry3f back = Eigen::Isometry3f::Identity();
-        back.translate(Eigen::Vector3f(gx + static_cast<float>(sgn) * 0.6F,
-                                       gy * static_cast<float>(side), 0.0F));
-        draw_mesh(bg, cam, make_cylinder(0.02F, 1.0F, 6), back, Eigen::Vector3f(0.6F, 0.6F, 0.6F),
-                  light, kIdClutter, scratch);
-      }
-      Eigen::Isometry3f bar = Eigen::Isometry3f::Identity();
-      bar.translate(Eigen::Vector3f(gx, 0.0F, 1.1F));
-      draw_mesh(bg, cam, make_box(0.1F, 2.0F * gy + 0.1F, 0.1F), bar, white, light, kIdClutter,
-                scratch);
+  const TriMesh post = make_cylinder(0.05F, 1.1F, 10);
+  const float gy = 1.3F;
+  for (int sgn = -1; sgn <= 1; sgn += 2) {
+    const auto gx = static_cast<float>(sgn * hall.fl);
+    for (int side = -1; side <= 1; side += 2) {
+      Eigen::Isometry3f tf = Eigen::Isometry3f::Identity();
+      tf.translate(Eigen::Vector3f(gx, gy * static_cast<float>(side), 0.0F));
+      draw_mesh(bg, cam, post, tf, white, light, kIdClutter, scratch);
+      Eigen::Isometry3f back = Eigen::Isometry3f::Identity();
+      back.translate(Eigen::Vector3f(gx + static_cast<float>(sgn) * 0.6F,
+                                     gy * static_cast<float>(side), 0.0F));
+      draw_mesh(bg, cam, make_cylinder(0.02F, 1.0F, 6), back, Eigen::Vector3f(0.6F, 0.6F, 0.6F),
+                light, kIdClutter, scratch);
     }
+    Eigen::Isometry3f bar = Eigen::Isometry3f::Identity();
+    bar.translate(Eigen::Vector3f(gx, 0.0F, 1.1F));
+    draw_mesh(bg, cam, make_box(0.1F, 2.0F * gy + 0.1F, 0.1F), bar, white, light, kIdClutter,
+              scratch);
   }
-  auto outside_point = [&](double margin) {
-    // A random point on the carpet border strip or the hall floor beyond it.
-    for (int i = 0; i < 100; ++i) {
-      const double x = (u(rng) - 0.5) * 2 * (hx - 0.4), y = (u(rng) - 0.5) * 2 * (hy - 0.4);
-      if (std::abs(x) > fl + margin || std::abs(y) > fw + margin) return Eigen::Vector2d(x, y);
-    }
-    return Eigen::Vector2d(hx - 0.5, 0.0);
-  };
-  for (int i = 0; i < S.tables; ++i) {
-    const Eigen::Vector2d p = outside_point(0.8);
+}
+
+namespace {
+/// A random point on the carpet border strip or the hall floor beyond it, `margin` m
+/// off the field.
+Eigen::Vector2d outside_point(const HallLayout& H, double margin, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 100; ++i) {
+    const double x = (u(rng) - 0.5) * 2 * (H.hx - 0.4), y = (u(rng) - 0.5) * 2 * (H.hy - 0.4);
+    if (std::abs(x) > H.fl + margin || std::abs(y) > H.fw + margin) return Eigen::Vector2d(x, y);
+  }
+  return Eigen::Vector2d(H.hx - 0.5, 0.0);
+}
+}  // namespace
+
+void World::Impl::draw_tables(const HallLayout& hall, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < sc.scene.tables; ++i) {
+    const Eigen::Vector2d p = outside_point(hall, 0.8, rng);
     const double yaw = u(rng) * kPi;
     const Eigen::Vector3f top_col(static_cast<float>(0.4 + 0.4 * u(rng)),
                                   static_cast<float>(0.3 + 0.3 * u(rng)), 0.2F);
@@ -579,14 +697,22 @@ void World::Impl::build_background() {
                               static_cast<float>(u(rng))),
               light, kIdClutter, scratch);
   }
-  for (int i = 0; i < S.people; ++i) {
-    const Eigen::Vector2d p = outside_point(0.5);
+}
+
+void World::Impl::draw_people(const HallLayout& hall, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < sc.scene.people; ++i) {
+    const Eigen::Vector2d p = outside_point(hall, 0.5, rng);
     const HumanLook look = random_look(rng);
     const double yaw = std::atan2(-p.y(), -p.x()) + (u(rng) - 0.5);
     draw_human(bg, cam, look, p.x(), p.y(), yaw, 0.0, 0.0, light, kIdClutter, scratch);
   }
+}
+
+void World::Impl::draw_boxes(const HallLayout& hall, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 4; ++i) {  // boxes, bags, a bench
-    const Eigen::Vector2d p = outside_point(0.6);
+    const Eigen::Vector2d p = outside_point(hall, 0.6, rng);
     Eigen::Isometry3f tf = Eigen::Isometry3f::Identity();
     const auto sz = static_cast<float>(0.2 + 0.5 * u(rng));
     tf.translate(Eigen::Vector3f(static_cast<float>(p.x()), static_cast<float>(p.y()), sz / 2));
@@ -596,11 +722,6 @@ void World::Impl::build_background() {
                               static_cast<float>(u(rng))),
               light, kIdClutter, scratch);
   }
-  // Static clutter occludes through the depth buffer; the ID buffer holds only
-  // dynamic objects. Remember where clutter is, to know which robots it may hide.
-  bg.id.setTo(kIdNone);
-  cv::Mat1b clutter = (bg.depth < depth_before) / 255;
-  cv::integral(clutter, clutter_integral, CV_32S);
 }
 
 namespace {
@@ -769,68 +890,82 @@ World::World(const Scenario& scenario, std::uint64_t seed, const WorldOptions& o
   I.sun_phase = u(rng) * kTwoPi;
   I.light_phase = u(rng) * kTwoPi;
   I.temp_phase = u(rng) * kTwoPi;
+  I.init_noise();
+  I.fx_rng.seed(derive_seed(seed, 14, 0));
+  I.init_vignette();
+  I.init_robots();
+  I.init_referee();
+  I.init_ball();
+}
+
+void World::Impl::init_noise() {
   // Sensor noise tiles (a positive and a negative part), larger than the image
   // so that each frame reads them at a random offset.
-  const int w = I.cam.intrinsics().width_px, h = I.cam.intrinsics().height_px;
-  if (scenario.effects.noise_sigma > 0) {
-    cv::Mat noise(h + 64, w + 64, CV_32FC3);
-    cv::RNG cvrng(derive_seed(seed, 13, 0));
-    cvrng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0),
-               cv::Scalar::all(scenario.effects.noise_sigma));
-    cv::Mat pos, neg;
-    cv::max(noise, 0.0, pos);
-    cv::max(-noise, 0.0, neg);
-    pos.convertTo(I.noise_pos, CV_8UC3);
-    neg.convertTo(I.noise_neg, CV_8UC3);
-  }
-  I.fx_rng.seed(derive_seed(seed, 14, 0));
-  if (scenario.effects.vignetting > 0) {
-    I.vignette.create(h, w);
-    const double r0 = std::hypot(w / 2.0, h / 2.0);
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const double r = std::hypot(x - w / 2.0, y - h / 2.0) / r0;
-        const auto g = static_cast<std::uint8_t>(
-            std::lround(255.0 * (1.0 - scenario.effects.vignetting * r * r)));
-        I.vignette(y, x) = cv::Vec3b(g, g, g);
-      }
+  if (sc.effects.noise_sigma <= 0) return;
+  const int w = cam.intrinsics().width_px, h = cam.intrinsics().height_px;
+  cv::Mat noise(h + 64, w + 64, CV_32FC3);
+  cv::RNG cvrng(derive_seed(seed, 13, 0));
+  cvrng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(sc.effects.noise_sigma));
+  cv::Mat pos, neg;
+  cv::max(noise, 0.0, pos);
+  cv::max(-noise, 0.0, neg);
+  pos.convertTo(noise_pos, CV_8UC3);
+  neg.convertTo(noise_neg, CV_8UC3);
+}
+
+void World::Impl::init_vignette() {
+  if (sc.effects.vignetting <= 0) return;
+  const int w = cam.intrinsics().width_px, h = cam.intrinsics().height_px;
+  vignette.create(h, w);
+  const double r0 = std::hypot(w / 2.0, h / 2.0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const double r = std::hypot(x - w / 2.0, y - h / 2.0) / r0;
+      const auto g =
+          static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - sc.effects.vignetting * r * r)));
+      vignette(y, x) = cv::Vec3b(g, g, g);
     }
   }
-  for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
-    const RobotConfig& rc = scenario.robots[i];
-    I.robots.push_back(RobotSlot{
+}
+
+void World::Impl::init_robots() {
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    const RobotConfig& rc = sc.robots[i];
+    robots.push_back(RobotSlot{
         RobotBehaviour(rc, derive_seed(seed, 1, i)),
-        HeadingChannel(rc.id, scenario.network, derive_seed(seed, 2, i), options.start_ns),
-        RobotState{}});
-    I.robots.back().prev = I.robots.back().behaviour.state();
+        HeadingChannel(rc.id, sc.network, derive_seed(seed, 2, i), opt.start_ns), RobotState{}});
+    robots.back().prev = robots.back().behaviour.state();
   }
-  I.robot_proj.resize(scenario.robots.size());
-  I.canvases.resize(scenario.robots.size());
-  I.shadow_extent.resize(scenario.robots.size());
-  I.referee.cfg = &I.sc.scene.referee;
-  I.referee_look.shirt = Eigen::Vector3f(0.05F, 0.05F, 0.05F);
-  I.referee_look.shirt2 = Eigen::Vector3f(0.9F, 0.8F, 0.1F);
-  I.referee_look.trousers = Eigen::Vector3f(0.05F, 0.05F, 0.06F);
-  I.referee_look.skin = Eigen::Vector3f(0.8F, 0.6F, 0.45F);
-  I.referee_look.hair = Eigen::Vector3f(0.15F, 0.1F, 0.05F);
-  I.referee_look.shoes = Eigen::Vector3f(0.9F, 0.9F, 0.9F);
-  std::mt19937_64 brng(derive_seed(seed, 15, 0));
-  {
-    const SceneConfig& S = scenario.scene;
-    BallMotionConfig b;
-    b.x_m = S.ball_x_m;
-    b.y_m = S.ball_y_m;
-    b.vx_mps = S.ball_vx_mps;
-    b.vy_mps = S.ball_vy_mps;
-    b.friction_mps2 = S.ball_friction_mps2;
-    b.kicks = S.ball_kicks;
-    b.half_length_m = S.field_length_m / 2 + S.border_m;
-    b.half_width_m = S.field_width_m / 2 + S.border_m;
-    I.ball_motion = BallMotion(b);
-  }
-  for (std::size_t t = 0; t < I.ball.triangles.size(); ++t) {
-    I.ball_colors.push_back((t / 2 + t / 27) % 5 == 0 ? Eigen::Vector3f(0.08F, 0.08F, 0.08F)
-                                                      : Eigen::Vector3f(0.95F, 0.95F, 0.95F));
+  robot_proj.resize(sc.robots.size());
+  canvases.resize(sc.robots.size());
+  shadow_extent.resize(sc.robots.size());
+}
+
+void World::Impl::init_referee() {
+  referee.cfg = &sc.scene.referee;
+  referee_look.shirt = Eigen::Vector3f(0.05F, 0.05F, 0.05F);
+  referee_look.shirt2 = Eigen::Vector3f(0.9F, 0.8F, 0.1F);
+  referee_look.trousers = Eigen::Vector3f(0.05F, 0.05F, 0.06F);
+  referee_look.skin = Eigen::Vector3f(0.8F, 0.6F, 0.45F);
+  referee_look.hair = Eigen::Vector3f(0.15F, 0.1F, 0.05F);
+  referee_look.shoes = Eigen::Vector3f(0.9F, 0.9F, 0.9F);
+}
+
+void World::Impl::init_ball() {
+  const SceneConfig& S = sc.scene;
+  BallMotionConfig b;
+  b.x_m = S.ball_x_m;
+  b.y_m = S.ball_y_m;
+  b.vx_mps = S.ball_vx_mps;
+  b.vy_mps = S.ball_vy_mps;
+  b.friction_mps2 = S.ball_friction_mps2;
+  b.kicks = S.ball_kicks;
+  b.half_length_m = S.field_length_m / 2 + S.border_m;
+  b.half_width_m = S.field_width_m / 2 + S.border_m;
+  ball_motion = BallMotion(b);
+  for (std::size_t t = 0; t < ball.triangles.size(); ++t) {
+    ball_colors.push_back((t / 2 + t / 27) % 5 == 0 ? Eigen::Vector3f(0.08F, 0.08F, 0.08F)
+                                                    : Eigen::Vector3f(0.95F, 0.95F, 0.95F));
   }
 }
 
@@ -850,197 +985,225 @@ const Scenario& World::scenario() const { return impl_->sc; }
 SimFrame World::step() { return impl_->advance(true); }
 SimFrame World::skip() { return impl_->advance(false); }
 
+namespace {
+/// Ground truth of robot `id` from the ID buffer, searched in `tr.box` (its canvas): the
+/// visible pixel count and fraction, the tight box and the mean of its lowest row.
+void read_truth(const cv::Mat& id_buffer, std::uint8_t id, SimRobotTruth& tr) {
+  const cv::Rect region = tr.box;
+  tr.box = cv::Rect();
+  int n = 0, x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;
+  long foot_sum = 0;
+  int foot_n = 0;
+  for (int y = region.y; y < region.y + region.height; ++y) {
+    const std::uint8_t* row = id_buffer.ptr<std::uint8_t>(y);
+    for (int x = region.x; x < region.x + region.width; ++x) {
+      if (row[x] != id) continue;
+      ++n;
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+      y0 = std::min(y0, y);
+      if (y > y1) {
+        y1 = y;
+        foot_sum = 0;
+        foot_n = 0;
+      }
+      if (y == y1) {
+        foot_sum += x;
+        ++foot_n;
+      }
+    }
+  }
+  tr.visible_px = n;
+  if (tr.alone_px < 0) tr.alone_px = n;  // nothing could hide it
+  if (n > 0 && tr.alone_px > 0) {
+    tr.visible_fraction = std::min(1.0, static_cast<double>(n) / tr.alone_px);
+    tr.box = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+    tr.foot_px = cv::Point2f(static_cast<float>(foot_sum) / static_cast<float>(foot_n),
+                             static_cast<float>(y1));
+  }
+}
+
+/// A line kernel `len` px long at angle `a` rad, summing to 1 (camera shake).
+cv::Mat motion_blur_kernel(int len, double a) {
+  const int ks = len | 1;
+  cv::Mat kernel = cv::Mat::zeros(ks, ks, CV_32F);
+  for (int i = 0; i < len; ++i) {
+    const double s = i - (len - 1) / 2.0;
+    const int kx = std::clamp(static_cast<int>(std::lround(ks / 2 + s * std::cos(a))), 0, ks - 1);
+    const int ky = std::clamp(static_cast<int>(std::lround(ks / 2 + s * std::sin(a))), 0, ks - 1);
+    kernel.at<float>(ky, kx) += 1.0F;
+  }
+  kernel /= cv::sum(kernel)[0];
+  return kernel;
+}
+}  // namespace
+
 SimFrame World::Impl::advance(bool render) {
-  Impl& I = *this;
   SimFrame f;
-  f.index = I.frame;
-  const double t = I.frame * I.dt;
-  f.stamp_ns = I.opt.start_ns + from_seconds(t);
-  if (I.sc.camera_motion.enabled) {  // a moving observer: new pose, background re-rendered
-    const ObserverPose p = observer_at(I.sc.observer, I.sc.camera_motion, t);
-    const ObserverPose& c = I.cam.pose();
-    if (p.x_m != c.x_m || p.y_m != c.y_m || p.heading_rad != c.heading_rad ||
-        p.cam_height_m != c.cam_height_m || p.cam_pitch_rad != c.cam_pitch_rad ||
-        p.cam_roll_rad != c.cam_roll_rad) {
-      I.cam = SimCamera(I.cam.intrinsics(), p);
-      I.bg_stale = true;
+  f.index = frame;
+  const double t = frame * dt;
+  f.stamp_ns = opt.start_ns + from_seconds(t);
+  move_camera(t);
+  f.observer = cam.pose();
+  const TimeNs prev_ns =
+      frame == 0 ? opt.start_ns - from_seconds(dt) : opt.start_ns + from_seconds((frame - 1) * dt);
+  step_world(t);
+  if (render) {
+    compose_background(t);
+    draw_ball();
+    render_robots(f);
+    if (referee.present) {
+      draw_shadow(target, cam, referee.x, referee.y, referee.yaw, 0.45, 0.4, 0.4F);
+      draw_human(target, cam, referee_look, referee.x, referee.y, referee.yaw, referee.phase,
+                 referee.walk, light, kIdReferee, scratch);
     }
+    for (std::size_t i = 0; i < f.robots.size(); ++i)
+      read_truth(target.id, static_cast<std::uint8_t>(i + 1), f.robots[i]);
+    // Camera: light level and colour, optics blur, shake blur, noise, JPEG.
+    cv::Mat img = target.color;
+    apply_light(img, t);
+    if (opt.effects) apply_effects(img);
+    f.bgr = img;
+    if (opt.keep_id_buffer) f.id = target.id.clone();
   }
-  f.observer = I.cam.pose();
-  const TimeNs prev_ns = I.frame == 0 ? I.opt.start_ns - from_seconds(I.dt)
-                                      : I.opt.start_ns + from_seconds((I.frame - 1) * I.dt);
+  // Heading broadcasts sent during (prev, now].
+  broadcast(prev_ns, f.stamp_ns, f.headings);
+  ++frame;
+  return f;
+}
+
+void World::Impl::move_camera(double t) {
+  if (!sc.camera_motion.enabled) return;  // a moving observer: new pose, background re-rendered
+  const ObserverPose p = observer_at(sc.observer, sc.camera_motion, t);
+  const ObserverPose& c = cam.pose();
+  if (p.x_m != c.x_m || p.y_m != c.y_m || p.heading_rad != c.heading_rad ||
+      p.cam_height_m != c.cam_height_m || p.cam_pitch_rad != c.cam_pitch_rad ||
+      p.cam_roll_rad != c.cam_roll_rad) {
+    cam = SimCamera(cam.intrinsics(), p);
+    bg_stale = true;
+  }
+}
+
+void World::Impl::step_world(double t) {
   // Advance the world to time t (frame 0 shows the initial state).
-  if (I.frame > 0) {
-    for (auto& r : I.robots) {
+  if (frame > 0) {
+    for (auto& r : robots) {
       r.prev = r.behaviour.state();
-      r.behaviour.step(I.dt);
+      r.behaviour.step(dt);
     }
-    I.ball_motion.step((I.frame - 1) * I.dt, I.dt);
+    ball_motion.step((frame - 1) * dt, dt);
   }
-  I.referee.update(t);
-  if (!render) {
-    I.broadcast(prev_ns, f.stamp_ns, f.headings);
-    ++I.frame;
-    return f;
-  }
-  const LightingConfig& L = I.sc.lighting;
-  if (I.bg_stale) {
-    I.build_background();
-    I.bg_stale = false;
+  referee.update(t);
+}
+
+void World::Impl::compose_background(double t) {
+  const LightingConfig& L = sc.lighting;
+  if (bg_stale) {
+    build_background();
+    bg_stale = false;
   }
   // Background with the sun patches of this instant.
-  I.bg.depth.copyTo(I.target.depth);
-  I.bg.id.copyTo(I.target.id);
-  I.target.color = cv::Mat3b();  // a fresh buffer: it becomes the frame's image
+  bg.depth.copyTo(target.depth);
+  bg.id.copyTo(target.id);
+  target.color = cv::Mat3b();  // a fresh buffer: it becomes the frame's image
   if (L.sun_patches > 0) {
-    const double s = 0.5 + 0.5 * std::sin(kTwoPi * t / L.sun_variation_period_s + I.sun_phase);
-    cv::addWeighted(I.bg.color, 1.0, I.sun_add, s, 0.0, I.target.color);
+    const double s = 0.5 + 0.5 * std::sin(kTwoPi * t / L.sun_variation_period_s + sun_phase);
+    cv::addWeighted(bg.color, 1.0, sun_add, s, 0.0, target.color);
   } else {
-    I.bg.color.copyTo(I.target.color);
+    bg.color.copyTo(target.color);
   }
+}
+
+void World::Impl::draw_ball() {
   // Ball, referee, robots (shadows go down before the bodies).
-  const BallState& ball = I.ball_motion.state();  // the start position unless it rolls
-  if (I.sc.scene.ball) {
-    draw_shadow(I.target, I.cam, ball.x_m, ball.y_m, 0.0, 0.12, 0.12, 0.4F);
-    Eigen::Isometry3f tf = Eigen::Isometry3f::Identity();
-    tf.translate(
-        Eigen::Vector3f(static_cast<float>(ball.x_m), static_cast<float>(ball.y_m), 0.08F));
-    if (I.ball_motion.animated()) tf.rotate(ball.orientation);
-    draw_mesh(I.target, I.cam, I.ball, tf, Eigen::Vector3f::Ones(), I.light, kIdBall, I.scratch,
-              &I.ball_colors);
+  if (!sc.scene.ball) return;
+  const BallState& b = ball_motion.state();  // the start position unless it rolls
+  draw_shadow(target, cam, b.x_m, b.y_m, 0.0, 0.12, 0.12, 0.4F);
+  Eigen::Isometry3f tf = Eigen::Isometry3f::Identity();
+  tf.translate(Eigen::Vector3f(static_cast<float>(b.x_m), static_cast<float>(b.y_m), 0.08F));
+  if (ball_motion.animated()) tf.rotate(b.orientation);
+  draw_mesh(target, cam, ball, tf, Eigen::Vector3f::Ones(), light, kIdBall, scratch, &ball_colors);
+}
+
+std::vector<cv::Rect> World::Impl::occluder_boxes() const {
+  std::vector<cv::Rect> occluders;
+  if (referee.present) {
+    const auto rx = static_cast<float>(referee.x), ry = static_cast<float>(referee.y);
+    occluders.push_back(
+        project_box(cam, {rx - 0.45F, ry - 0.45F, 0.0F}, {rx + 0.45F, ry + 0.45F, 1.95F}));
   }
-  f.robots.resize(I.robots.size());
-  for (std::size_t i = 0; i < I.robots.size(); ++i) I.pose_robot(i, I.robots[i].behaviour.state());
+  if (sc.scene.ball) {
+    const BallState& b = ball_motion.state();
+    const auto bx = static_cast<float>(b.x_m), by = static_cast<float>(b.y_m);
+    occluders.push_back(
+        project_box(cam, {bx - 0.09F, by - 0.09F, 0.0F}, {bx + 0.09F, by + 0.09F, 0.17F}));
+  }
+  return occluders;
+}
+
+void World::Impl::render_robots(SimFrame& f) {
+  f.robots.resize(robots.size());
+  for (std::size_t i = 0; i < robots.size(); ++i) pose_robot(i, robots[i].behaviour.state());
   // Which robots can be hidden (by each other, the referee, the ball, clutter or
   // the image border)? Only those need their unoccluded mask rendered.
-  std::vector<cv::Rect> occluders;
-  if (I.referee.present) {
-    const auto rx = static_cast<float>(I.referee.x), ry = static_cast<float>(I.referee.y);
-    occluders.push_back(
-        project_box(I.cam, {rx - 0.45F, ry - 0.45F, 0.0F}, {rx + 0.45F, ry + 0.45F, 1.95F}));
-  }
-  if (I.sc.scene.ball) {
-    const auto bx = static_cast<float>(ball.x_m), by = static_cast<float>(ball.y_m);
-    occluders.push_back(
-        project_box(I.cam, {bx - 0.09F, by - 0.09F, 0.0F}, {bx + 0.09F, by + 0.09F, 0.17F}));
-  }
-  const cv::Rect image(0, 0, I.cam.intrinsics().width_px, I.cam.intrinsics().height_px);
-  for (std::size_t i = 0; i < I.robots.size(); ++i) {
-    const cv::Rect c = I.canvases[i];
-    bool need = (c & image) != c || I.touches_clutter(c);
+  const std::vector<cv::Rect> occluders = occluder_boxes();
+  const cv::Rect image(0, 0, cam.intrinsics().width_px, cam.intrinsics().height_px);
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const cv::Rect c = canvases[i];
+    bool need = (c & image) != c || touches_clutter(c);
     for (const cv::Rect& o : occluders) need = need || (c & o).area() > 0;
-    for (std::size_t j = 0; j < I.robots.size(); ++j)
-      need = need || (j != i && (c & I.canvases[j]).area() > 0);
-    f.robots[i].robot_id = I.robots[i].behaviour.config().id;
-    I.render_robot(i, I.robots[i].behaviour.state(), need, f.robots[i]);
+    for (std::size_t j = 0; j < robots.size(); ++j)
+      need = need || (j != i && (c & canvases[j]).area() > 0);
+    f.robots[i].robot_id = robots[i].behaviour.config().id;
+    render_robot(i, robots[i].behaviour.state(), need, f.robots[i]);
   }
-  if (I.referee.present) {
-    draw_shadow(I.target, I.cam, I.referee.x, I.referee.y, I.referee.yaw, 0.45, 0.4, 0.4F);
-    draw_human(I.target, I.cam, I.referee_look, I.referee.x, I.referee.y, I.referee.yaw,
-               I.referee.phase, I.referee.walk, I.light, kIdReferee, I.scratch);
-  }
-  // Ground truth from the ID buffer.
-  for (std::size_t i = 0; i < f.robots.size(); ++i) {
-    SimRobotTruth& tr = f.robots[i];
-    const cv::Rect region = tr.box;
-    tr.box = cv::Rect();
-    const auto id = static_cast<std::uint8_t>(i + 1);
-    int n = 0, x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;
-    long foot_sum = 0;
-    int foot_n = 0;
-    for (int y = region.y; y < region.y + region.height; ++y) {
-      const std::uint8_t* row = I.target.id.ptr<std::uint8_t>(y);
-      for (int x = region.x; x < region.x + region.width; ++x) {
-        if (row[x] != id) continue;
-        ++n;
-        x0 = std::min(x0, x);
-        x1 = std::max(x1, x);
-        y0 = std::min(y0, y);
-        if (y > y1) {
-          y1 = y;
-          foot_sum = 0;
-          foot_n = 0;
-        }
-        if (y == y1) {
-          foot_sum += x;
-          ++foot_n;
-        }
-      }
-    }
-    tr.visible_px = n;
-    if (tr.alone_px < 0) tr.alone_px = n;  // nothing could hide it
-    if (n > 0 && tr.alone_px > 0) {
-      tr.visible_fraction = std::min(1.0, static_cast<double>(n) / tr.alone_px);
-      tr.box = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-      tr.foot_px = cv::Point2f(static_cast<float>(foot_sum) / static_cast<float>(foot_n),
-                               static_cast<float>(y1));
+}
+
+void World::Impl::apply_light(cv::Mat& img, double t) const {
+  const LightingConfig& L = sc.lighting;
+  double gain =
+      L.intensity * sc.effects.exposure_gain *
+      (1.0 + L.intensity_variation * std::sin(kTwoPi * t / L.variation_period_s + light_phase)) *
+      (1.0 + L.flicker_amplitude * std::sin(kTwoPi * L.flicker_hz * t));
+  const double temp =
+      L.color_temperature_k + L.color_temperature_variation_k *
+                                  std::sin(kTwoPi * t / (1.7 * L.variation_period_s) + temp_phase);
+  const double w = std::clamp((5500.0 - temp) / 3000.0, -1.0, 1.0);  // + = warm
+  const std::array<double, 3> ch{gain * (1.0 - 0.22 * w), gain * (1.0 - 0.03 * w),
+                                 gain * (1.0 + 0.2 * w)};
+  if (!(std::abs(ch[0] - 1) + std::abs(ch[1] - 1) + std::abs(ch[2] - 1) > 1e-3)) return;
+  cv::Mat lut(1, 256, CV_8UC3);
+  for (int i = 0; i < 256; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      lut.at<cv::Vec3b>(0, i)[c] =
+          cv::saturate_cast<std::uint8_t>(i * ch[static_cast<std::size_t>(c)]);
     }
   }
-  // Camera: light level and colour, optics blur, shake blur, noise, JPEG.
-  cv::Mat img = I.target.color;
-  {
-    double gain = L.intensity * I.sc.effects.exposure_gain *
-                  (1.0 + L.intensity_variation *
-                             std::sin(kTwoPi * t / L.variation_period_s + I.light_phase)) *
-                  (1.0 + L.flicker_amplitude * std::sin(kTwoPi * L.flicker_hz * t));
-    const double temp = L.color_temperature_k +
-                        L.color_temperature_variation_k *
-                            std::sin(kTwoPi * t / (1.7 * L.variation_period_s) + I.temp_phase);
-    const double w = std::clamp((5500.0 - temp) / 3000.0, -1.0, 1.0);  // + = warm
-    const std::array<double, 3> ch{gain * (1.0 - 0.22 * w), gain * (1.0 - 0.03 * w),
-                                   gain * (1.0 + 0.2 * w)};
-    if (std::abs(ch[0] - 1) + std::abs(ch[1] - 1) + std::abs(ch[2] - 1) > 1e-3) {
-      cv::Mat lut(1, 256, CV_8UC3);
-      for (int i = 0; i < 256; ++i) {
-        for (int c = 0; c < 3; ++c) {
-          lut.at<cv::Vec3b>(0, i)[c] =
-              cv::saturate_cast<std::uint8_t>(i * ch[static_cast<std::size_t>(c)]);
-        }
-      }
-      cv::LUT(img, lut, img);
-    }
+  cv::LUT(img, lut, img);
+}
+
+void World::Impl::apply_effects(cv::Mat& img) {
+  const EffectsConfig& E = sc.effects;
+  if (!vignette.empty()) cv::multiply(img, vignette, img, 1.0 / 255.0);
+  if (E.blur_sigma_px > 0.05) cv::GaussianBlur(img, img, cv::Size(0, 0), E.blur_sigma_px);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double r_blur = u(fx_rng), r_len = u(fx_rng), r_ang = u(fx_rng);
+  if (r_blur < E.motion_blur_prob) {
+    const int len =
+        std::max(2, static_cast<int>(std::lround(E.motion_blur_px * (0.3 + 0.7 * r_len))));
+    cv::filter2D(img, img, -1, motion_blur_kernel(len, r_ang * kPi));
   }
-  if (I.opt.effects) {
-    const EffectsConfig& E = I.sc.effects;
-    if (!I.vignette.empty()) cv::multiply(img, I.vignette, img, 1.0 / 255.0);
-    if (E.blur_sigma_px > 0.05) cv::GaussianBlur(img, img, cv::Size(0, 0), E.blur_sigma_px);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    const double r_blur = u(I.fx_rng), r_len = u(I.fx_rng), r_ang = u(I.fx_rng);
-    if (r_blur < E.motion_blur_prob) {
-      const int len =
-          std::max(2, static_cast<int>(std::lround(E.motion_blur_px * (0.3 + 0.7 * r_len))));
-      const int ks = len | 1;
-      cv::Mat kernel = cv::Mat::zeros(ks, ks, CV_32F);
-      const double a = r_ang * kPi;
-      for (int i = 0; i < len; ++i) {
-        const double s = i - (len - 1) / 2.0;
-        const int kx =
-            std::clamp(static_cast<int>(std::lround(ks / 2 + s * std::cos(a))), 0, ks - 1);
-        const int ky =
-            std::clamp(static_cast<int>(std::lround(ks / 2 + s * std::sin(a))), 0, ks - 1);
-        kernel.at<float>(ky, kx) += 1.0F;
-      }
-      kernel /= cv::sum(kernel)[0];
-      cv::filter2D(img, img, -1, kernel);
-    }
-    if (!I.noise_pos.empty()) {
-      const int ox = static_cast<int>(u(I.fx_rng) * 63), oy = static_cast<int>(u(I.fx_rng) * 63);
-      const cv::Rect roi(ox, oy, img.cols, img.rows);
-      cv::add(img, I.noise_pos(roi), img);
-      cv::subtract(img, I.noise_neg(roi), img);
-    }
-    if (E.jpeg_quality > 0) {
-      std::vector<std::uint8_t> buf;
-      cv::imencode(".jpg", img, buf, {cv::IMWRITE_JPEG_QUALITY, E.jpeg_quality});
-      img = cv::imdecode(buf, cv::IMREAD_COLOR);
-    }
+  if (!noise_pos.empty()) {
+    const int ox = static_cast<int>(u(fx_rng) * 63), oy = static_cast<int>(u(fx_rng) * 63);
+    const cv::Rect roi(ox, oy, img.cols, img.rows);
+    cv::add(img, noise_pos(roi), img);
+    cv::subtract(img, noise_neg(roi), img);
   }
-  f.bgr = img;
-  if (I.opt.keep_id_buffer) f.id = I.target.id.clone();
-  // Heading broadcasts sent during (prev, now].
-  I.broadcast(prev_ns, f.stamp_ns, f.headings);
-  ++I.frame;
-  return f;
+  if (E.jpeg_quality > 0) {
+    std::vector<std::uint8_t> buf;
+    cv::imencode(".jpg", img, buf, {cv::IMWRITE_JPEG_QUALITY, E.jpeg_quality});
+    img = cv::imdecode(buf, cv::IMREAD_COLOR);
+  }
 }
 
 }  // namespace twinsight::sim
