@@ -170,7 +170,8 @@ if(blackbox_tests)
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES LABELS blackbox)
 endif()
 
-add_test(NAME scripts.long_functions COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/long_functions_test.py)
+add_test(NAME scripts.long_functions
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/long_functions_test.py)
 
 if(TWINSIGHT_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -185,60 +185,24 @@ class Daemon {
     recorder_ = recorder.get();
     // Heading input: bound only when the team is configured (only configured
     // senders are accepted, so with none there is nothing to receive).
-    std::unique_ptr<net::HeadingReceiver> receiver;
-    if (!cfg->heading_receiver.robots.empty()) {
-      receiver = std::make_unique<net::HeadingReceiver>(io_, cfg->heading_receiver);
-      if (recorder) tap_datagrams(*receiver, *recorder);
-      receiver->start();
-      spdlog::info("heading receiver on {}:{} for {} robots", cfg->heading_receiver.bind_address,
-                   receiver->local_endpoint().port(), cfg->heading_receiver.robots.size());
-    }
+    std::unique_ptr<net::HeadingReceiver> receiver = start_receiver(*cfg, recorder.get());
     receiver_ = receiver.get();
     // Observer state (observer.mode state): a walking robot's heading, head and field pose.
     const ObserverInputs observer = start_observer(*cfg, receiver.get());
     // Pose output: the team key must be private to us (refused otherwise).
     std::unique_ptr<pose::PoseSender> sender;
-    if (cfg->pose_output.enabled) {
-      sender = std::make_unique<pose::PoseSender>(io_, cfg->pose_output,
-                                                  pose::load_team_key(cfg->pose_output.key_file));
-      if (const Status st = sender->open(); !st.is_ok()) {
-        spdlog::error("pose_output: {}", st.message);
-        return 2;
-      }
-      spdlog::info("pose output to {}:{} via {}", cfg->pose_output.group, cfg->pose_output.port,
-                   cfg->pose_output.interface_address);
-    }
+    if (!start_sender(*cfg, sender)) return 2;
     sender_ = sender.get();
 
     // Live view (off by default): an HTTP server on its own thread.
     std::unique_ptr<liveview::LiveViewServer> view;
-    if (cfg->live_view.enabled) {
-      view = std::make_unique<liveview::LiveViewServer>(cfg->live_view,
-                                                        cfg->camera.observer_heading_rad);
-      if (const Status st = view->start(); !st.is_ok()) {
-        spdlog::error("{}", st.message);
-        return 2;
-      }
-      log_live_view_access(*view);
-    }
+    if (!start_live_view(*cfg, view)) return 2;
     live_view_ = view.get();
 
     Pipeline pipeline(cfg, handover_.generation());
     add_default_stages(pipeline, *cfg, receiver.get(), observer.store.get());
     if (view) pipeline.add_stage(make_live_view_stage(*view));
-    pose::PoseSender* out = sender.get();
-    pipeline.set_output([this, out](const FrameResult& result) {
-      robot_board_.publish(result.out.robots);
-      if (out == nullptr) {
-        record_latency(result.captured_ns, monotonic_now());  // output off: the pipeline's end
-        return;
-      }
-      if (out->send(pipeline::build_pose_packet(result.out, result.observer.observer)) ==
-          pose::SendResult::kQueued) {
-        packets_out_.fetch_add(1, std::memory_order_relaxed);
-        record_latency(result.captured_ns, 0);  // stamped once the datagram is on the socket
-      }
-    });
+    set_pose_output(pipeline, sender.get());
     pipeline_ = &pipeline;
 
     capture.start();
@@ -246,15 +210,7 @@ class Daemon {
 
     start_ = last_ = sample_totals();
     schedule_status();
-    if (opt_.run_for_s > 0.0) {
-      run_for_timer_.expires_after(std::chrono::duration_cast<asio::steady_timer::duration>(
-          std::chrono::duration<double>(opt_.run_for_s)));
-      run_for_timer_.async_wait([this](const boost::system::error_code& ec) {
-        if (ec) return;
-        spdlog::info("--run-for-s {} elapsed, stopping", opt_.run_for_s);
-        stop(0);
-      });
-    }
+    if (opt_.run_for_s > 0.0) arm_run_for();
     notify("READY=1\nSTATUS=streaming from " + capture.describe());
     start_watchdog();
     spdlog::info("ready: {} -> queue({}) -> pipeline ({} stages)", capture.describe(),
@@ -276,12 +232,7 @@ class Daemon {
     if (view) view->stop();
     live_view_ = nullptr;
     sender_ = nullptr;
-    spdlog::info(
-        "stopped: {} frames captured, {} processed, {} dropped, {} source failures, "
-        "{} skipped by the source (seq gaps; {} seq restarts)",
-        capture.frames(), pipeline.stats().frames.load(), queue.dropped(),
-        capture.read_failures() + capture.open_failures(), capture.seq_gaps(),
-        capture.seq_restarts());
+    log_stopped(capture, pipeline, queue);
     finish_latency();
     capture_ = nullptr;
     pipeline_ = nullptr;
@@ -290,6 +241,88 @@ class Daemon {
   }
 
  private:
+  // Heading input: bound only when the team is configured (only configured
+  // senders are accepted, so with none there is nothing to receive).
+  std::unique_ptr<net::HeadingReceiver> start_receiver(const AppConfig& cfg,
+                                                       record::Recorder* recorder) {
+    std::unique_ptr<net::HeadingReceiver> receiver;
+    if (cfg.heading_receiver.robots.empty()) return receiver;
+    receiver = std::make_unique<net::HeadingReceiver>(io_, cfg.heading_receiver);
+    if (recorder != nullptr) tap_datagrams(*receiver, *recorder);
+    receiver->start();
+    spdlog::info("heading receiver on {}:{} for {} robots", cfg.heading_receiver.bind_address,
+                 receiver->local_endpoint().port(), cfg.heading_receiver.robots.size());
+    return receiver;
+  }
+
+  // Pose output: the team key must be private to us (refused otherwise). False (logged)
+  // when the sender cannot open.
+  bool start_sender(const AppConfig& cfg, std::unique_ptr<pose::PoseSender>& sender) {
+    if (!cfg.pose_output.enabled) return true;
+    sender = std::make_unique<pose::PoseSender>(io_, cfg.pose_output,
+                                                pose::load_team_key(cfg.pose_output.key_file));
+    if (const Status st = sender->open(); !st.is_ok()) {
+      spdlog::error("pose_output: {}", st.message);
+      return false;
+    }
+    spdlog::info("pose output to {}:{} via {}", cfg.pose_output.group, cfg.pose_output.port,
+                 cfg.pose_output.interface_address);
+    return true;
+  }
+
+  // Live view (off by default): an HTTP server on its own thread. False (logged) when it
+  // cannot start.
+  static bool start_live_view(const AppConfig& cfg,
+                              std::unique_ptr<liveview::LiveViewServer>& view) {
+    if (!cfg.live_view.enabled) return true;
+    view =
+        std::make_unique<liveview::LiveViewServer>(cfg.live_view, cfg.camera.observer_heading_rad);
+    if (const Status st = view->start(); !st.is_ok()) {
+      spdlog::error("{}", st.message);
+      return false;
+    }
+    log_live_view_access(*view);
+    return true;
+  }
+
+  // Each result goes to the robot board, then as a pose packet to `out` (none: the
+  // latency is stamped at the pipeline's end). Runs on the pipeline thread.
+  void set_pose_output(Pipeline& pipeline, pose::PoseSender* out) {
+    pipeline.set_output([this, out](const FrameResult& result) {
+      robot_board_.publish(result.out.robots);
+      if (out == nullptr) {
+        record_latency(result.captured_ns, monotonic_now());  // output off: the pipeline's end
+        return;
+      }
+      if (out->send(pipeline::build_pose_packet(result.out, result.observer.observer)) ==
+          pose::SendResult::kQueued) {
+        packets_out_.fetch_add(1, std::memory_order_relaxed);
+        record_latency(result.captured_ns, 0);  // stamped once the datagram is on the socket
+      }
+    });
+  }
+
+  static void log_stopped(const io::CaptureThread& capture, const Pipeline& pipeline,
+                          const io::SpscQueue<Frame>& queue) {
+    spdlog::info(
+        "stopped: {} frames captured, {} processed, {} dropped, {} source failures, "
+        "{} skipped by the source (seq gaps; {} seq restarts)",
+        capture.frames(), pipeline.stats().frames.load(), queue.dropped(),
+        capture.read_failures() + capture.open_failures(), capture.seq_gaps(),
+        capture.seq_restarts());
+  }
+
+  // Stops the daemon (exit 0) once --run-for-s has passed.
+  void arm_run_for() {
+    run_for_timer_.expires_after(std::chrono::duration_cast<asio::steady_timer::duration>(
+        std::chrono::duration<double>(opt_.run_for_s)));
+    run_for_timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (ec) return;
+      spdlog::info("--run-for-s {} elapsed, stopping", opt_.run_for_s);
+      stop(0);
+    });
+  }
+
   void pipeline_loop(Pipeline& pipeline, io::SpscQueue<Frame>& queue) {
     Frame f;
     std::uint64_t seen = pipeline.config_generation();

@@ -137,6 +137,115 @@ Status save_cascade(const CascadeModel& m, const std::string& path) {
   return Status::ok();
 }
 
+namespace {
+
+// Each reader returns what is wrong with its part of the model file ("" when it is fine);
+// cv::Exception from a malformed file passes through.
+
+std::string read_header(const cv::FileStorage& fs, CascadeModel& m) {
+  if (fs["format"].empty() || static_cast<std::string>(fs["format"]) != "twinsight-hog-cascade") {
+    return "not a twinsight HOG cascade model (key 'format' missing or wrong)";
+  }
+  if (!fs["format_version"].isInt()) return "format_version missing";
+  const int version = static_cast<int>(fs["format_version"]);
+  if (version != kCascadeFormatVersion) {
+    return "format_version " + std::to_string(version) + " not supported (this build reads " +
+           std::to_string(kCascadeFormatVersion) + ")";
+  }
+  if (fs["end"].empty() || static_cast<std::string>(fs["end"]) != kEndMarker) {
+    return "truncated model (end marker missing)";
+  }
+  m.window_w_px = static_cast<int>(fs["window_w_px"]);
+  m.window_h_px = static_cast<int>(fs["window_h_px"]);
+  m.box_h_px = static_cast<float>(fs["box_h_px"]);
+  m.box_aspect = static_cast<float>(fs["box_aspect"]);
+  if (m.window_w_px < 8 || m.window_h_px < 8 || m.window_w_px > 1024 || m.window_h_px > 1024) {
+    return "window size out of range";
+  }
+  if (!(m.box_h_px > 0.0F) || !(m.box_aspect > 0.0F)) return "box_h_px/box_aspect invalid";
+  const cv::FileNode md = fs["metadata"];
+  if (md.isMap()) {
+    for (const cv::FileNode& n : md) m.metadata[n.name()] = static_cast<std::string>(n);
+  }
+  return "";
+}
+
+std::string read_blocks(const cv::FileStorage& fs, CascadeModel& m) {
+  const cv::FileNode blocks = fs["blocks"];
+  const int block_count = static_cast<int>(fs["block_count"]);
+  if (!blocks.isSeq() || static_cast<int>(blocks.size()) != 4 * block_count) {
+    return "blocks: expected " + std::to_string(block_count) + " blocks";
+  }
+  for (int i = 0; i < block_count; ++i) {
+    Block b{static_cast<int>(blocks[4 * i]), static_cast<int>(blocks[4 * i + 1]),
+            static_cast<int>(blocks[4 * i + 2]), static_cast<int>(blocks[4 * i + 3])};
+    if (b.x < 0 || b.y < 0 || b.w < 2 || b.h < 2 || b.x + b.w > m.window_w_px ||
+        b.y + b.h > m.window_h_px) {
+      return "block " + std::to_string(i) + " outside the window";
+    }
+    m.blocks.push_back(b);
+  }
+  return "";
+}
+
+// One weak learner of stage `where` ("stage N"), its block index below block_count.
+std::string read_weak(const cv::FileNode& wn, const std::string& where, int block_count,
+                      WeakLearner& w) {
+  const std::string kind = static_cast<std::string>(wn["kind"]);
+  if (kind == "stump") {
+    w.kind = WeakKind::kStump;
+  } else if (kind == "linear") {
+    w.kind = WeakKind::kLinear;
+  } else {
+    return where + ": unknown weak kind '" + kind + "'";
+  }
+  w.block = static_cast<int>(wn["block"]);
+  if (w.block < 0 || w.block >= block_count) return where + ": block index out of range";
+  w.threshold = static_cast<float>(wn["threshold"]);
+  w.left = static_cast<float>(wn["left"]);
+  w.right = static_cast<float>(wn["right"]);
+  if (w.kind == WeakKind::kStump) {
+    w.component = static_cast<int>(wn["component"]);
+    if (w.component < 0 || w.component >= kBlockDims) return where + ": component out of range";
+  } else {
+    const cv::FileNode wv = wn["weights"];
+    if (!wv.isSeq() || wv.size() != static_cast<std::size_t>(kBlockDims)) {
+      return where + ": linear learner needs 36 weights";
+    }
+    for (const cv::FileNode& x : wv) w.weights.push_back(static_cast<float>(x));
+  }
+  if (!std::isfinite(w.threshold) || !std::isfinite(w.left) || !std::isfinite(w.right)) {
+    return where + ": non-finite value";
+  }
+  return "";
+}
+
+std::string read_stages(const cv::FileStorage& fs, CascadeModel& m) {
+  const int block_count = static_cast<int>(m.blocks.size());
+  const cv::FileNode stages = fs["stages"];
+  const int stage_count = static_cast<int>(fs["stage_count"]);
+  if (!stages.isSeq() || static_cast<int>(stages.size()) != stage_count || stage_count < 1) {
+    return "stages: expected stage_count = " + std::to_string(stage_count) + " stages";
+  }
+  for (int s = 0; s < stage_count; ++s) {
+    const std::string where = "stage " + std::to_string(s);
+    const cv::FileNode sn = stages[s];
+    Stage st;
+    st.threshold = static_cast<float>(sn["threshold"]);
+    const cv::FileNode weak = sn["weak"];
+    if (!weak.isSeq() || weak.size() == 0) return where + ": no weak learners";
+    for (const cv::FileNode& wn : weak) {
+      WeakLearner w;
+      if (std::string what = read_weak(wn, where, block_count, w); !what.empty()) return what;
+      st.weak.push_back(std::move(w));
+    }
+    m.stages.push_back(std::move(st));
+  }
+  return "";
+}
+
+}  // namespace
+
 std::variant<CascadeModel, Status> load_cascade(const std::string& path) {
   auto bad = [&](const std::string& what) {
     return Status::error(StatusCode::kInvalidInput, path + ": " + what);
@@ -149,90 +258,8 @@ std::variant<CascadeModel, Status> load_cascade(const std::string& path) {
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) return bad("cannot open or parse detector model");
-    if (fs["format"].empty() || static_cast<std::string>(fs["format"]) != "twinsight-hog-cascade") {
-      return bad("not a twinsight HOG cascade model (key 'format' missing or wrong)");
-    }
-    if (!fs["format_version"].isInt()) return bad("format_version missing");
-    const int version = static_cast<int>(fs["format_version"]);
-    if (version != kCascadeFormatVersion) {
-      return bad("format_version " + std::to_string(version) + " not supported (this build reads " +
-                 std::to_string(kCascadeFormatVersion) + ")");
-    }
-    if (fs["end"].empty() || static_cast<std::string>(fs["end"]) != kEndMarker) {
-      return bad("truncated model (end marker missing)");
-    }
-    m.window_w_px = static_cast<int>(fs["window_w_px"]);
-    m.window_h_px = static_cast<int>(fs["window_h_px"]);
-    m.box_h_px = static_cast<float>(fs["box_h_px"]);
-    m.box_aspect = static_cast<float>(fs["box_aspect"]);
-    if (m.window_w_px < 8 || m.window_h_px < 8 || m.window_w_px > 1024 || m.window_h_px > 1024) {
-      return bad("window size out of range");
-    }
-    if (!(m.box_h_px > 0.0F) || !(m.box_aspect > 0.0F)) return bad("box_h_px/box_aspect invalid");
-    const cv::FileNode md = fs["metadata"];
-    if (md.isMap()) {
-      for (const cv::FileNode& n : md) m.metadata[n.name()] = static_cast<std::string>(n);
-    }
-    const cv::FileNode blocks = fs["blocks"];
-    const int block_count = static_cast<int>(fs["block_count"]);
-    if (!blocks.isSeq() || static_cast<int>(blocks.size()) != 4 * block_count) {
-      return bad("blocks: expected " + std::to_string(block_count) + " blocks");
-    }
-    for (int i = 0; i < block_count; ++i) {
-      Block b{static_cast<int>(blocks[4 * i]), static_cast<int>(blocks[4 * i + 1]),
-              static_cast<int>(blocks[4 * i + 2]), static_cast<int>(blocks[4 * i + 3])};
-      if (b.x < 0 || b.y < 0 || b.w < 2 || b.h < 2 || b.x + b.w > m.window_w_px ||
-          b.y + b.h > m.window_h_px) {
-        return bad("block " + std::to_string(i) + " outside the window");
-      }
-      m.blocks.push_back(b);
-    }
-    const cv::FileNode stages = fs["stages"];
-    const int stage_count = static_cast<int>(fs["stage_count"]);
-    if (!stages.isSeq() || static_cast<int>(stages.size()) != stage_count || stage_count < 1) {
-      return bad("stages: expected stage_count = " + std::to_string(stage_count) + " stages");
-    }
-    for (int s = 0; s < stage_count; ++s) {
-      const cv::FileNode sn = stages[s];
-      Stage st;
-      st.threshold = static_cast<float>(sn["threshold"]);
-      const cv::FileNode weak = sn["weak"];
-      if (!weak.isSeq() || weak.size() == 0) return bad("stage " + std::to_string(s) + ": no weak learners");
-      for (const cv::FileNode& wn : weak) {
-        WeakLearner w;
-        const std::string kind = static_cast<std::string>(wn["kind"]);
-        if (kind == "stump") {
-          w.kind = WeakKind::kStump;
-        } else if (kind == "linear") {
-          w.kind = WeakKind::kLinear;
-        } else {
-          return bad("stage " + std::to_string(s) + ": unknown weak kind '" + kind + "'");
-        }
-        w.block = static_cast<int>(wn["block"]);
-        if (w.block < 0 || w.block >= block_count) {
-          return bad("stage " + std::to_string(s) + ": block index out of range");
-        }
-        w.threshold = static_cast<float>(wn["threshold"]);
-        w.left = static_cast<float>(wn["left"]);
-        w.right = static_cast<float>(wn["right"]);
-        if (w.kind == WeakKind::kStump) {
-          w.component = static_cast<int>(wn["component"]);
-          if (w.component < 0 || w.component >= kBlockDims) {
-            return bad("stage " + std::to_string(s) + ": component out of range");
-          }
-        } else {
-          const cv::FileNode wv = wn["weights"];
-          if (!wv.isSeq() || wv.size() != static_cast<std::size_t>(kBlockDims)) {
-            return bad("stage " + std::to_string(s) + ": linear learner needs 36 weights");
-          }
-          for (const cv::FileNode& x : wv) w.weights.push_back(static_cast<float>(x));
-        }
-        if (!std::isfinite(w.threshold) || !std::isfinite(w.left) || !std::isfinite(w.right)) {
-          return bad("stage " + std::to_string(s) + ": non-finite value");
-        }
-        st.weak.push_back(std::move(w));
-      }
-      m.stages.push_back(std::move(st));
+    for (auto* read : {read_header, read_blocks, read_stages}) {
+      if (std::string what = read(fs, m); !what.empty()) return bad(what);
     }
   } catch (const cv::Exception& e) {
     return bad(std::string("corrupt detector model: ") + e.what());

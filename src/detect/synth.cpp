@@ -75,15 +75,8 @@ cv::Rect2f draw_robot(cv::Mat& img, cv::RNG& rng, cv::Point2f foot, float h, flo
   return box & cv::Rect2f(0, 0, static_cast<float>(img.cols), static_cast<float>(img.rows));
 }
 
-}  // namespace
-
-LabeledImage make_synth_scene(std::uint64_t seed, const SynthOptions& opt) {
-  cv::RNG rng(seed * 2654435761ULL + 17);
-  LabeledImage out;
-  cv::Mat img(opt.size, CV_8UC3);
-  if (img.empty()) return out;
-  const int horizon = static_cast<int>(opt.size.height * rng.uniform(0.1, 0.3));
-  // Field: green with noise and stripes.
+// Field: green with stripes below the horizon row.
+void draw_field(cv::Mat& img, cv::RNG& rng, int horizon) {
   const cv::Scalar green(40 + rng.uniform(0, 20), 120 + rng.uniform(0, 40), 40 + rng.uniform(0, 20));
   img.setTo(green);
   for (int y = horizon; y < img.rows; y += 40) {
@@ -91,7 +84,10 @@ LabeledImage make_synth_scene(std::uint64_t seed, const SynthOptions& opt) {
       cv::rectangle(img, cv::Rect(0, y, img.cols, 20), green * 0.9, cv::FILLED);
     }
   }
-  // Off-field clutter above the horizon.
+}
+
+// Off-field clutter above the horizon.
+void draw_clutter(cv::Mat& img, cv::RNG& rng, int horizon) {
   cv::rectangle(img, cv::Rect(0, 0, img.cols, horizon), cv::Scalar(150, 150, 140), cv::FILLED);
   for (int i = 0; i < 12; ++i) {
     const cv::Point p(rng.uniform(0, img.cols), rng.uniform(0, std::max(1, horizon)));
@@ -102,7 +98,10 @@ LabeledImage make_synth_scene(std::uint64_t seed, const SynthOptions& opt) {
       cv::circle(img, p, rng.uniform(3, 25), c, cv::FILLED);
     }
   }
-  // Field lines.
+}
+
+// Field lines, maybe a circle arc and a ball below the horizon.
+void draw_lines_and_ball(cv::Mat& img, cv::RNG& rng, int horizon) {
   for (int i = 0; i < 3; ++i) {
     const cv::Point a(rng.uniform(-img.cols, 2 * img.cols), rng.uniform(horizon, img.rows));
     const cv::Point b(rng.uniform(-img.cols, 2 * img.cols), rng.uniform(horizon, img.rows));
@@ -119,7 +118,11 @@ LabeledImage make_synth_scene(std::uint64_t seed, const SynthOptions& opt) {
     cv::circle(img, p, rng.uniform(4, 12), cv::Scalar(240, 240, 240), cv::FILLED, cv::LINE_AA);
     cv::circle(img, p, 2, cv::Scalar(20, 20, 20), cv::FILLED);
   }
-  // Robots, far to near (painter's order), upright then fallen.
+}
+
+// Robots, far to near (painter's order), upright then fallen; their boxes go to `out`.
+void draw_robots(cv::Mat& img, cv::RNG& rng, int horizon, const SynthOptions& opt,
+                 LabeledImage& out) {
   struct Item {
     float foot_y;
     bool fallen;
@@ -156,7 +159,10 @@ LabeledImage make_synth_scene(std::uint64_t seed, const SynthOptions& opt) {
     lb.label = it.fallen ? BoxLabel::kFallen : BoxLabel::kRobot;
     if (lb.box.area() > 0.0F) out.robots.push_back(lb);
   }
-  // Camera: blur and noise.
+}
+
+// Camera: blur and noise.
+void camera_effects(cv::Mat& img, cv::RNG& rng) {
   cv::GaussianBlur(img, img, cv::Size(3, 3), 0.7);
   cv::Mat noise(img.size(), CV_16SC3);
   rng.fill(noise, cv::RNG::NORMAL, 0, 6);
@@ -164,6 +170,21 @@ LabeledImage make_synth_scene(std::uint64_t seed, const SynthOptions& opt) {
   img.convertTo(img16, CV_16SC3);
   img16 += noise;
   img16.convertTo(img, CV_8UC3);
+}
+
+}  // namespace
+
+LabeledImage make_synth_scene(std::uint64_t seed, const SynthOptions& opt) {
+  cv::RNG rng(seed * 2654435761ULL + 17);
+  LabeledImage out;
+  cv::Mat img(opt.size, CV_8UC3);
+  if (img.empty()) return out;
+  const int horizon = static_cast<int>(opt.size.height * rng.uniform(0.1, 0.3));
+  draw_field(img, rng, horizon);
+  draw_clutter(img, rng, horizon);
+  draw_lines_and_ball(img, rng, horizon);
+  draw_robots(img, rng, horizon, opt, out);
+  camera_effects(img, rng);
   out.bgr = img;
   return out;
 }

@@ -495,8 +495,8 @@ class Trainer {
     for (const MinePick& p : m.picks) {
       if (out.count >= quota) break;
       const ScaledModel& sm = m.sms[static_cast<std::size_t>(p.sm)];
-      const std::uint32_t* origin =
-          m.hogs[static_cast<std::size_t>(m.sm_octave[static_cast<std::size_t>(p.sm)])].at(p.x, p.y);
+      const auto octave = static_cast<std::size_t>(m.sm_octave[static_cast<std::size_t>(p.sm)]);
+      const std::uint32_t* origin = m.hogs[octave].at(p.x, p.y);
       for (std::size_t b = 0; b < pool_.size(); ++b) {
         block_feature(origin, sm.blocks[b], m.f.data() + b * kBlockDims);
       }
@@ -535,7 +535,9 @@ class Trainer {
     for (int c = 0; c < kBlockDims; ++c) {
       const int j = b * kBlockDims + c;
       hist.clear();
-      for (int i = 0; i < n; ++i) hist.add(bins[static_cast<std::size_t>(i) * dims_ + j], w[i], y[i]);
+      for (int i = 0; i < n; ++i) {
+        hist.add(bins[static_cast<std::size_t>(i) * dims_ + j], w[i], y[i]);
+      }
       const int split = hist.take_split(best);
       if (split < 0) continue;
       best.weak.kind = WeakKind::kStump;
@@ -566,7 +568,8 @@ class Trainer {
     const float scale = kStumpBins / (pmax - pmin);
     hist.clear();
     for (int i = 0; i < n; ++i) {
-      hist.add(std::clamp(static_cast<int>((proj[i] - pmin) * scale), 0, kStumpBins - 1), w[i], y[i]);
+      const int k = std::clamp(static_cast<int>((proj[i] - pmin) * scale), 0, kStumpBins - 1);
+      hist.add(k, w[i], y[i]);
     }
     const int split = hist.take_split(best);
     if (split < 0) return;

@@ -126,78 +126,107 @@ FootDetector::FootDetector(const FootConfig& config) : cfg_(config) {
   }
 }
 
-FieldColourState FootDetector::observe_frame(const cv::Mat& bgr) {
-  if (!cfg_.auto_green) return field_.state;
-  if (bgr.empty() || bgr.type() != CV_8UC3) {
-    field_.state = FieldColourState::kUnreliable;
-    return field_.state;
-  }
-  const int y0 = static_cast<int>(bgr.rows * (1.0 - cfg_.auto_region_fraction));
+namespace {
+
+constexpr int kHues = 180, kSats = 256;  // OpenCV's 8-bit HSV ranges
+using HueCounts = std::array<int, kHues>;
+
+// The bottom `fraction` of the frame at quarter size, in HSV.
+cv::Mat field_region_hsv(const cv::Mat& bgr, double fraction) {
+  const int y0 = static_cast<int>(bgr.rows * (1.0 - fraction));
   const cv::Mat region = bgr.rowRange(std::clamp(y0, 0, bgr.rows - 1), bgr.rows);
   cv::Mat small, hsv;
   cv::resize(region, small, cv::Size(std::max(1, region.cols / 4), std::max(1, region.rows / 4)),
              0, 0, cv::INTER_NEAREST);
   cv::cvtColor(small, hsv, cv::COLOR_BGR2HSV);
-  // One pass: a hue x saturation histogram of the pixels above the
-  // saturation floor and inside the value window. Everything below (the
-  // green window, its mean hue, its median saturation) is read from it.
-  constexpr int kHues = 180, kSats = 256;
-  hue_sat_hist_.assign(static_cast<std::size_t>(kHues) * kSats, 0);
-  const auto bin = [&](int h, int s) -> int& {
-    return hue_sat_hist_[static_cast<std::size_t>(h) * kSats + static_cast<std::size_t>(s)];
-  };
-  const int total = hsv.rows * hsv.cols;
-  std::array<int, kHues> hue_count{};  // The histogram summed over saturation.
+  return hsv;
+}
+
+// One pass: a hue x saturation histogram (`hist`, kHues x kSats) of the pixels above the
+// saturation floor and inside the value window, and its sum over saturation per hue.
+HueCounts fill_hue_sat_hist(const cv::Mat& hsv, const FootConfig& cfg, std::vector<int>& hist) {
+  hist.assign(static_cast<std::size_t>(kHues) * kSats, 0);
+  HueCounts hue_count{};
   for (int r = 0; r < hsv.rows; ++r) {
     const auto* p = hsv.ptr<cv::Vec3b>(r);
     for (int c = 0; c < hsv.cols; ++c) {
-      if (p[c][1] >= cfg_.sat_min && p[c][2] >= cfg_.val_min && p[c][2] <= cfg_.val_max &&
+      if (p[c][1] >= cfg.sat_min && p[c][2] >= cfg.val_min && p[c][2] <= cfg.val_max &&
           p[c][0] < kHues) {
-        ++bin(p[c][0], p[c][1]);
+        ++hist[static_cast<std::size_t>(p[c][0]) * kSats + static_cast<std::size_t>(p[c][1])];
         ++hue_count[p[c][0]];
       }
     }
   }
-  // Peak of the histogram (hues inside [hue_min, hue_max]) summed over the
-  // green window width.
-  const int hw = cfg_.auto_hue_halfwidth;
-  int best = -1, best_count = -1;
-  for (int h = cfg_.hue_min; h <= cfg_.hue_max; ++h) {
+  return hue_count;
+}
+
+// The peak hue inside [hue_min, hue_max] of the counts summed over the green window width
+// (-1 when the range is empty), its sum in `best_count`.
+int green_peak(const HueCounts& hue_count, const FootConfig& cfg, int& best_count) {
+  const int hw = cfg.auto_hue_halfwidth;
+  int best = -1;
+  best_count = -1;
+  for (int h = cfg.hue_min; h <= cfg.hue_max; ++h) {
     int sum = 0;
     for (int d = -hw; d <= hw; ++d) {
       const int k = h + d;
-      if (k >= cfg_.hue_min && k <= cfg_.hue_max) sum += hue_count[static_cast<std::size_t>(k)];
+      if (k >= cfg.hue_min && k <= cfg.hue_max) sum += hue_count[static_cast<std::size_t>(k)];
     }
     if (sum > best_count) {
       best_count = sum;
       best = h;
     }
   }
-  field_.green_fraction = total > 0 ? static_cast<double>(best_count) / total : 0.0;
-  if (field_.green_fraction < cfg_.min_field_fraction || best < 0) {
-    field_.state = FieldColourState::kUnreliable;
-    return field_.state;
-  }
-  // Mean hue and median saturation of the pixels within hw of the peak (any
-  // hue, not only those inside [hue_min, hue_max]).
+  return best;
+}
+
+// Mean hue and median saturation of the pixels within the window half width of the peak
+// `best` (any hue, not only those inside [hue_min, hue_max]); false when there are none.
+bool peak_hue_and_saturation(const std::vector<int>& hist, const HueCounts& hue_count, int best,
+                             const FootConfig& cfg, double& hue, int& median_sat) {
+  const int hw = cfg.auto_hue_halfwidth;
   double sum_h = 0.0;
   long count = 0;
   std::array<long, kSats> sat_count{};
   for (int h = std::max(0, best - hw); h <= std::min(kHues - 1, best + hw); ++h) {
     sum_h += static_cast<double>(h) * hue_count[static_cast<std::size_t>(h)];
     count += hue_count[static_cast<std::size_t>(h)];
-    for (int sv = cfg_.sat_min; sv < kSats; ++sv) sat_count[static_cast<std::size_t>(sv)] += bin(h, sv);
+    for (int sv = cfg.sat_min; sv < kSats; ++sv) {
+      sat_count[static_cast<std::size_t>(sv)] +=
+          hist[static_cast<std::size_t>(h) * kSats + static_cast<std::size_t>(sv)];
+    }
   }
-  if (count == 0) {
-    field_.state = FieldColourState::kUnreliable;
-    return field_.state;
-  }
-  const double hue = sum_h / static_cast<double>(count);
+  if (count == 0) return false;
+  hue = sum_h / static_cast<double>(count);
   // The (count / 2)-th smallest saturation (0-based), as nth_element gives.
-  int median_sat = cfg_.sat_min;
+  median_sat = cfg.sat_min;
   for (long seen = 0; median_sat < kSats; ++median_sat) {
     seen += sat_count[static_cast<std::size_t>(median_sat)];
     if (seen > count / 2) break;
+  }
+  return true;
+}
+
+}  // namespace
+
+FieldColourState FootDetector::observe_frame(const cv::Mat& bgr) {
+  if (!cfg_.auto_green) return field_.state;
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    field_.state = FieldColourState::kUnreliable;
+    return field_.state;
+  }
+  const cv::Mat hsv = field_region_hsv(bgr, cfg_.auto_region_fraction);
+  const int total = hsv.rows * hsv.cols;
+  const HueCounts hue_count = fill_hue_sat_hist(hsv, cfg_, hue_sat_hist_);
+  int best_count = -1;
+  const int best = green_peak(hue_count, cfg_, best_count);
+  field_.green_fraction = total > 0 ? static_cast<double>(best_count) / total : 0.0;
+  double hue = 0.0;
+  int median_sat = 0;
+  if (field_.green_fraction < cfg_.min_field_fraction || best < 0 ||
+      !peak_hue_and_saturation(hue_sat_hist_, hue_count, best, cfg_, hue, median_sat)) {
+    field_.state = FieldColourState::kUnreliable;
+    return field_.state;
   }
   const double sat = std::max<double>(cfg_.sat_min, cfg_.auto_sat_fraction * median_sat);
   if (field_.state == FieldColourState::kReliable || field_.state == FieldColourState::kUnreliable) {

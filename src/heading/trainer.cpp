@@ -59,12 +59,9 @@ std::vector<int> make_folds(const std::vector<int>& labels, const std::vector<in
   return fold;
 }
 
-}  // namespace
-
-HeadingModel train_heading_model(const std::vector<std::vector<float>>& features,
-                                 const std::vector<int>& labels, const FeatureLayout& layout,
-                                 const TrainOptions& options, TrainReport* report,
-                                 const ProgressFn& progress) {
+void check_training_input(const std::vector<std::vector<float>>& features,
+                          const std::vector<int>& labels, const FeatureLayout& layout,
+                          const TrainOptions& options) {
   layout.validate();
   const int n = static_cast<int>(features.size());
   if (n == 0 || labels.size() != features.size()) {
@@ -83,27 +80,30 @@ HeadingModel train_heading_model(const std::vector<std::vector<float>>& features
   if (options.folds < 2 || options.log2_c.empty() || options.log2_gamma.empty()) {
     throw std::invalid_argument("train_heading_model: need folds >= 2 and a non-empty grid");
   }
-  svm_set_print_string_function(&quiet);
+}
 
-  FeatureScaling scaling = FeatureScaling::fit(features);
-  // All samples as libsvm nodes in one block; rows point into it.
+// All samples, scaled, as libsvm nodes in one block; rows[i] points at sample i's nodes.
+std::shared_ptr<std::vector<svm_node>> scaled_nodes(const std::vector<std::vector<float>>& features,
+                                                    const FeatureScaling& scaling,
+                                                    std::vector<svm_node*>& rows) {
+  const int n = static_cast<int>(features.size());
   auto storage = std::make_shared<std::vector<svm_node>>();
   std::vector<std::size_t> start(n);
-  {
-    std::vector<svm_node> row;
-    for (int i = 0; i < n; ++i) {
-      std::vector<float> x = features[i];
-      scaling.apply(x);
-      to_nodes(x, row);
-      start[i] = storage->size();
-      storage->insert(storage->end(), row.begin(), row.end());
-    }
+  std::vector<svm_node> row;
+  for (int i = 0; i < n; ++i) {
+    std::vector<float> x = features[i];
+    scaling.apply(x);
+    to_nodes(x, row);
+    start[i] = storage->size();
+    storage->insert(storage->end(), row.begin(), row.end());
   }
-  std::vector<svm_node*> rows(n);
+  rows.resize(n);
   for (int i = 0; i < n; ++i) rows[i] = storage->data() + start[i];
-  std::vector<double> y(labels.begin(), labels.end());
+  return storage;
+}
 
-  std::mt19937 rng(static_cast<std::uint32_t>(options.seed));
+// What the grid search trains on: every sample, or max_grid_samples drawn from rng (sorted).
+std::vector<int> grid_subset(int n, const TrainOptions& options, std::mt19937& rng) {
   std::vector<int> subset(n);
   for (int i = 0; i < n; ++i) subset[i] = i;
   if (options.max_grid_samples > 0 && n > options.max_grid_samples) {
@@ -111,12 +111,47 @@ HeadingModel train_heading_model(const std::vector<std::vector<float>>& features
     subset.resize(options.max_grid_samples);
     std::sort(subset.begin(), subset.end());
   }
-  const std::vector<int> fold = make_folds(labels, subset, options.folds, rng);
+  return subset;
+}
 
-  std::vector<GridPoint> grid;
-  for (const double lc : options.log2_c) {
-    for (const double lg : options.log2_gamma) grid.push_back({lc, lg, 0.0});
+// The training set of one grid search: the subset's rows, labels and folds.
+struct FoldedSet {
+  const std::vector<svm_node*>& rows;
+  const std::vector<double>& y;
+  const std::vector<int>& labels;
+  const std::vector<int>& subset;
+  const std::vector<int>& fold;
+  int folds;
+};
+
+// Cross-validated accuracy of `param` over the folds of `set`.
+double cv_accuracy(const svm_parameter& param, const FoldedSet& set) {
+  int correct = 0, total = 0;
+  for (int f = 0; f < set.folds; ++f) {
+    std::vector<svm_node*> x;
+    std::vector<double> yy;
+    for (const int i : set.subset) {
+      if (set.fold[i] != f) {
+        x.push_back(set.rows[i]);
+        yy.push_back(set.y[i]);
+      }
+    }
+    if (x.empty()) continue;
+    svm_problem prob{static_cast<int>(x.size()), yy.data(), x.data()};
+    svm_model* m = svm_train(&prob, &param);
+    for (const int i : set.subset) {
+      if (set.fold[i] != f) continue;
+      ++total;
+      if (std::lround(svm_predict(m, set.rows[i])) == set.labels[i]) ++correct;
+    }
+    svm_free_and_destroy_model(&m);
   }
+  return total > 0 ? static_cast<double>(correct) / total : 0.0;
+}
+
+// Fills each grid point's cv_accuracy on options.threads threads; progress is serialized.
+void search_grid(std::vector<GridPoint>& grid, const FoldedSet& set, const TrainOptions& options,
+                 const ProgressFn& progress) {
   std::atomic<int> next{0};
   std::atomic<int> done{0};
   std::mutex progress_mutex;
@@ -124,27 +159,7 @@ HeadingModel train_heading_model(const std::vector<std::vector<float>>& features
     for (int g = next++; g < static_cast<int>(grid.size()); g = next++) {
       const svm_parameter param = make_param(std::exp2(grid[g].log2_c),
                                              std::exp2(grid[g].log2_gamma), false, options.cache_mb);
-      int correct = 0, total = 0;
-      for (int f = 0; f < options.folds; ++f) {
-        std::vector<svm_node*> x;
-        std::vector<double> yy;
-        for (const int i : subset) {
-          if (fold[i] != f) {
-            x.push_back(rows[i]);
-            yy.push_back(y[i]);
-          }
-        }
-        if (x.empty()) continue;
-        svm_problem prob{static_cast<int>(x.size()), yy.data(), x.data()};
-        svm_model* m = svm_train(&prob, &param);
-        for (const int i : subset) {
-          if (fold[i] != f) continue;
-          ++total;
-          if (std::lround(svm_predict(m, rows[i])) == labels[i]) ++correct;
-        }
-        svm_free_and_destroy_model(&m);
-      }
-      grid[g].cv_accuracy = total > 0 ? static_cast<double>(correct) / total : 0.0;
+      grid[g].cv_accuracy = cv_accuracy(param, set);
       const int d = ++done;
       if (progress) {
         const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -157,6 +172,32 @@ HeadingModel train_heading_model(const std::vector<std::vector<float>>& features
   for (int t = 1; t < nthreads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
+HeadingModel train_heading_model(const std::vector<std::vector<float>>& features,
+                                 const std::vector<int>& labels, const FeatureLayout& layout,
+                                 const TrainOptions& options, TrainReport* report,
+                                 const ProgressFn& progress) {
+  check_training_input(features, labels, layout, options);
+  const int n = static_cast<int>(features.size());
+  svm_set_print_string_function(&quiet);
+
+  FeatureScaling scaling = FeatureScaling::fit(features);
+  std::vector<svm_node*> rows;
+  auto storage = scaled_nodes(features, scaling, rows);
+  std::vector<double> y(labels.begin(), labels.end());
+
+  std::mt19937 rng(static_cast<std::uint32_t>(options.seed));
+  const std::vector<int> subset = grid_subset(n, options, rng);
+  const std::vector<int> fold = make_folds(labels, subset, options.folds, rng);
+
+  std::vector<GridPoint> grid;
+  for (const double lc : options.log2_c) {
+    for (const double lg : options.log2_gamma) grid.push_back({lc, lg, 0.0});
+  }
+  search_grid(grid, FoldedSet{rows, y, labels, subset, fold, options.folds}, options, progress);
 
   GridPoint best = grid.front();
   for (const GridPoint& g : grid) {

@@ -125,20 +125,7 @@ PushResult Reassembler::push(std::span<const std::uint8_t> datagram, TimeNs recv
     return PushResult::kTooLarge;
   }
 
-  Pending* p = find_pending(v.msg_id);
-  if (p != nullptr && recv_ns - p->first_recv_ns > ms_to_ns(cfg_.counter_reset_gap_ms)) {
-    // An id this old is a different message (the sender restarted or msg_id wrapped).
-    if (!p->rejected) ++counters_.dropped_incomplete_evicted;
-    erase_pending(v.msg_id);
-    p = nullptr;
-  }
-  if (p != nullptr && v.kind == PacketKind::kFirst && p->have_first &&
-      (p->topic != v.topic_name || p->counter != v.topic_msg_counter)) {
-    // A different message under the same msg_id (sender restart, wrap): start over.
-    if (!p->rejected) ++counters_.dropped_incomplete_evicted;
-    erase_pending(v.msg_id);
-    p = nullptr;
-  }
+  Pending* p = live_pending(v, recv_ns);
   if (p != nullptr && p->rejected) {
     ++counters_.dropped_rejected;
     return PushResult::kRejectedFragment;
@@ -149,44 +136,8 @@ PushResult Reassembler::push(std::span<const std::uint8_t> datagram, TimeNs recv
   }
 
   if (v.kind == PacketKind::kFirst) {
-    PushResult reject = PushResult::kPending;
-    if (!topics_.empty()) {
-      const auto it = std::find_if(topics_.begin(), topics_.end(), [&v](const TopicSpec& t) {
-        return t.topic == v.topic_name;
-      });
-      if (it == topics_.end()) {
-        reject = PushResult::kUnknownTopic;
-      } else if (it->type != v.topic_type || it->md5 != v.md5) {
-        reject = PushResult::kBadType;
-      }
-    }
-    if (reject == PushResult::kPending && v.remaining_packets > 0 &&
-        kFirstMaxPayloadBytes + (std::size_t{v.remaining_packets} - 1) * kDataMaxPayloadBytes +
-                1 >
-            max_bytes) {
-      reject = PushResult::kTooLarge;
-    }
-    if (reject == PushResult::kPending && p != nullptr &&
-        p->frags.rbegin()->first > v.remaining_packets) {
-      reject = PushResult::kBadFragment;  // earlier fragments contradict remaining_packets
-    }
-    if (reject != PushResult::kPending) {
-      switch (reject) {
-        case PushResult::kUnknownTopic: ++counters_.unknown_topic; break;
-        case PushResult::kBadType: ++counters_.bad_type; break;
-        case PushResult::kTooLarge: ++counters_.too_large; break;
-        default: ++counters_.bad_fragment; break;
-      }
-      if (v.remaining_packets == 0 && p == nullptr) return reject;  // nothing more will come
-      if (p == nullptr) p = &new_pending(v.msg_id, recv_ns);
-      p->rejected = true;
-      p->have_first = true;
-      p->topic.assign(v.topic_name);
-      p->counter = v.topic_msg_counter;
-      p->frags.clear();
-      p->bytes = 0;
-      return reject;
-    }
+    const PushResult reject = judge_first(v, p);
+    if (reject != PushResult::kPending) return reject_first(v, p, reject, recv_ns);
     if (p == nullptr) p = &new_pending(v.msg_id, recv_ns);
     p->have_first = true;
     p->topic.assign(v.topic_name);
@@ -201,7 +152,73 @@ PushResult Reassembler::push(std::span<const std::uint8_t> datagram, TimeNs recv
     }
     if (p == nullptr) p = &new_pending(v.msg_id, recv_ns);
   }
+  return store(v, p, recv_ns, out);
+}
 
+Reassembler::Pending* Reassembler::live_pending(const PacketView& v, TimeNs recv_ns) {
+  Pending* p = find_pending(v.msg_id);
+  if (p != nullptr && recv_ns - p->first_recv_ns > ms_to_ns(cfg_.counter_reset_gap_ms)) {
+    // An id this old is a different message (the sender restarted or msg_id wrapped).
+    if (!p->rejected) ++counters_.dropped_incomplete_evicted;
+    erase_pending(v.msg_id);
+    p = nullptr;
+  }
+  if (p != nullptr && v.kind == PacketKind::kFirst && p->have_first &&
+      (p->topic != v.topic_name || p->counter != v.topic_msg_counter)) {
+    // A different message under the same msg_id (sender restart, wrap): start over.
+    if (!p->rejected) ++counters_.dropped_incomplete_evicted;
+    erase_pending(v.msg_id);
+    p = nullptr;
+  }
+  return p;
+}
+
+PushResult Reassembler::judge_first(const PacketView& v, const Pending* p) const {
+  const std::size_t max_bytes = static_cast<std::size_t>(cfg_.max_message_bytes);
+  PushResult reject = PushResult::kPending;
+  if (!topics_.empty()) {
+    const auto it = std::find_if(topics_.begin(), topics_.end(), [&v](const TopicSpec& t) {
+      return t.topic == v.topic_name;
+    });
+    if (it == topics_.end()) {
+      reject = PushResult::kUnknownTopic;
+    } else if (it->type != v.topic_type || it->md5 != v.md5) {
+      reject = PushResult::kBadType;
+    }
+  }
+  if (reject == PushResult::kPending && v.remaining_packets > 0 &&
+      kFirstMaxPayloadBytes + (std::size_t{v.remaining_packets} - 1) * kDataMaxPayloadBytes + 1 >
+          max_bytes) {
+    reject = PushResult::kTooLarge;
+  }
+  if (reject == PushResult::kPending && p != nullptr &&
+      p->frags.rbegin()->first > v.remaining_packets) {
+    reject = PushResult::kBadFragment;  // earlier fragments contradict remaining_packets
+  }
+  return reject;
+}
+
+PushResult Reassembler::reject_first(const PacketView& v, Pending* p, PushResult reject,
+                                     TimeNs recv_ns) {
+  switch (reject) {
+    case PushResult::kUnknownTopic: ++counters_.unknown_topic; break;
+    case PushResult::kBadType: ++counters_.bad_type; break;
+    case PushResult::kTooLarge: ++counters_.too_large; break;
+    default: ++counters_.bad_fragment; break;
+  }
+  if (v.remaining_packets == 0 && p == nullptr) return reject;  // nothing more will come
+  if (p == nullptr) p = &new_pending(v.msg_id, recv_ns);
+  p->rejected = true;
+  p->have_first = true;
+  p->topic.assign(v.topic_name);
+  p->counter = v.topic_msg_counter;
+  p->frags.clear();
+  p->bytes = 0;
+  return reject;
+}
+
+PushResult Reassembler::store(const PacketView& v, Pending* p, TimeNs recv_ns,
+                              CompletedMessage& out) {
   p->frags.emplace(v.frag_id, std::vector<std::uint8_t>(v.payload.begin(), v.payload.end()));
   p->bytes += v.payload.size();
   if (!p->have_first || p->frags.size() != std::size_t{p->remaining} + 1) {

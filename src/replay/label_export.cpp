@@ -31,6 +31,121 @@ struct Row {
   bool fallen = false;
 };
 
+// A CSV row for detection o: its box and score, and the identified robot's broadcast heading
+// (relative to the observer) or else the SVM's.
+Row row_of(const Observation& o, const pipeline::FrameOutput& out,
+           const pipeline::FrameProcessor& proc, const dataset::FrameInfo& fi) {
+  Row row;
+  row.box = o.box;
+  row.score = o.score;
+  // The detection's tracklet: the one whose newest sample is this detection.
+  for (const track::Tracklet& t : out.tracklets) {
+    if (t.history.empty() || !t.history.front().detected ||
+        t.history.front().stamp_ns != out.stamp_ns || t.history.front().obs.box != o.box) {
+      continue;
+    }
+    row.robot_id = proc.identifier().robot_for_tracklet(t.id);
+    for (const ident::RobotEstimate& e : out.robots) {
+      if (e.robot_id == row.robot_id && e.tracklet_id == t.id &&
+          e.state == ident::IdState::kIdentified && o.ground_status == GroundStatus::kValid) {
+        row.has_heading = true;
+        row.rel_heading_rad = wrap_angle(e.heading_rad - fi.observer_heading_rad - o.bearing_rad);
+        row.source = "broadcast";
+      }
+    }
+    break;
+  }
+  if (!row.has_heading && o.has_heading) {
+    row.has_heading = true;
+    row.rel_heading_rad = o.rel_heading_rad;
+    row.source = "svm";
+  }
+  return row;
+}
+
+// A person keeps a good box's broadcast heading, and types the heading of the others.
+void take_truth(Row& row, const dataset::RobotTruth& t) {
+  row.box = t.box;
+  row.robot_id = t.robot_id;
+  row.fallen = t.fallen;
+  if (t.fallen) {
+    row.has_heading = false;
+    row.source = "none";
+  } else if (std::string(row.source) != "broadcast") {
+    row.has_heading = true;
+    row.rel_heading_rad = t.rel_heading_rad;
+    row.source = "truth";
+  }
+}
+
+// The rows as a person corrects them against the frame's truth: a row matching a truth box
+// (IoU >= 0.5, greedy) takes it, the others go, truth boxes no row took are added.
+std::vector<Row> corrected_with_truth(const std::vector<Row>& rows,
+                                      const std::vector<dataset::RobotTruth>& frame_truth,
+                                      const LabelExportOptions& options, LabelExportResult& r) {
+  std::vector<const dataset::RobotTruth*> truth;
+  for (const auto& t : frame_truth) {
+    if (t.visible_fraction >= options.min_visible_fraction &&
+        t.box.height >= options.min_box_h_px) {
+      truth.push_back(&t);
+    }
+  }
+  std::vector<bool> used(truth.size(), false);
+  std::vector<Row> corrected;
+  for (const Row& row : rows) {
+    int best = -1;
+    double best_iou = 0.5;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      const double o = used[i] ? 0.0 : iou(row.box, truth[i]->box);
+      if (o >= best_iou) {
+        best_iou = o;
+        best = static_cast<int>(i);
+      }
+    }
+    if (best < 0) {
+      ++r.removed_by_truth;
+      continue;
+    }
+    used[static_cast<std::size_t>(best)] = true;
+    corrected.push_back(row);
+    take_truth(corrected.back(), *truth[static_cast<std::size_t>(best)]);
+  }
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (used[i]) continue;
+    Row row;
+    take_truth(row, *truth[i]);
+    corrected.push_back(row);
+    ++r.added_from_truth;
+  }
+  return corrected;
+}
+
+// Appends the frame's CSV lines (one empty line when it has no rows) and counts them.
+void append_rows(const std::string& image, const std::vector<Row>& rows, LabelExportResult& r) {
+  char buf[512];
+  if (rows.empty()) {
+    r.csv += image + ",0,0,0,0,,,,,\n";
+  }
+  for (const Row& row : rows) {
+    char heading[32] = "";
+    if (row.has_heading) std::snprintf(heading, sizeof heading, "%.5f", row.rel_heading_rad);
+    std::snprintf(buf, sizeof buf, "%s,%.2f,%.2f,%.2f,%.2f,%s,%s,%s,%d,%.3f\n", image.c_str(),
+                  row.box.x, row.box.y, row.box.width, row.box.height,
+                  row.fallen ? "fallen" : "robot", heading, row.source, row.robot_id, row.score);
+    r.csv += buf;
+    ++r.boxes;
+    if (!row.has_heading) {
+      ++r.without_heading;
+    } else if (std::string(row.source) == "broadcast") {
+      ++r.from_broadcast;
+    } else if (std::string(row.source) == "svm") {
+      ++r.from_svm;
+    } else {
+      ++r.from_truth;
+    }
+  }
+}
+
 }  // namespace
 
 LabelExportResult export_labels(const std::string& rec_dir, const std::string& csv_path,
@@ -60,108 +175,13 @@ LabelExportResult export_labels(const std::string& rec_dir, const std::string& c
     if (frame % every != 0) return;
     const dataset::FrameInfo& fi = seq.frames[static_cast<std::size_t>(frame)];
     std::vector<Row> rows;
-    for (const Observation& o : out.observations) {
-      Row row;
-      row.box = o.box;
-      row.score = o.score;
-      // The detection's tracklet: the one whose newest sample is this detection.
-      for (const track::Tracklet& t : out.tracklets) {
-        if (t.history.empty() || !t.history.front().detected ||
-            t.history.front().stamp_ns != out.stamp_ns || t.history.front().obs.box != o.box) {
-          continue;
-        }
-        row.robot_id = proc.identifier().robot_for_tracklet(t.id);
-        for (const ident::RobotEstimate& e : out.robots) {
-          if (e.robot_id == row.robot_id && e.tracklet_id == t.id &&
-              e.state == ident::IdState::kIdentified && o.ground_status == GroundStatus::kValid) {
-            row.has_heading = true;
-            row.rel_heading_rad = wrap_angle(e.heading_rad - fi.observer_heading_rad - o.bearing_rad);
-            row.source = "broadcast";
-          }
-        }
-        break;
-      }
-      if (!row.has_heading && o.has_heading) {
-        row.has_heading = true;
-        row.rel_heading_rad = o.rel_heading_rad;
-        row.source = "svm";
-      }
-      rows.push_back(row);
-    }
+    for (const Observation& o : out.observations) rows.push_back(row_of(o, out, proc, fi));
     if (options.correct_with_truth) {
-      std::vector<const dataset::RobotTruth*> truth;
-      for (const auto& t : seq.truth[static_cast<std::size_t>(frame)]) {
-        if (t.visible_fraction >= options.min_visible_fraction && t.box.height >= options.min_box_h_px) {
-          truth.push_back(&t);
-        }
-      }
-      std::vector<bool> used(truth.size(), false);
-      std::vector<Row> corrected;
-      // A person keeps a good box's broadcast heading, and types the heading of the others.
-      const auto take_truth = [](Row& row, const dataset::RobotTruth& t) {
-        row.box = t.box;
-        row.robot_id = t.robot_id;
-        row.fallen = t.fallen;
-        if (t.fallen) {
-          row.has_heading = false;
-          row.source = "none";
-        } else if (std::string(row.source) != "broadcast") {
-          row.has_heading = true;
-          row.rel_heading_rad = t.rel_heading_rad;
-          row.source = "truth";
-        }
-      };
-      for (Row& row : rows) {
-        int best = -1;
-        double best_iou = 0.5;
-        for (std::size_t i = 0; i < truth.size(); ++i) {
-          const double o = used[i] ? 0.0 : iou(row.box, truth[i]->box);
-          if (o >= best_iou) {
-            best_iou = o;
-            best = static_cast<int>(i);
-          }
-        }
-        if (best < 0) {
-          ++r.removed_by_truth;
-          continue;
-        }
-        used[static_cast<std::size_t>(best)] = true;
-        corrected.push_back(row);
-        take_truth(corrected.back(), *truth[static_cast<std::size_t>(best)]);
-      }
-      for (std::size_t i = 0; i < truth.size(); ++i) {
-        if (used[i]) continue;
-        Row row;
-        take_truth(row, *truth[i]);
-        corrected.push_back(row);
-        ++r.added_from_truth;
-      }
-      rows = std::move(corrected);
+      rows = corrected_with_truth(rows, seq.truth[static_cast<std::size_t>(frame)], options, r);
     }
     const std::string image =
         fs::relative(fs::absolute(fs::path(seq.frame_path(frame))), csv_dir).string();
-    char buf[512];
-    if (rows.empty()) {
-      r.csv += image + ",0,0,0,0,,,,,\n";
-    }
-    for (const Row& row : rows) {
-      char heading[32] = "";
-      if (row.has_heading) std::snprintf(heading, sizeof heading, "%.5f", row.rel_heading_rad);
-      std::snprintf(buf, sizeof buf, "%s,%.2f,%.2f,%.2f,%.2f,%s,%s,%s,%d,%.3f\n", image.c_str(),
-                    row.box.x, row.box.y, row.box.width, row.box.height,
-                    row.fallen ? "fallen" : "robot", heading, row.source, row.robot_id, row.score);
-      r.csv += buf;
-      ++r.boxes;
-      if (!row.has_heading) {
-        ++r.without_heading;
-      } else if (std::string(row.source) == "broadcast") {
-        ++r.from_broadcast;
-      } else if (std::string(row.source) == "svm") {
-        ++r.from_svm;
-      } else {
-        ++r.from_truth;
-      }
-    }
+    append_rows(image, rows, r);
     ++r.frames;
   };
   (void)eval::run_sequence(seq, cfg, heading_cfg, {}, run);

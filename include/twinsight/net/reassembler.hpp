@@ -144,6 +144,12 @@ class Reassembler {
   Pending& new_pending(std::uint16_t msg_id, TimeNs recv_ns);
   void erase_pending(std::uint16_t msg_id);
   PushResult finish(Pending& p, TimeNs recv_ns, CompletedMessage& out);
+  /// push()'s steps: the pending entry of v.msg_id unless it is of another message
+  /// (evicted then), the fate of a first packet, the accepted packet stored.
+  Pending* live_pending(const PacketView& v, TimeNs recv_ns);
+  [[nodiscard]] PushResult judge_first(const PacketView& v, const Pending* p) const;
+  PushResult reject_first(const PacketView& v, Pending* p, PushResult reject, TimeNs recv_ns);
+  PushResult store(const PacketView& v, Pending* p, TimeNs recv_ns, CompletedMessage& out);
   PushResult check_counter(const std::string& topic, std::uint16_t counter, TimeNs recv_ns);
   void remember_completed(std::uint16_t msg_id, TimeNs recv_ns);
   [[nodiscard]] bool recently_completed(std::uint16_t msg_id, TimeNs recv_ns) const;
