@@ -41,16 +41,16 @@ f.rh_qz = ProtoField.double("nimbro_tt.robot_heading.orientation_z", "orientatio
 f.rh_qw = ProtoField.double("nimbro_tt.robot_heading.orientation_w", "orientationPR.w")
 f.rh_fyaw = ProtoField.float("nimbro_tt.robot_heading.fyaw", "FYawPR (rad)")
 
-local e_short = ProtoExpert.new("nimbro_tt.too_short", "Shorter than its header",
-                                expert.group.MALFORMED, expert.severity.ERROR)
-local e_long = ProtoExpert.new("nimbro_tt.too_long", "Longer than 1444 bytes",
-                               expert.group.MALFORMED, expert.severity.ERROR)
-local e_name = ProtoExpert.new("nimbro_tt.bad_name", "Name not NUL-terminated within 64 bytes",
-                               expert.group.MALFORMED, expert.severity.ERROR)
-local e_size = ProtoExpert.new("nimbro_tt.bad_heading_size", "RobotHeading is not 48 bytes",
-                               expert.group.MALFORMED, expert.severity.WARN)
-local e_bz2 = ProtoExpert.new("nimbro_tt.bz2_error", "bz2 payload does not decompress",
-                              expert.group.MALFORMED, expert.severity.ERROR)
+-- A malformed-packet note "nimbro_tt.<name>" (an error unless `severity` says otherwise).
+local function malformed(name, text, severity)
+  return ProtoExpert.new("nimbro_tt." .. name, text, expert.group.MALFORMED,
+                         severity or expert.severity.ERROR)
+end
+local e_short = malformed("too_short", "Shorter than its header")
+local e_long = malformed("too_long", "Longer than 1444 bytes")
+local e_name = malformed("bad_name", "Name not NUL-terminated within 64 bytes")
+local e_size = malformed("bad_heading_size", "RobotHeading is not 48 bytes", expert.severity.WARN)
+local e_bz2 = malformed("bz2_error", "bz2 payload does not decompress")
 p.experts = { e_short, e_long, e_name, e_size, e_bz2 }
 local MAX_DECOMPRESSED = 65536
 

@@ -71,14 +71,15 @@ end
 f.age_ms = ProtoField.uint32("twinsight_pose.robot.age_ms", "Age (ms)", base.DEC)
 f.mac = ProtoField.bytes("twinsight_pose.mac", "MAC (HMAC-SHA256, first 16 bytes)")
 
-local e_short = ProtoExpert.new("twinsight_pose.too_short", "Shorter than 60 bytes (80 for version 2)",
-                                expert.group.MALFORMED, expert.severity.ERROR)
-local e_count = ProtoExpert.new("twinsight_pose.too_many_robots", "More than 16 robots",
-                                expert.group.MALFORMED, expert.severity.ERROR)
-local e_version = ProtoExpert.new("twinsight_pose.bad_version", "Unknown wire version",
-                                  expert.group.MALFORMED, expert.severity.ERROR)
-local e_length = ProtoExpert.new("twinsight_pose.bad_length", "Size does not match robot_count",
-                                 expert.group.MALFORMED, expert.severity.ERROR)
+-- A malformed-packet error "twinsight_pose.<name>".
+local function malformed(name, text)
+  return ProtoExpert.new("twinsight_pose." .. name, text, expert.group.MALFORMED,
+                         expert.severity.ERROR)
+end
+local e_short = malformed("too_short", "Shorter than 60 bytes (80 for version 2)")
+local e_count = malformed("too_many_robots", "More than 16 robots")
+local e_version = malformed("bad_version", "Unknown wire version")
+local e_length = malformed("bad_length", "Size does not match robot_count")
 p.experts = { e_short, e_count, e_version, e_length }
 
 p.prefs.port = Pref.uint("UDP port", 17010, "UDP port of the pose multicast")

@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ml.hpp>
 
+#include "twinsight/detect/scan_roi.hpp"
+
 namespace twinsight::detect {
 
 namespace {
@@ -117,16 +119,7 @@ float BaselineDetector::score_crop(const cv::Mat& grey_window) const {
 void BaselineDetector::detect(const cv::Mat& bgr, std::vector<Observation>& out) const {
   out.clear();
   if (bgr.empty() || bgr.depth() != CV_8U || model_.svm_detector.empty()) return;
-  cv::Rect roi(0, 0, bgr.cols, bgr.rows);
-  if (cfg_.roi_px.size() == 4) {
-    roi &= cv::Rect(static_cast<int>(cfg_.roi_px[0]), static_cast<int>(cfg_.roi_px[1]),
-                    static_cast<int>(cfg_.roi_px[2]), static_cast<int>(cfg_.roi_px[3]));
-  }
-  if (cfg_.roi_v_min_px > roi.y) {
-    const int bottom = roi.y + roi.height;
-    roi.y = std::min(cfg_.roi_v_min_px, bottom);
-    roi.height = bottom - roi.y;
-  }
+  const cv::Rect roi = scan_roi(cfg_, bgr.cols, bgr.rows);
   if (roi.width <= model_.window_w_px || roi.height <= model_.window_h_px) return;
   cv::Mat grey;
   if (bgr.channels() == 3) {

@@ -8,6 +8,7 @@
 
 #include "twinsight/core/paths.hpp"
 #include "twinsight/detect/scan.hpp"
+#include "twinsight/detect/scan_roi.hpp"
 
 namespace twinsight::detect {
 
@@ -108,16 +109,7 @@ void Detector::detect_raw(const cv::Mat& bgr, std::vector<RawHit>& hits) const {
   last_windows_ = 0;
   if (bgr.empty() || bgr.depth() != CV_8U || model_.stages.empty()) return;
   if (bgr.channels() != 1 && bgr.channels() != 3 && bgr.channels() != 4) return;
-  cv::Rect roi(0, 0, bgr.cols, bgr.rows);
-  if (cfg_.roi_px.size() == 4) {
-    roi &= cv::Rect(static_cast<int>(cfg_.roi_px[0]), static_cast<int>(cfg_.roi_px[1]),
-                    static_cast<int>(cfg_.roi_px[2]), static_cast<int>(cfg_.roi_px[3]));
-  }
-  if (cfg_.roi_v_min_px > roi.y) {
-    const int bottom = roi.y + roi.height;
-    roi.y = std::min(cfg_.roi_v_min_px, bottom);
-    roi.height = bottom - roi.y;
-  }
+  const cv::Rect roi = scan_roi(cfg_, bgr.cols, bgr.rows);
   const int W = model_.window_w_px;
   const int H = model_.window_h_px;
   if (roi.width <= W || roi.height <= H) return;

@@ -5,6 +5,8 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 
+#include "twinsight/plot/chart_area.hpp"
+
 namespace twinsight::plot {
 namespace {
 bool valid(const Bin& b) {
@@ -102,9 +104,7 @@ void draw_whole(const HistogramChart& chart, cv::Mat& img) {
     }
   }
   if (empty) {
-    const std::string msg = "no data";
-    put_text(img, msg, {p.x + p.width / 2 - text_width(msg, 0.7) / 2, p.y + p.height / 2}, 0.7,
-             kInk);
+    put_no_data(img, p);
   }
   cv::rectangle(img, p, kInk, 1);
 }
@@ -113,16 +113,14 @@ void draw_whole(const HistogramChart& chart, cv::Mat& img) {
 
 // Drawing into a view of the area clips everything to it.
 void draw(const HistogramChart& chart, cv::Mat& img, const cv::Rect& area) {
-  const cv::Rect r = area & cv::Rect(0, 0, img.cols, img.rows);
-  if (r.width < 2 || r.height < 2) return;
-  cv::Mat view = img(r);
-  draw_whole(chart, view);
+  draw_clipped(chart, img, area,
+               [](const HistogramChart& c, cv::Mat& view) { draw_whole(c, view); });
 }
 
 cv::Mat render(const HistogramChart& chart) {
-  cv::Mat img(std::max(60, chart.height_px), std::max(120, chart.width_px), CV_8UC3, kBackground);
-  draw(chart, img, cv::Rect(0, 0, img.cols, img.rows));
-  return img;
+  return render_chart(chart, [](const HistogramChart& c, cv::Mat& img, const cv::Rect& area) {
+    draw(c, img, area);
+  });
 }
 
 }  // namespace twinsight::plot

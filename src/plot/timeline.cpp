@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "twinsight/plot/chart_area.hpp"
+
 namespace twinsight::plot {
 
 std::vector<Segment> segments_of(const TimelineRow& row) {
@@ -78,9 +80,7 @@ void draw_whole(const TimelineChart& chart, cv::Mat& img) {
     }
   }
   if (chart.rows.empty() || steps == 0) {
-    const std::string msg = "no data";
-    put_text(img, msg, {p.x + p.width / 2 - text_width(msg, 0.7) / 2, p.y + p.height / 2}, 0.7,
-             kInk);
+    put_no_data(img, p);
   }
   cv::rectangle(img, p, kInk, 1);
 }
@@ -89,16 +89,14 @@ void draw_whole(const TimelineChart& chart, cv::Mat& img) {
 
 // Drawing into a view of the area clips everything to it.
 void draw(const TimelineChart& chart, cv::Mat& img, const cv::Rect& area) {
-  const cv::Rect r = area & cv::Rect(0, 0, img.cols, img.rows);
-  if (r.width < 2 || r.height < 2) return;
-  cv::Mat view = img(r);
-  draw_whole(chart, view);
+  draw_clipped(chart, img, area,
+               [](const TimelineChart& c, cv::Mat& view) { draw_whole(c, view); });
 }
 
 cv::Mat render(const TimelineChart& chart) {
-  cv::Mat img(std::max(60, chart.height_px), std::max(120, chart.width_px), CV_8UC3, kBackground);
-  draw(chart, img, cv::Rect(0, 0, img.cols, img.rows));
-  return img;
+  return render_chart(chart, [](const TimelineChart& c, cv::Mat& img, const cv::Rect& area) {
+    draw(c, img, area);
+  });
 }
 
 }  // namespace twinsight::plot

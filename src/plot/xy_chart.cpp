@@ -4,6 +4,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "twinsight/plot/chart_area.hpp"
+
 namespace twinsight::plot {
 namespace {
 
@@ -106,11 +108,7 @@ void draw_whole(const XyChart& chart, cv::Mat& img) {
   for (const auto& s : chart.series) draw_series(img, f, s);
   for (const auto& l : chart.lines) draw_ref_line(img, f, l);
   if (xs.empty()) {
-    const std::string msg = "no data";
-    put_text(img, msg,
-             {f.plot_px.x + f.plot_px.width / 2 - text_width(msg, 0.7) / 2,
-              f.plot_px.y + f.plot_px.height / 2},
-             0.7, kInk);
+    put_no_data(img, f.plot_px);
   }
   cv::rectangle(img, f.plot_px, kInk, 1);
 }
@@ -119,16 +117,12 @@ void draw_whole(const XyChart& chart, cv::Mat& img) {
 
 // Drawing into a view of the area clips everything to it.
 void draw(const XyChart& chart, cv::Mat& img, const cv::Rect& area) {
-  const cv::Rect r = area & cv::Rect(0, 0, img.cols, img.rows);
-  if (r.width < 2 || r.height < 2) return;
-  cv::Mat view = img(r);
-  draw_whole(chart, view);
+  draw_clipped(chart, img, area, [](const XyChart& c, cv::Mat& view) { draw_whole(c, view); });
 }
 
 cv::Mat render(const XyChart& chart) {
-  cv::Mat img(std::max(60, chart.height_px), std::max(120, chart.width_px), CV_8UC3, kBackground);
-  draw(chart, img, cv::Rect(0, 0, img.cols, img.rows));
-  return img;
+  return render_chart(
+      chart, [](const XyChart& c, cv::Mat& img, const cv::Rect& area) { draw(c, img, area); });
 }
 
 }  // namespace twinsight::plot

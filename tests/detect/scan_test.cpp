@@ -35,17 +35,33 @@ CascadeModel tiny_model() {
 
 using Points = std::multiset<std::pair<int, int>>;
 
-TEST(ScanLevelTest, UnscreenedGridVisitsEveryWindowOnce) {
-  const CascadeModel m = tiny_model();
-  const cv::Mat img = make_synth_scene(3, SynthOptions{}).bgr;
+// The tiny model scanned over the green channel of synthetic scene `seed` at scale 1.
+struct Level {
+  CascadeModel m = tiny_model();
   cv::Mat grey;
-  cv::extractChannel(img, grey, 1);
   IntegralHog hog;
-  hog.compute(grey);
-  const ScaledModel sm = scale_model(m, 1.0, hog.row_stride());
+  ScaledModel sm;
   int sx = 0;
   int sy = 0;
-  window_span(m, 1.0, grey.cols, grey.rows, sx, sy);
+
+  explicit Level(std::uint64_t seed) {
+    cv::extractChannel(make_synth_scene(seed, SynthOptions{}).bgr, grey, 1);
+    hog.compute(grey);
+    sm = scale_model(m, 1.0, hog.row_stride());
+    window_span(m, 1.0, grey.cols, grey.rows, sx, sy);
+  }
+  // Scans with grid g; the windows visited go to `seen`; returns the coarse windows.
+  long long scan(const ScanGrid& g, Points& seen) const {
+    std::vector<std::uint8_t> pass;
+    return scan_level(m, sm, hog, sx, sy, g, pass, [&](int x, int y) { seen.insert({x, y}); });
+  }
+};
+
+TEST(ScanLevelTest, UnscreenedGridVisitsEveryWindowOnce) {
+  const Level level(3);
+  const int sx = level.sx;
+  const int sy = level.sy;
+  const cv::Mat& grey = level.grey;
   ASSERT_GT(sx, 0);
   ASSERT_GT(sy, 0);
   EXPECT_EQ(sx, grey.cols - 24);
@@ -54,11 +70,8 @@ TEST(ScanLevelTest, UnscreenedGridVisitsEveryWindowOnce) {
   g.step = 3;
   g.offset_x = 1;
   g.offset_y = 2;
-  std::vector<std::uint8_t> pass;
   Points seen;
-  const long long coarse =
-      scan_level(m, sm, hog, sx, sy, g, pass, [&](int x, int y) { seen.insert({x, y}); });
-  EXPECT_EQ(coarse, 0);
+  EXPECT_EQ(level.scan(g, seen), 0);
   Points want;
   for (int y = 2; y <= sy; y += 3) {
     for (int x = 1; x <= sx; x += 3) want.insert({x, y});
@@ -67,26 +80,17 @@ TEST(ScanLevelTest, UnscreenedGridVisitsEveryWindowOnce) {
 }
 
 TEST(ScanLevelTest, ScreenedGridIsASubsetAroundPassingCoarseWindows) {
-  const CascadeModel m = tiny_model();
-  const cv::Mat img = make_synth_scene(4, SynthOptions{}).bgr;
-  cv::Mat grey;
-  cv::extractChannel(img, grey, 1);
-  IntegralHog hog;
-  hog.compute(grey);
-  const ScaledModel sm = scale_model(m, 1.0, hog.row_stride());
-  int sx = 0;
-  int sy = 0;
-  window_span(m, 1.0, grey.cols, grey.rows, sx, sy);
+  const Level level(4);
+  const int sx = level.sx;
+  const int sy = level.sy;
   ScanGrid g;
   g.step = 2;
   g.coarse_step = 8;
   g.refine_stages = 1;
   g.offset_x = 3;
   g.offset_y = 5;
-  std::vector<std::uint8_t> pass;
   Points seen;
-  const long long coarse =
-      scan_level(m, sm, hog, sx, sy, g, pass, [&](int x, int y) { seen.insert({x, y}); });
+  const long long coarse = level.scan(g, seen);
   const int ncx = (sx - 3) / 8 + 1;
   const int ncy = (sy - 5) / 8 + 1;
   EXPECT_EQ(coarse, static_cast<long long>(ncx) * ncy);
@@ -99,7 +103,7 @@ TEST(ScanLevelTest, ScreenedGridIsASubsetAroundPassingCoarseWindows) {
       const int x = 3 + i * 8;
       const int y = 5 + j * 8;
       float margin = 0.0F;
-      if (eval_cascade(m, sm, hog.at(x, y), 1, margin) < 1) continue;
+      if (eval_cascade(level.m, level.sm, level.hog.at(x, y), 1, margin) < 1) continue;
       ++passing_coarse;
       // The fine windows within one coarse step of a passing coarse window are scanned.
       for (int dy = -6; dy <= 6; dy += 2) {

@@ -65,6 +65,17 @@ FootStatus refine_fresh(const FootConfig& cfg, const cv::Mat& img, Observation& 
   return det.refine(img, obs, others);
 }
 
+// det, on a robot whose soles end on row 330 around column 320 (its box at (296, 196),
+// 48 x 140 px), finds the foot there: row 330, column 320 +- x_tol_px.
+void expect_foot_on_soles(FootDetector& det, const cv::Mat& img, Observation& obs,
+                          float x_tol_px) {
+  obs.box = cv::Rect2f(296, 196, 48, 140);
+  det.observe_frame(img);
+  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
+  EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
+  EXPECT_NEAR(obs.foot_px.x, 320.0F, x_tol_px);
+}
+
 TEST(Foot, FindsLowestNonGreenRowWhenBoxBottomIsOff) {
   FootDetector det;
   for (const int offset : {-12, -6, 0, 8, 15}) {
@@ -195,12 +206,8 @@ TEST(Foot, FieldMarkUnderTheSoleIsNotTheFoot) {
   cv::rectangle(img, cv::Point(302, 331), cv::Point(307, 350), cv::Scalar(235, 235, 235),
                 cv::FILLED);
   Observation obs;
-  obs.box = cv::Rect2f(296, 196, 48, 140);
   FootDetector det(mask_scan());
-  det.observe_frame(img);
-  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
-  EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
-  EXPECT_NEAR(obs.foot_px.x, 320.0F, 3.0F);
+  ASSERT_NO_FATAL_FAILURE(expect_foot_on_soles(det, img, obs, 3.0F));
   FootConfig off = mask_scan();
   off.mark_tail_fraction = 0.0;  // Followed into the mark: lower and to the left.
   ASSERT_EQ(refine_fresh(off, img, obs), FootStatus::kSegmented);
@@ -224,12 +231,8 @@ TEST(Foot, ClutterBesideTheFeetIsNotLinkedAcrossTheKneeGap) {
   cv::rectangle(img, cv::Point(289, 334), cv::Point(293, 365), white, cv::FILLED);
   cv::rectangle(img, cv::Point(289, 350), cv::Point(330, 365), white, cv::FILLED);
   Observation obs;
-  obs.box = cv::Rect2f(296, 196, 48, 140);
   FootDetector det(mask_scan());
-  det.observe_frame(img);
-  ASSERT_EQ(det.refine(img, obs), FootStatus::kSegmented);
-  EXPECT_NEAR(obs.foot_px.y, 330.0F, 1.5F);
-  EXPECT_NEAR(obs.foot_px.x, 320.0F, 6.0F);
+  ASSERT_NO_FATAL_FAILURE(expect_foot_on_soles(det, img, obs, 6.0F));
   FootConfig bbox_link = mask_scan();
   bbox_link.knee_link_below = false;  // Linked by its bounding box: the foot in the clutter.
   ASSERT_EQ(refine_fresh(bbox_link, img, obs), FootStatus::kSegmented);
