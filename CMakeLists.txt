@@ -110,6 +110,12 @@ twinsight_component(heading  DEPS core config dataset geometry)
 twinsight_component(foot     DEPS core config geometry)
 twinsight_component(pipeline DEPS core config geometry net pose team track ident detect heading foot)
 twinsight_component(sim      DEPS core config dataset geometry net)
+# Camera calibration (docs/calibration.md); its tests render boards and fields with the sim
+# and run twinsightd on a calibration file it wrote.
+twinsight_component(calib    DEPS core config geometry)
+target_link_libraries(twinsight_calib PUBLIC opencv_aruco)  # ChArUco boards (Debian's contrib)
+target_link_libraries(calib_tests PRIVATE twinsight_sim)
+add_dependencies(calib_tests twinsightd twinsight_cli)
 twinsight_component(eval     DEPS core config dataset geometry metrics track ident detect heading foot pipeline sim)
 twinsight_component(io       DEPS core config sim)
 twinsight_component(view     DEPS core config geometry track ident pipeline)
@@ -124,6 +130,7 @@ twinsight_component(replay   DEPS core config dataset geometry net track metrics
 # Recording (issue 8): the daemon records, the tools replay, export labels, convert sequences.
 target_link_libraries(twinsight_daemon PUBLIC twinsight_record)
 target_link_libraries(twinsight_tools PUBLIC twinsight_replay)
+target_link_libraries(twinsight_tools PUBLIC twinsight_calib CLI11::CLI11)  # twinsight calibrate
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)  # parses --json back
 
 # TSan build: the per-pixel kernels are compiled without TSan instrumentation, as OpenCV and
