@@ -163,13 +163,13 @@ std::vector<Params> coarse_search(const LineCost& cost, const FieldCameraPose& g
   }
   std::vector<Params> around;
   for (const Params& hp : best_of(cost, grid, 20.0, stride, 10)) {
-    for (int ix = -2; ix <= 2; ++ix) {
-      for (int iy = -2; iy <= 2; ++iy) {
-        for (int iyaw = -2; iyaw <= 2; ++iyaw) {
+    for (int ix = -4; ix <= 4; ++ix) {
+      for (int iy = -4; iy <= 4; ++iy) {
+        for (int iyaw = -4; iyaw <= 4; ++iyaw) {
           Params p = hp;
-          p[0] += ix * s.xy_range_m / 2.0;
-          p[1] += iy * s.xy_range_m / 2.0;
-          p[2] += iyaw * s.yaw_range_rad / 2.0;
+          p[0] += ix * s.xy_range_m / 4.0;
+          p[1] += iy * s.xy_range_m / 4.0;
+          p[2] += iyaw * s.yaw_range_rad / 4.0;
           around.push_back(p);
         }
       }
@@ -218,22 +218,18 @@ Params refine(const LineCost& cost, Params p, double sigma_px, std::size_t strid
 
 }  // namespace
 
-ExtrinsicsResult fit_extrinsics(const std::vector<cv::Point2f>& line_px,
-                                const geometry::CameraCalibration& calibration,
-                                const FieldModel& field, const FieldCameraPose& guess,
-                                const ExtrinsicsSearch& search) {
-  if (line_px.size() < 50) {
-    throw CalibError("extrinsics: " + std::to_string(line_px.size()) +
-                     " field-line points found, need at least 50 (is the field in view?)");
-  }
-  const LineCost cost(line_px, calibration, field);
+namespace {
+
+/// Coarse search, Nelder-Mead from the best starts, refinement; the result's figures.
+ExtrinsicsResult search_and_fit(const LineCost& cost, const FieldCameraPose& guess,
+                                const ExtrinsicsSearch& search, std::size_t starts) {
   auto stride_for = [&](std::size_t points) {
     return std::max<std::size_t>(1, cost.size() / points);
   };
   const Params step = (Params() << 0.2, 0.2, 0.05, 0.1, 0.03, 0.02).finished();
   Params best;
   double best_cost = std::numeric_limits<double>::infinity();
-  for (const Params& start : coarse_search(cost, guess, search, 4)) {
+  for (const Params& start : coarse_search(cost, guess, search, starts)) {
     Params p = nelder_mead(
         [&](const Params& q) { return cost.robust(q, 8.0, stride_for(500)); }, start, step, 800);
     p = nelder_mead([&](const Params& q) { return cost.robust(q, 2.0, stride_for(1500)); }, p,
@@ -260,6 +256,28 @@ ExtrinsicsResult fit_extrinsics(const std::vector<cv::Point2f>& line_px,
   }
   out.inlier_fraction = static_cast<double>(inliers) / static_cast<double>(r.size());
   out.residual_px = inliers > 0 ? std::sqrt(sum2 / inliers) : kMissPx;
+  return out;
+}
+
+}  // namespace
+
+ExtrinsicsResult fit_extrinsics(const std::vector<cv::Point2f>& line_px,
+                                const geometry::CameraCalibration& calibration,
+                                const FieldModel& field, const FieldCameraPose& guess,
+                                const ExtrinsicsSearch& search) {
+  if (line_px.size() < 50) {
+    throw CalibError("extrinsics: " + std::to_string(line_px.size()) +
+                     " field-line points found, need at least 50 (is the field in view?)");
+  }
+  const LineCost cost(line_px, calibration, field);
+  ExtrinsicsResult out = search_and_fit(cost, guess, search, 8);
+  if (out.inlier_fraction < 0.6) {  // a poor fit: search twice as wide, from more starts
+    ExtrinsicsSearch wide = search;
+    wide.xy_range_m *= 2.0;
+    wide.yaw_range_rad *= 2.0;
+    const ExtrinsicsResult second = search_and_fit(cost, guess, wide, 16);
+    if (second.inlier_fraction > out.inlier_fraction) out = second;
+  }
   if (out.inlier_fraction < 1.0 / 3.0) {
     throw CalibError("extrinsics: the best fit explains only " +
                      std::to_string(static_cast<int>(100.0 * out.inlier_fraction)) +

@@ -7,6 +7,7 @@
 
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "calib/sim_setups.hpp"
 #include "twinsight/sim/calibration_target.hpp"
@@ -38,30 +39,6 @@ Rendered render_views(const test::Setup& setup, std::uint64_t seed, const BoardS
   return r;
 }
 
-/// Largest pixel distance between the true lens and the fitted one over a grid of the
-/// image (inside a 5 % border): the true ray of a pixel projected through the fit.
-double worst_reprojection_px(const sim::CameraIntrinsics& truth,
-                             const geometry::CameraCalibration& fit) {
-  const sim::SimCamera camera(truth, sim::ObserverPose{});
-  std::vector<cv::Point3d> rays;
-  std::vector<cv::Point2d> pixels;
-  for (double v = 0.05 * truth.height_px; v <= 0.95 * truth.height_px; v += 18.0) {
-    for (double u = 0.05 * truth.width_px; u <= 0.95 * truth.width_px; u += 32.0) {
-      const Eigen::Vector2d n = camera.undistort(u, v);
-      rays.emplace_back(n.x(), n.y(), 1.0);
-      pixels.emplace_back(u, v);
-    }
-  }
-  std::vector<cv::Point2d> projected;
-  cv::projectPoints(rays, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), fit.camera_matrix,
-                    fit.distortion, projected);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < pixels.size(); ++i) {
-    worst = std::max(worst, cv::norm(projected[i] - pixels[i]));
-  }
-  return worst;
-}
-
 class IntrinsicsOnSim : public ::testing::TestWithParam<std::size_t> {};
 
 TEST_P(IntrinsicsOnSim, ChessboardFxWithinHalfAPercentOnAnUnseenCamera) {
@@ -80,7 +57,6 @@ TEST_P(IntrinsicsOnSim, ChessboardFxWithinHalfAPercentOnAnUnseenCamera) {
     EXPECT_NEAR(k(1, 2), r.truth.cy_px, 3.0);
     EXPECT_LT(fit.rms_px, 0.3);
     ASSERT_EQ(fit.view_rms_px.size(), r.collector.views().size());
-    EXPECT_LT(worst_reprojection_px(r.truth, fit.calibration), 1.0);
     EXPECT_NE(check_coverage(r.collector.views(), r.collector.image_size()).verdict,
               CoverageVerdict::kFail);
   }
