@@ -56,6 +56,7 @@ find_package(CLI11 2.1 REQUIRED)           # every command line
 #   Eigen without declaring it (nor having a DEPS that does) does not compile, and one that
 #   calls a compiled library it does not declare does not link its tests.
 set(TWINSIGHT_LIB_OpenCV ${OpenCV_LIBS})
+set(TWINSIGHT_LIB_aruco opencv_aruco)  # ChArUco boards (Debian builds it with the contrib modules)
 set(TWINSIGHT_LIB_Eigen Eigen3::Eigen)
 set(TWINSIGHT_LIB_Boost Boost::boost)
 set(TWINSIGHT_LIB_yaml yaml-cpp)
@@ -129,6 +130,11 @@ twinsight_component(heading  DEPS core config dataset geometry LIBS OpenCV libsv
 twinsight_component(foot     DEPS core config geometry LIBS OpenCV)
 twinsight_component(pipeline DEPS core config geometry net pose team track ident detect heading foot LIBS OpenCV)
 twinsight_component(sim      DEPS core config dataset geometry net LIBS OpenCV Eigen Boost threads)
+# Camera calibration (docs/calibration.md); its tests render boards and fields with the sim
+# and run twinsightd on a calibration file it wrote.
+twinsight_component(calib    DEPS core config geometry LIBS OpenCV Eigen aruco)
+target_link_libraries(calib_tests PRIVATE twinsight_sim)
+add_dependencies(calib_tests twinsightd twinsight_cli)
 twinsight_component(eval     DEPS core config dataset geometry metrics track ident detect heading foot pipeline sim LIBS OpenCV Eigen json threads)
 twinsight_component(io       DEPS core config sim LIBS OpenCV spdlog threads)
 twinsight_component(view     DEPS core config geometry track ident pipeline LIBS OpenCV)
@@ -136,7 +142,7 @@ twinsight_component(liveview DEPS core config view pipeline LIBS OpenCV Boost sp
 twinsight_component(record   DEPS core config dataset net LIBS OpenCV spdlog threads json)
 twinsight_component(daemon   DEPS core config geometry net pose track ident detect heading foot pipeline sim io LIBS OpenCV Boost yaml spdlog systemd CLI11 threads json)
 target_link_libraries(twinsight_daemon PUBLIC twinsight_liveview)  # live view (docs/live_view.md)
-twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon LIBS OpenCV libsvm json CLI11 threads)
+twinsight_component(tools    DEPS core config dataset geometry net pose track metrics ident detect heading foot pipeline sim eval io daemon calib LIBS OpenCV libsvm json CLI11 threads)
 # eval writes its PNG plots with the plot component (kept as a separate line for easy merges).
 target_link_libraries(twinsight_eval PUBLIC twinsight_plot)
 twinsight_component(replay   DEPS core config dataset geometry net track metrics ident detect heading foot pipeline sim eval record LIBS threads)
