@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "ident/scenario.hpp"
+#include "twinsight/ident/rules.hpp"
 
 namespace twinsight::ident {
 namespace {
 
+using testing::constant_lookup;
 using testing::find_robot;
 using testing::labels_unique;
 using testing::ScriptedLookup;
@@ -366,9 +368,7 @@ TEST(Identifier, ConfiguredTeamIsReportedEvenWhenNeverHeard) {
 
 TEST(Identifier, GroundPositionIsFirstOrderLowPass) {
   IdentifierConfig cfg;  // position_time_constant_s = 0.2, 20 fps
-  ScriptedLookup lookup;
-  lookup.listed = {1};
-  lookup.streams[1] = [](int) { return 0.3; };
+  const ScriptedLookup lookup = constant_lookup(1, 0.3);
   Identifier ident(cfg);
   ScriptedTracks tracks(3);
   for (int f = 0; f < 20; ++f) {
@@ -388,9 +388,7 @@ TEST(Identifier, GroundPositionIsFirstOrderLowPass) {
 TEST(Identifier, VelocityIsEstimatedAndUsedToPredictAnOccludedRobot) {
   IdentifierConfig cfg;
   cfg.max_prediction_s = 0.5;
-  ScriptedLookup lookup;
-  lookup.listed = {1};
-  lookup.streams[1] = [](int) { return 0.3; };
+  const ScriptedLookup lookup = constant_lookup(1, 0.3);
   Identifier ident(cfg);
   ScriptedTracks tracks(3);
   for (int f = 0; f < 80; ++f) {
@@ -442,9 +440,7 @@ TEST(Reachable, DistanceWithinWalkPlusMarginsOnly) {
 // (tracklet 5) stands 3 m away at (3, -2) facing exactly as robot 1 broadcasts. From
 // frame 80 robot 1 is seen again near where it was (tracklet 9).
 std::vector<std::vector<RobotEstimate>> run_opponent_elsewhere(const IdentifierConfig& cfg) {
-  ScriptedLookup lookup;
-  lookup.listed = {1};
-  lookup.streams[1] = [](int) { return 0.8; };
+  const ScriptedLookup lookup = constant_lookup(1, 0.8);
   Identifier ident(cfg);
   ScriptedTracks tracks(3);
   std::vector<std::vector<RobotEstimate>> frames;
@@ -517,9 +513,7 @@ TEST(Identifier, AmbiguousHeadingEvidenceBindsNoOne) {
 // The only robot in view (tracklet 5) faces exactly as teammate 1 broadcasts; from
 // frame 30 it wears the other team's marker (Tracklet::team).
 std::vector<std::vector<RobotEstimate>> run_marked_lookalike(TeamVerdict from_frame_30) {
-  ScriptedLookup lookup;
-  lookup.listed = {1};
-  lookup.streams[1] = [](int) { return 0.8; };
+  const ScriptedLookup lookup = constant_lookup(1, 0.8);
   Identifier ident;
   ScriptedTracks tracks(3);
   std::vector<std::vector<RobotEstimate>> frames;

@@ -47,6 +47,14 @@ class ScriptedLookup : public HeadingLookup {
   }
 };
 
+/// One robot, `robot_id`, broadcasting the constant heading `heading_rad`.
+inline ScriptedLookup constant_lookup(int robot_id, double heading_rad) {
+  ScriptedLookup l;
+  l.listed = {robot_id};
+  l.streams[robot_id] = [heading_rad](int) { return heading_rad; };
+  return l;
+}
+
 /// Ground (x forward, y left, m) to pixel, a fixed linear stand-in for the camera.
 inline cv::Point2f to_pixel(const cv::Point2d& g) {
   return {static_cast<float>(640.0 - 200.0 * g.y), static_cast<float>(200.0 + 60.0 * g.x)};

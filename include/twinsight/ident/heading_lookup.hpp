@@ -1,4 +1,4 @@
-// The identifier's view of the broadcast headings (DESIGN.md sections 1 and 4).
+// The identifier's view of the broadcast headings (docs/identification.md, "Inputs").
 //
 // The daemon adapts net::HeadingStore to this interface; tests script it.
 // Contract for implementations:

@@ -1,5 +1,5 @@
 // Identification of visually tracked robots by heading matching
-// (Farazi & Behnke 2016, DESIGN.md section 4; docs/identification.md).
+// (Farazi & Behnke 2016; docs/identification.md).
 //
 // Each frame the Identifier builds the cost matrix G (rows: tracklets, columns:
 // configured robots) from the tracklets' seen absolute headings T_rot and
@@ -12,7 +12,9 @@
 //
 // The paper's formula is available exactly (mode: paper); the default mode
 // (improved) adds confidence weights, hysteresis, a heading-agreement gate and
-// position continuity on top (see IdentifierConfig).
+// position continuity on top (see IdentifierConfig). The mode picks the cost model
+// (cost_model.hpp) once at construction; each rule is a pure function (rules.hpp)
+// and the state kept between frames has its own types (state.hpp).
 //
 // Threading: Identifier is owned by the pipeline thread (thread-compatible);
 // everything here is pure and deterministic (no clocks, no randomness).
@@ -20,35 +22,26 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <opencv2/core/types.hpp>
+#include <utility>
 #include <vector>
 
 #include "twinsight/config/reader.hpp"
 #include "twinsight/core/angle.hpp"
 #include "twinsight/core/time.hpp"
+#include "twinsight/ident/cost.hpp"
 #include "twinsight/ident/heading_lookup.hpp"
+#include "twinsight/ident/state.hpp"
 #include "twinsight/track/tracklet.hpp"
 
 namespace twinsight::ident {
-
-/// G for a pair without enough evidence (D_i < tau), as in the paper. Pairs with
-/// a cost >= this value are never labelled.
-constexpr double kNoEvidenceCost = 2.0;
 
 enum class CostMode : std::uint8_t {
   kPaper,     ///< The paper's G exactly; stale robots get no column, no memory bonus.
   kImproved,  ///< Default: paper's G plus the improvements listed in IdentifierConfig.
 };
-
-enum class IdState : std::uint8_t {
-  kIdentified,    ///< Bound to a tracklet detected this frame; stream fresh.
-  kPositionOnly,  ///< Bound to a tracklet detected this frame; stream stale (no heading check).
-  kPredicted,     ///< Not seen this frame (occluded / tracklet only predicted); position predicted.
-  kLost,          ///< Not seen for longer than label_memory_s (or never).
-};
-
-const char* to_string(IdState s);
 
 /// Config key `identifier:` (all keys optional). Defaults are the improved mode.
 struct IdentifierConfig {
@@ -160,40 +153,7 @@ struct RobotEstimate {
   TimeNs last_seen_ns = 0;   ///< Stamp of the last frame with a bound detection (0 never).
 };
 
-/// One (seen, broadcast) heading pair of a buffer slot: T_rot[k], R_rot[k].
-struct HeadingPair {
-  double seen_rad = 0.0;
-  double broadcast_rad = 0.0;
-  double weight = 1.0;  ///< Heading confidence; used only when weighted.
-};
-
-/// gamma = r/(2 pi) * min_{a<b} d(psi_a, psi_b) if r >= 2 else 0.5, clamped to [0, 1];
-/// `newest_headings_rad` holds R_rot^a[1] of the r broadcasting robots.
-double heading_gamma(const std::vector<double>& newest_headings_rad);
-
-/// Mean circular error of `pairs` (weighted by `weight` when `weighted` and the
-/// weights sum to > 0), rad in [0, pi]; 0 for no pairs.
-double mean_heading_error(const std::vector<HeadingPair>& pairs, bool weighted);
-
-/// The paper's G_ij: gamma/(pi D) sum_k d(T_rot[k], R_rot[k]) + (1-gamma)/C_max *
-/// position_distance_px if D = pairs.size() >= tau_frames, else kNoEvidenceCost.
-/// `weighted` replaces the plain mean by the weighted mean (improvement).
-/// The position ratio is clamped to [0, 1].
-double identification_cost(const std::vector<HeadingPair>& pairs, double gamma,
-                           double position_distance_px, double c_max_px, int tau_frames,
-                           bool weighted = false);
-
-/// The reachability gate of IdentifierConfig::max_robot_speed_mps: can a robot last
-/// predicted at `predicted_m` (observer frame) be at `seen_m` after `unseen_s` seconds?
-/// True when the distance is at most speed x unseen_s + margin_m + margin_fraction x
-/// |seen_m|; always true when `max_speed_mps` <= 0 (gate off).
-bool reachable(const cv::Point2d& predicted_m, const cv::Point2d& seen_m, double unseen_s,
-               double max_speed_mps, double margin_m, double margin_fraction);
-
-/// The ambiguity rule of IdentifierConfig::ambiguity_margin on the cost matrix `g`
-/// (rows tracklets, columns robots): true when g(i, j) + margin <= g(i, k) for every other
-/// column k and <= g(l, j) for every other row l. Always true for margin <= 0.
-bool unambiguous(const Eigen::MatrixXd& g, int i, int j, double margin);
+class CostModel;  // cost_model.hpp
 
 /// Failure and event counters (monotonic since construction).
 struct IdentifierStats {
@@ -228,57 +188,47 @@ class Identifier {
   [[nodiscard]] const IdentifierConfig& config() const { return config_; }
 
  private:
-  struct Memory {
-    int tracklet_id = -1;
-    bool has_pixel = false;
-    cv::Point2f pixel_px;  ///< R_pos: pixel position last assigned.
-    bool has_ground = false;
-    cv::Point2d ground_xy_m;  ///< Filtered.
-    cv::Point2d velocity_m_s;
-    TimeNs filter_stamp_ns = 0;  ///< Stamp of the last filter update.
-    TimeNs last_seen_ns = 0;
-    bool seen = false;
-    double heading_rad = 0.0;
-    double confidence = 0.0;
-    IdState state = IdState::kLost;
-    bool has_broadcast = false;
-    double broadcast_heading_rad = 0.0;  ///< Last fresh R_rot[1].
+  /// G of one frame before the bound bonus, and which pairs heading evidence decided.
+  struct CostTable {
+    Eigen::MatrixXd raw;                  ///< Rows: usable tracklets; cols: robots.
+    std::vector<std::uint8_t> by_heading;  ///< Row-major, one per (row, column).
+    [[nodiscard]] bool heading_decided(int i, int j) const {
+      return by_heading[static_cast<std::size_t>(i) * static_cast<std::size_t>(raw.cols()) +
+                        static_cast<std::size_t>(j)] != 0;
+    }
   };
 
-  /// Long-term heading evidence of one (tracklet, robot) pair.
-  struct Evidence {
-    TimeNs consumed_ns = 0;  ///< Slots up to this stamp are in the sums.
-    TimeNs last_ns = 0;      ///< Stamp of the newest pair in the sums.
-    double sum_w = 0.0;      ///< Decayed sum of weights.
-    double sum_wd = 0.0;     ///< Decayed sum of weight * capped error.
-    double count = 0.0;      ///< Decayed number of pairs.
-  };
-
-  void accumulate(Evidence& e, const track::Tracklet& t, int robot_id,
-                  const HeadingLookup& headings, TimeNs stamp) const;
-  /// After an encounter: true while tau heading pairs seen since do not confirm the binding
-  /// of `t` to `robot_id` (clears the encounter once they do).
-  bool label_withheld(const track::Tracklet& t, int robot_id, bool fresh, const Memory& mem,
-                      const HeadingLookup& headings);
-  /// The ambiguity rule (unambiguous()) on the new heading bindings of the assignment
-  /// `tracklet_of_robot` (row per robot, -1 none): a refused robot keeps its current
-  /// tracklet when no other robot took it, else gets none. Counts ambiguous_bindings.
-  void refuse_ambiguous(const std::vector<const track::Tracklet*>& rows,
-                        const std::vector<int>& robots, const Eigen::MatrixXd& raw,
-                        const std::vector<std::uint8_t>& by_heading,
-                        std::vector<int>& tracklet_of_robot);
-  [[nodiscard]] cv::Point2d predict(const Memory& m, TimeNs stamp) const;
-  /// The reachability gate for robot memory `m` and a tracklet's ground point `seen_m`
-  /// (true when the gate is off, the robot has no remembered position or none is seen).
-  [[nodiscard]] bool reachable_pair(const Memory& m, const std::optional<cv::Point2d>& seen_m,
-                                    TimeNs stamp) const;
-  void filter_ground(Memory& m, const cv::Point2d& meas, TimeNs stamp) const;
+  /// The robots (columns), sorted by id: the configured team when set (lookup ids
+  /// outside it are ignored and counted), else whatever the lookup lists.
+  [[nodiscard]] std::vector<int> team(const HeadingLookup& headings);
+  /// Forgets the encounters and the evidence of tracklets not in `tracklets`; records
+  /// this frame's encounters among `rows`.
+  void note_tracklets(const std::vector<track::Tracklet>& tracklets,
+                      const std::vector<const track::Tracklet*>& rows, TimeNs stamp);
+  /// Fills cost_ (after the bonus) and returns G before it.
+  CostTable score(const std::vector<const track::Tracklet*>& rows, const std::vector<int>& robots,
+                  const std::vector<std::optional<double>>& newest, double gamma,
+                  const HeadingLookup& headings, TimeNs stamp);
+  /// The confirmation rule on the new bindings of `row_of_column` (BindingGuard).
+  void confirm_bindings(const std::vector<const track::Tracklet*>& rows,
+                        const std::vector<int>& robots, const std::vector<int>& current,
+                        std::vector<int>& row_of_column);
+  /// Robot `robot_id` bound to tracklet `t` (row `i`) this frame: memory update and
+  /// counters. Returns true when its label is withheld (encounter not yet confirmed).
+  bool bind(RobotMemory& mem, int robot_id, const track::Tracklet& t, double raw_g,
+            bool by_heading, const std::optional<double>& newest, const HeadingLookup& headings,
+            TimeNs stamp);
+  /// Robot memory `mem` with no tracklet this frame.
+  void release(RobotMemory& mem, const std::optional<double>& newest, TimeNs stamp) const;
+  [[nodiscard]] RobotEstimate estimate_of(const RobotMemory& mem, int robot_id, bool withheld,
+                                          TimeNs stamp) const;
 
   IdentifierConfig config_;
-  std::map<int, Memory> memory_;
+  std::shared_ptr<const CostModel> model_;  ///< The mode's cost model and rules (immutable).
+  std::map<int, RobotMemory> memory_;
   std::map<std::pair<int, int>, Evidence> evidence_;  ///< (tracklet id, robot id).
-  std::map<int, std::pair<int, int>> pending_;        ///< robot -> (tracklet, frames chosen).
-  std::map<int, TimeNs> encounter_ns_;                ///< tracklet -> last encounter stamp.
+  BindingGuard guard_;
+  EncounterLog encounters_;
 
   std::vector<RobotEstimate> estimates_;
   std::map<int, int> robot_of_tracklet_;
