@@ -1,4 +1,4 @@
-// gamma and G against hand-computed values (DESIGN.md section 4).
+// gamma and G against hand-computed values (docs/identification.md, "Formulas as implemented").
 #include <gtest/gtest.h>
 
 #include <vector>

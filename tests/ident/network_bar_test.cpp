@@ -1,5 +1,6 @@
-// The identifier with a real net::HeadingStore behind the issue-6 bar's network: 150 +- 50 ms
-// latency (uniform), 20 % loss, sender clock offsets and a 3 s outage (docs/identification.md).
+// The identifier with a real net::HeadingStore behind the identification bar's network:
+// 150 +- 50 ms latency (uniform), 20 % loss, sender clock offsets and a 3 s outage
+// (docs/identification.md).
 // Hand-scripted tracklets (tests/ident/scenario.hpp), fixed seeds.
 #include <gtest/gtest.h>
 
