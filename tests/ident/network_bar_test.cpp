@@ -116,6 +116,7 @@ struct BarRun {
   IdentifierStats stats;
   int wrong_frames = 0;  ///< Frames where a seen robot's tracklet carried another id.
   std::map<int, int> switches;
+  std::map<int, int> last_label;  ///< Scoring: each robot's label in its last labelled frame.
 };
 
 int switches_of(const BarRun& run, int robot) {
@@ -124,7 +125,8 @@ int switches_of(const BarRun& run, int robot) {
 }
 
 /// Scores a frame like eval::Scorer: `truth` maps tracklet -> robot for the seen tracklets.
-void score(BarRun& run, const std::map<int, int>& truth, std::map<int, int>& last_label) {
+void score(BarRun& run, const std::map<int, int>& truth) {
+  std::map<int, int>& last_label = run.last_label;
   const auto& est = run.frames.back();
   bool wrong = false;
   for (const auto& [tracklet, robot] : truth) {
@@ -155,7 +157,6 @@ BarRun run_outage_crossing(const IdentifierConfig& cfg) {
   Identifier ident(cfg);
   ScriptedTracks tracks(41, 30);
   BarRun run;
-  std::map<int, int> last_label;
   for (int f = 0; f < 300; ++f) {
     const double t = seconds_of(f);
     net.deliver_until(stamp_of(f));
@@ -169,7 +170,7 @@ BarRun run_outage_crossing(const IdentifierConfig& cfg) {
     tracks.see(t_r1, f, p1, h1, 0.3);
     tracks.see(t_r2, f, p2, h2, 0.3);
     run.frames.push_back(ident.update(tracks.list(), lookup, stamp_of(f)));
-    score(run, {{t_r1, 1}, {t_r2, 2}}, last_label);
+    score(run, {{t_r1, 1}, {t_r2, 2}});
   }
   run.stats = ident.stats();
   return run;
@@ -229,7 +230,6 @@ BarRun run_reid(const IdentifierConfig& cfg) {
   Identifier ident(cfg);
   ScriptedTracks tracks(42, 30);
   BarRun run;
-  std::map<int, int> last_label;
   for (int f = 0; f < 300; ++f) {
     net.deliver_until(stamp_of(f));
     std::map<int, int> truth{{1, 2}};
@@ -247,7 +247,7 @@ BarRun run_reid(const IdentifierConfig& cfg) {
     }
     tracks.see(1, f, {3.5, -1.0}, 1.5, 0.3);
     run.frames.push_back(ident.update(tracks.list(), lookup, stamp_of(f)));
-    score(run, truth, last_label);
+    score(run, truth);
   }
   run.stats = ident.stats();
   return run;

@@ -213,8 +213,9 @@ class Identifier {
   void confirm_bindings(const std::vector<const track::Tracklet*>& rows,
                         const std::vector<int>& robots, const std::vector<int>& current,
                         std::vector<int>& row_of_column);
-  /// Robot `robot_id` bound to tracklet `t` (row `i`) this frame: memory update and
-  /// counters. Returns true when its label is withheld (encounter not yet confirmed).
+  /// Robot `robot_id` (memory `mem`) bound to tracklet `t` this frame at G `raw_g` (before
+  /// the bonus): memory, counters and robot_of_tracklet_. Returns true when its label is
+  /// withheld (an encounter not yet confirmed).
   bool bind(RobotMemory& mem, int robot_id, const track::Tracklet& t, double raw_g,
             bool by_heading, const std::optional<double>& newest, const HeadingLookup& headings,
             TimeNs stamp);
