@@ -1,5 +1,7 @@
 #include "twinsight/config/reader.hpp"
 
+#include "twinsight/config/schema.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -16,13 +18,6 @@ std::string show(const YAML::Node& n) {
 
 std::string join_path(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
-}
-
-template <typename T>
-std::string range_text(T min, T max) {
-  std::ostringstream s;
-  s << "[" << min << ", " << max << "]";
-  return s.str();
 }
 
 }  // namespace
@@ -121,17 +116,7 @@ void Map::read(const std::string& key, std::string& out) const {
 
 void Map::read_choice(const std::string& key, std::string& out,
                       std::initializer_list<const char*> allowed) const {
-  std::string v = out;
-  read(key, v);
-  std::string list;
-  for (const char* a : allowed) {
-    if (v == a) {
-      out = v;
-      return;
-    }
-    list += (list.empty() ? "" : ", ") + std::string(a);
-  }
-  fail(key, "one of: " + list);
+  config::read_choice(*this, key, out, std::vector<std::string>(allowed.begin(), allowed.end()));
 }
 
 void Map::read(const std::string& key, std::vector<double>& out, std::size_t size, double min,

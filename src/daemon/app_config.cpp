@@ -81,24 +81,127 @@ std::string read_text(const std::string& path) {
 
 }  // namespace
 
+namespace {
+const config::Choices<ConsumePolicy> kConsumePolicies = {{"oldest", ConsumePolicy::kOldest},
+                                                         {"newest", ConsumePolicy::kNewest}};
+}  // namespace
+
+const config::Section<LoggingConfig>& logging_config_schema() {
+  using L = LoggingConfig;
+  static const auto s =
+      config::Section<L>()
+          .text_choice("level", &L::level,
+                       {"trace", "debug", "info", "warn", "error", "critical", "off"},
+                       "--log-level wins")
+          .number("status_period_s", &L::status_period_s, 0.05, 3600.0, "s",
+                  "period of the one-line status log and systemd STATUS=")
+          .text("latency_histogram_path", &L::latency_histogram_path,
+                "at exit: capture-to-output latency histogram as CSV (0.1 ms bins); \"\" = off");
+  return s;
+}
+
 LoggingConfig parse_logging_config(const config::Map& m) {
-  LoggingConfig c;
-  m.read_choice("level", c.level, {"trace", "debug", "info", "warn", "error", "critical", "off"});
-  m.read("status_period_s", c.status_period_s, 0.05, 3600.0);
-  m.read("latency_histogram_path", c.latency_histogram_path);
-  m.finish();
-  return c;
+  return logging_config_schema().parse(m);
+}
+
+const config::Section<PipelineConfig>& pipeline_config_schema() {
+  using P = PipelineConfig;
+  static const auto s =
+      config::Section<P>()
+          .number("queue_capacity_frames", &P::queue_capacity_frames, 1, 64, "frames",
+                  "frame queue length; newest frame wins", config::Restart::kRestart)
+          .choice("consume", &P::consume, kConsumePolicies,
+                  "oldest (in order) or newest (skip to the newest queued frame)")
+          .number("watchdog_stall_s", &P::watchdog_stall_s, 0.1, 600.0, "s",
+                  "one frame taking longer withholds the systemd WATCHDOG=1");
+  return s;
 }
 
 PipelineConfig parse_pipeline_config(const config::Map& m) {
-  PipelineConfig c;
-  m.read("queue_capacity_frames", c.queue_capacity_frames, 1, 64);
-  std::string consume = "newest";
-  m.read_choice("consume", consume, {"oldest", "newest"});
-  c.consume = consume == "oldest" ? ConsumePolicy::kOldest : ConsumePolicy::kNewest;
-  m.read("watchdog_stall_s", c.watchdog_stall_s, 0.1, 600.0);
-  m.finish();
-  return c;
+  return pipeline_config_schema().parse(m);
+}
+
+namespace {
+
+/// The sections from source to team.
+void add_capture_sections(config::Section<AppConfig>& s) {
+  using A = AppConfig;
+  constexpr config::Restart kRestart = config::Restart::kRestart;
+  s.section("source", &A::source, io::source_config_schema(), "the whole section", kRestart)
+      .section("logging", &A::logging, logging_config_schema(), "")
+      .section("pipeline", &A::pipeline, pipeline_config_schema(), "")
+      .section("detector", &A::detector, detect::detector_config_schema(),
+               "HOG-feature AdaBoost cascade (docs/detector.md)")
+      .section("size_gate", &A::size_gate, detect::size_gate_config_schema(),
+               "size plausibility from the camera pose (detect/size_gate.hpp, docs/detector.md)")
+      .section("heading", &A::heading, pipeline::heading_stage_config_schema(),
+               "heading SVM (docs/heading_foot_geometry.md)", kRestart)
+      .section("foot", &A::foot, foot::foot_config_schema(),
+               "field-green segmentation and foot scan")
+      .section("team", &A::team, team::team_config_schema(),
+               "team colour marker on the upper arms (team/marker.hpp, docs/identification.md "
+               "\"Team marker\")");
+}
+
+/// The sections from camera to recording.
+void add_world_sections(config::Section<AppConfig>& s) {
+  using A = AppConfig;
+  constexpr config::Restart kRestart = config::Restart::kRestart;
+  s.section("camera", &A::camera, geometry::camera_config_schema(),
+            "the observer's camera (here: the sim scenario's camera)")
+      .section("tracker", &A::tracker, track::tracker_config_schema(),
+               "Kalman + Hungarian tracklets (docs/tracking.md)")
+      .section("identifier", &A::identifier, ident::identifier_config_schema(),
+               "heading matching (docs/identification.md)")
+      .section("heading_store", &A::heading_store, net::heading_store_config_schema(),
+               "received headings per robot (docs/nimbro.md)")
+      .section("heading_receiver", &A::heading_receiver, net::heading_receiver_config_schema(),
+               "NimbRo topic transport v1 input (UDP)", kRestart)
+      .section("observer", &A::observer, net::observer_config_schema(),
+               "the observer's own state (docs/observer_state.md)", kRestart)
+      .section("kinematics", &A::kinematics, geometry::kinematic_chain_config_schema(),
+               "camera chain trunk -> neck_yaw -> head_pitch -> camera (igus Humanoid Open "
+               "Platform URDF)")
+      .section("pose_output", &A::pose_output, pose::pose_output_config_schema(),
+               "fused poses, UDP multicast (docs/pose_packet.md)", kRestart)
+      .section("live_view", &A::live_view, liveview::live_view_config_schema(),
+               "annotated MJPEG view over HTTP (docs/live_view.md)", kRestart)
+      .section("recording", &A::recording, record::recording_config_schema(),
+               "record frames + heading datagrams (docs/recording.md)", kRestart);
+}
+
+constexpr const char* kReferenceHeader[] = {
+    "twinsight daemon configuration, generated from the config schema (every key with its",
+    "default): regenerate with  twinsight check-config --print-reference > config/twinsight.yaml",
+    "Validate with  twinsightd --check-config FILE  or  twinsight check-config FILE...",
+    "This file is the daemon's embedded default (the synthetic demo: sim:crossing with its",
+    "three robots). Every key is optional; a key left out takes the same value as here.",
+    "Unknown keys, wrong types and out-of-range values are rejected with the key path.",
+    "SIGHUP re-reads the file: tunables apply from the next frame; keys and sections marked",
+    "[restart] are reported as \"needs restart\" and keep their running value.",
+};
+
+}  // namespace
+
+const config::Section<AppConfig>& app_config_schema() {
+  static const auto s = [] {
+    config::Section<AppConfig> s;
+    add_capture_sections(s);
+    add_world_sections(s);
+    return s;
+  }();
+  return s;
+}
+
+std::string reference_config_text() {
+  config::Writer w;
+  for (const char* line : kReferenceHeader) w.comment(0, line);
+  const AppConfig defaults;
+  for (const auto& e : app_config_schema().entries()) {
+    w.blank();
+    e.write(defaults, w, 0);
+  }
+  return w.text();
 }
 
 namespace {
@@ -119,11 +222,7 @@ void check_own_robot_id(const AppConfig& c, const config::Map& root) {
 }  // namespace
 
 AppConfig parse_app_config(const config::Map& root) {
-  AppConfig c;
-#define TWINSIGHT_APP_PARSE(key, Type, parse) c.key = parse(root.map(#key));
-  TWINSIGHT_APP_SECTIONS(TWINSIGHT_APP_PARSE)
-#undef TWINSIGHT_APP_PARSE
-  root.finish();
+  AppConfig c = app_config_schema().parse(root);
   check_own_robot_id(c, root);
   c.file = root.file();
   return c;
@@ -151,13 +250,11 @@ std::string check_config_file(const std::string& path) {
 }
 
 const std::vector<std::string>& restart_only_keys() {
-  // The lead adds e.g. "network.port", "pose_output.group", "pose_output.port".
-  // Models and calibration are loaded once; sockets are bound once.
-  static const std::vector<std::string> keys = {
-      "source",           "pipeline.queue_capacity_frames", "detector.model_path",
-      "heading",          "camera.calibration_file",        "heading_receiver",
-      "pose_output",      "identifier.robot_ids",           "observer",
-      "live_view",        "recording"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out;
+    app_config_schema().restart_paths("", out);
+    return out;
+  }();
   return keys;
 }
 

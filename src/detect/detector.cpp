@@ -11,29 +11,56 @@
 
 namespace twinsight::detect {
 
+namespace {
+const config::Choices<UpscaleOctave> kUpscaleOctaves = {{"none", UpscaleOctave::kOff},
+                                                        {"2x", UpscaleOctave::kOn}};
+}  // namespace
+
+const config::Section<DetectorConfig>& detector_config_schema() {
+  using D = DetectorConfig;
+  static const auto s =
+      config::Section<D>()
+          .text("model_path", &D::model_path,
+                "cascade model file; \"\" = the shipped data/models/detector.yml",
+                config::Restart::kRestart)
+          .number("min_window_h_px", &D::min_window_h_px, 8.0, 10000.0, "pixels",
+                  "smallest scanned window height")
+          .number("max_window_h_px", &D::max_window_h_px, 8.0, 10000.0, "pixels",
+                  "largest scanned window height, >= min_window_h_px")
+          .number("scale_factor", &D::scale_factor, 1.01, 4.0, "",
+                  "ratio between scanned window heights")
+          .number("stride_px", &D::stride_px, 1, 64, "base-window pixels",
+                  "window step of the fine scan")
+          .number("coarse_stride_px", &D::coarse_stride_px, 0, 64, "pixels",
+                  "coarse scan step for the first refine_stages stages (0 = off)")
+          .number("refine_stages", &D::refine_stages, 1, 1000, "",
+                  "stages run on the coarse grid before refining around hits")
+          .number("roi_v_min_px", &D::roi_v_min_px, 0, 100000, "pixels",
+                  "rows above are not scanned")
+          .numbers("roi_px", &D::roi_px, 0, 0.0, 100000.0, "pixels",
+                   "[x, y, w, h] rectangle to scan; [] = the whole image")
+          .check([](const config::Map& m, D& c) {
+            if (!c.roi_px.empty() && c.roi_px.size() != 4) m.fail("roi_px", "[x, y, w, h] or empty");
+          })
+          .number("nms_iou", &D::nms_iou, 0.0, 1.0, "",
+                  "windows grouped / boxes suppressed above this IoU")
+          .number("min_neighbors", &D::min_neighbors, 1, 1000, "",
+                  "raw windows needed for a detection")
+          .number("min_score", &D::min_score, -1e9, 1e9, "",
+                  "detections with a lower score are dropped")
+          .choice("upscale_octave", &D::upscale_octave, kUpscaleOctaves,
+                  "2x: windows under 0.8 x the model's window (51.2 px) scanned on the image at "
+                  "2x; unused while min_window_h_px >= 51.2")
+          .check([](const config::Map& m, D& c) {
+            if (c.max_window_h_px < c.min_window_h_px) {
+              m.fail("max_window_h_px", "a value >= min_window_h_px");
+            }
+          });
+  return s;
+}
+
 DetectorConfig parse_detector_config(const config::Map& m) {
-  DetectorConfig c;
-  m.read("model_path", c.model_path);
-  m.read("min_window_h_px", c.min_window_h_px, 8.0, 10000.0);
-  m.read("max_window_h_px", c.max_window_h_px, 8.0, 10000.0);
-  m.read("scale_factor", c.scale_factor, 1.01, 4.0);
-  m.read("stride_px", c.stride_px, 1, 64);
-  m.read("coarse_stride_px", c.coarse_stride_px, 0, 64);
-  m.read("refine_stages", c.refine_stages, 1, 1000);
-  m.read("roi_v_min_px", c.roi_v_min_px, 0, 100000);
-  m.read("roi_px", c.roi_px, 0, 0.0, 100000.0);
-  if (!c.roi_px.empty() && c.roi_px.size() != 4) m.fail("roi_px", "[x, y, w, h] or empty");
-  m.read("nms_iou", c.nms_iou, 0.0, 1.0);
-  m.read("min_neighbors", c.min_neighbors, 1, 1000);
-  m.read("min_score", c.min_score, -1e9, 1e9);
-  std::string up = c.upscale_octave == UpscaleOctave::kOn ? "2x" : "none";
-  m.read_choice("upscale_octave", up, {"none", "2x"});
-  c.upscale_octave = up == "2x" ? UpscaleOctave::kOn : UpscaleOctave::kOff;
-  if (c.max_window_h_px < c.min_window_h_px) {
-    m.fail("max_window_h_px", "a value >= min_window_h_px");
-  }
-  m.finish();
-  return c;
+  return detector_config_schema().parse(m);
 }
 
 std::string default_model_path() { return data_layout().data_dir + "/models/detector.yml"; }

@@ -2,15 +2,25 @@
 
 namespace twinsight::detect {
 
+const config::Section<SizeGateConfig>& size_gate_config_schema() {
+  using G = SizeGateConfig;
+  static const auto s =
+      config::Section<G>()
+          .flag("enabled", &G::enabled, "drop boxes too short or too tall for where they stand")
+          .number("min_height_m", &G::min_height_m, 0.0, 10.0, "m",
+                  "an upright robot's box reaches at least this high (the igus robot: 0.88 m)")
+          .number("max_height_m", &G::max_height_m, 0.0, 10.0, "m",
+                  "... and at most this, > min_height_m")
+          .number("border_px", &G::border_px, 0.0, 1000.0, "px",
+                  "boxes this close to the image's top or bottom edge are not judged")
+          .check([](const config::Map& m, G& c) {
+            if (c.min_height_m >= c.max_height_m) m.fail("min_height_m", "less than max_height_m");
+          });
+  return s;
+}
+
 SizeGateConfig parse_size_gate_config(const config::Map& m) {
-  SizeGateConfig c;
-  m.read("enabled", c.enabled);
-  m.read("min_height_m", c.min_height_m, 0.0, 10.0);
-  m.read("max_height_m", c.max_height_m, 0.0, 10.0);
-  m.read("border_px", c.border_px, 0.0, 1000.0);
-  if (c.min_height_m >= c.max_height_m) m.fail("min_height_m", "less than max_height_m");
-  m.finish();
-  return c;
+  return size_gate_config_schema().parse(m);
 }
 
 const char* to_string(BoxSize s) {

@@ -70,51 +70,113 @@ bool under_kept(const cv::Mat& labels, const std::vector<std::uint8_t>& keep, in
 
 }  // namespace
 
-FootConfig parse_foot_config(const config::Map& m) {
-  FootConfig c;
-  m.read("hue_min", c.hue_min, 0, 179);
-  m.read("hue_max", c.hue_max, 0, 179);
-  m.read("sat_min", c.sat_min, 0, 255);
-  m.read("val_min", c.val_min, 0, 255);
-  m.read("val_max", c.val_max, 0, 255);
-  m.read("auto_green", c.auto_green);
-  m.read("auto_hue_halfwidth", c.auto_hue_halfwidth, 1, 60);
-  m.read("auto_sat_fraction", c.auto_sat_fraction, 0.0, 1.0);
-  m.read("auto_update_rate", c.auto_update_rate, 0.0, 1.0);
-  m.read("auto_region_fraction", c.auto_region_fraction, 0.05, 1.0);
-  m.read("min_field_fraction", c.min_field_fraction, 0.0, 1.0);
-  m.read("morph_kernel_px", c.morph_kernel_px, 0, 31);
-  m.read("roi_margin_x_fraction", c.roi_margin_x_fraction, 0.0, 2.0);
-  m.read("roi_up_fraction", c.roi_up_fraction, 0.0, 1.0);
-  m.read("roi_down_fraction", c.roi_down_fraction, 0.0, 2.0);
-  m.read("min_row_fraction", c.min_row_fraction, 0.0, 1.0);
-  m.read("knee_gap_fraction", c.knee_gap_fraction, 0.0, 0.5);
-  m.read("knee_part_min_height_fraction", c.knee_part_min_height_fraction, 0.0, 1.0);
-  m.read("knee_link_below", c.knee_link_below);
-  m.read("u_from_lowest_row", c.u_from_lowest_row);
-  m.read("mark_tail_fraction", c.mark_tail_fraction, 0.0, 0.5);
-  m.read("follow_overhang_fraction", c.follow_overhang_fraction, -1.0, 1.0);
-  m.read("border_run_is_line", c.border_run_is_line);
-  m.read("nearer_margin_fraction", c.nearer_margin_fraction, 0.0, 1.0);
-  m.read("max_rise_fraction", c.max_rise_fraction, 0.0, 1.0);
-  m.read("exg_lowest_row", c.exg_lowest_row);
-  m.read("exg_sole_fraction", c.exg_sole_fraction, 0.0, 1.0);
-  m.read("exg_rows_up", c.exg_rows_up, 0, 20);
-  m.read("exg_rows_down", c.exg_rows_down, 0, 20);
-  m.read("exg_grass_below_rows", c.exg_grass_below_rows, 1, 20);
-  m.read("exg_line_margin", c.exg_line_margin, 0.0, 255.0);
-  m.read("sole_lowest_row", c.sole_lowest_row);
-  m.read("sole_chroma_fraction", c.sole_chroma_fraction, 0.0, 1.0);
-  m.read("sole_dark_fraction", c.sole_dark_fraction, 0.0, 2.0);
-  m.read("sole_min_row_fraction", c.sole_min_row_fraction, 0.0, 1.0);
-  m.read("sole_thick_fraction", c.sole_thick_fraction, 0.0, 0.5);
-  m.read("line_margin_fraction", c.line_margin_fraction, 0.0, 1.0);
-  m.read("min_roi_green_fraction", c.min_roi_green_fraction, 0.0, 1.0);
-  if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
-  if (c.val_min > c.val_max) m.fail("val_max", "a value >= val_min");
-  m.finish();
-  return c;
+namespace {
+
+/// Field green: the static window, the automatic estimate, the mask.
+void add_green_keys(config::Section<FootConfig>& s) {
+  using F = FootConfig;
+  s.number("hue_min", &F::hue_min, 0, 179, "OpenCV hue", "static field green")
+      .number("hue_max", &F::hue_max, 0, 179, "OpenCV hue", ">= hue_min")
+      .number("sat_min", &F::sat_min, 0, 255, "", "saturation floor")
+      .number("val_min", &F::val_min, 0, 255, "", "value floor (low, shadows stay green)")
+      .number("val_max", &F::val_max, 0, 255, "", ">= val_min")
+      .flag("auto_green", &F::auto_green, "estimate the field green from each frame")
+      .number("auto_hue_halfwidth", &F::auto_hue_halfwidth, 1, 60, "OpenCV hue",
+              "green = estimated hue +- this")
+      .number("auto_update_rate", &F::auto_update_rate, 0.0, 1.0, "",
+              "weight of each new frame in the estimate")
+      .number("auto_sat_fraction", &F::auto_sat_fraction, 0.0, 1.0, "",
+              "green's saturation floor, fraction of the field's median S")
+      .number("auto_region_fraction", &F::auto_region_fraction, 0.05, 1.0, "",
+              "lower part of the image that is sampled")
+      .number("min_field_fraction", &F::min_field_fraction, 0.0, 1.0, "",
+              "sampled pixels that must be green to trust the estimate")
+      .number("morph_kernel_px", &F::morph_kernel_px, 0, 31, "px",
+              "erode-then-dilate kernel (0 = none)")
+      .number("roi_margin_x_fraction", &F::roi_margin_x_fraction, 0.0, 2.0, "of box width",
+              "the ROI extends this far each side")
+      .number("roi_up_fraction", &F::roi_up_fraction, 0.0, 1.0, "of box height",
+              "the ROI starts this far above the box bottom")
+      .number("roi_down_fraction", &F::roi_down_fraction, 0.0, 2.0, "of box height",
+              "... and ends this far below it")
+      .number("min_roi_green_fraction", &F::min_roi_green_fraction, 0.0, 1.0, "",
+              "less green around a box: unreliable, fall back to the box bottom")
+      .number("line_margin_fraction", &F::line_margin_fraction, 0.0, 1.0, "",
+              "a row whose side margins are this non-green is a field line");
 }
+
+/// The foot scan: robot rows, knee gap, field marks and lines, nearer robots.
+void add_scan_keys(config::Section<FootConfig>& s) {
+  using F = FootConfig;
+  s.number("min_row_fraction", &F::min_row_fraction, 0.0, 1.0, "of box width",
+           "robot pixels the foot row needs")
+      .number("knee_gap_fraction", &F::knee_gap_fraction, 0.0, 0.5, "of box height",
+              "parts this far below the legs still count (knee gap)")
+      .number("knee_part_min_height_fraction", &F::knee_part_min_height_fraction, 0.0, 1.0,
+              "of box height", "... if this tall (a shin, not a field line)")
+      .flag("knee_link_below", &F::knee_link_below,
+            "... and straight under the kept legs (false: bounding boxes overlapping)")
+      .flag("u_from_lowest_row", &F::u_from_lowest_row,
+            "foot u = mean column of the lowest robot row reached")
+      .number("mark_tail_fraction", &F::mark_tail_fraction, 0.0, 0.5, "of box height",
+              "non-green going on this far below the sole = a field mark")
+      .number("follow_overhang_fraction", &F::follow_overhang_fraction, -1.0, 1.0,
+              "of box width",
+              "a run below the sole reaching this far past it = a field line (< 0 = off)")
+      .flag("border_run_is_line", &F::border_run_is_line,
+            "a run of the foot rows reaching the ROI's side border = a field line")
+      .number("nearer_margin_fraction", &F::nearer_margin_fraction, 0.0, 1.0, "of box height",
+              "another box hides this robot's pixels if its bottom is this much lower")
+      .number("max_rise_fraction", &F::max_rise_fraction, 0.0, 1.0, "of box height",
+              "a foot row this far above the box bottom is no foot: box bottom");
+}
+
+/// The lowest row by excess green and by the soles.
+void add_lowest_row_keys(config::Section<FootConfig>& s) {
+  using F = FootConfig;
+  s.flag("exg_lowest_row", &F::exg_lowest_row,
+         "lowest row and u by excess green (2G-R-B) around the mask's row: shadowed grass is "
+         "not sole, a blurred last sole row is")
+      .number("exg_sole_fraction", &F::exg_sole_fraction, 0.0, 1.0, "",
+              "... a sole pixel is this far from the grass level (just below) to the sole level")
+      .number("exg_rows_up", &F::exg_rows_up, 0, 20, "rows", "... rows above the mask's row looked at")
+      .number("exg_rows_down", &F::exg_rows_down, 0, 20, "rows", "... rows below it")
+      .number("exg_grass_below_rows", &F::exg_grass_below_rows, 1, 20, "rows",
+              "... grass level of a row from the 2 rows this far below")
+      .number("exg_line_margin", &F::exg_line_margin, 0.0, 255.0, "",
+              "... brighter (max of B,G,R) than that grass by this: a field line (the soles "
+              "are dark)")
+      .flag("sole_lowest_row", &F::sole_lowest_row,
+            "foot = lowest rows of sole pixels (grey and darker than the ROI's grass) in the "
+            "box's columns, tried before the mask scan")
+      .number("sole_chroma_fraction", &F::sole_chroma_fraction, 0.0, 1.0, "",
+              "... sole chroma (2G-R-B)/(B+G+R+1) below this fraction of the grass's")
+      .number("sole_dark_fraction", &F::sole_dark_fraction, 0.0, 2.0, "",
+              "... sole max(B,G,R) below this fraction of the grass's")
+      .number("sole_min_row_fraction", &F::sole_min_row_fraction, 0.0, 1.0, "of box width",
+              "... sole pixels a row needs")
+      .number("sole_thick_fraction", &F::sole_thick_fraction, 0.0, 0.5, "of box height",
+              "... rows the soles are tall at least");
+}
+
+}  // namespace
+
+const config::Section<FootConfig>& foot_config_schema() {
+  static const auto s = [] {
+    config::Section<FootConfig> s;
+    add_green_keys(s);
+    add_scan_keys(s);
+    add_lowest_row_keys(s);
+    s.check([](const config::Map& m, FootConfig& c) {
+      if (c.hue_min > c.hue_max) m.fail("hue_max", "a value >= hue_min");
+      if (c.val_min > c.val_max) m.fail("val_max", "a value >= val_min");
+    });
+    return s;
+  }();
+  return s;
+}
+
+FootConfig parse_foot_config(const config::Map& m) { return foot_config_schema().parse(m); }
 
 FootDetector::FootDetector(const FootConfig& config) : cfg_(config) {
   field_.state = cfg_.auto_green ? FieldColourState::kUnknown : FieldColourState::kStatic;

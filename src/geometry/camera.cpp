@@ -217,21 +217,34 @@ double absolute_to_relative(double abs_heading_rad, double observer_heading_rad,
   return wrap_angle(abs_heading_rad - (observer_heading_rad + bearing_rad));
 }
 
-CameraConfig parse_camera_config(const config::Map& m) {
-  CameraConfig c;
-  m.read("calibration_file", c.calibration_file);
-  m.read("height_m", c.height_m, 0.0, 100.0);
-  m.read("pitch_rad", c.pitch_rad, -kPi, kPi);
-  m.read("roll_rad", c.roll_rad, -kPi, kPi);
-  m.read("yaw_rad", c.yaw_rad, -kPi, kPi);
-  m.read("observer_heading_rad", c.observer_heading_rad, -kPi, kPi);
-  m.read("foot_to_centre_m", c.foot_to_centre_m, 0.0, 1.0);
-  m.read("foot_to_centre_cos_m", c.foot_to_centre_cos_m, -0.5, 0.5);
-  std::string column = c.ground_column == GroundColumn::kFoot ? "foot" : "box_centre";
-  m.read_choice("ground_column", column, {"foot", "box_centre"});
-  c.ground_column = column == "foot" ? GroundColumn::kFoot : GroundColumn::kBoxCentre;
-  m.finish();
-  return c;
+namespace {
+const config::Choices<GroundColumn> kGroundColumns = {{"foot", GroundColumn::kFoot},
+                                                      {"box_centre", GroundColumn::kBoxCentre}};
+}  // namespace
+
+const config::Section<CameraConfig>& camera_config_schema() {
+  using C = CameraConfig;
+  static const auto s =
+      config::Section<C>()
+          .text("calibration_file", &C::calibration_file, "OpenCV FileStorage calibration",
+                config::Restart::kRestart)
+          .number("height_m", &C::height_m, 0.0, 100.0, "m", "optical centre above the ground")
+          .number("pitch_rad", &C::pitch_rad, -kPi, kPi, "rad", "> 0 looks down")
+          .number("roll_rad", &C::roll_rad, -kPi, kPi, "rad", "")
+          .number("yaw_rad", &C::yaw_rad, -kPi, kPi, "rad",
+                  "> 0 looks left of the observer's x axis")
+          .number("observer_heading_rad", &C::observer_heading_rad, -kPi, kPi, "rad",
+                  "fixed camera: its absolute heading psi_obs")
+          .number("foot_to_centre_m", &C::foot_to_centre_m, 0.0, 1.0, "m",
+                  "lowest visible pixel -> robot centre along the ray")
+          .number("foot_to_centre_cos_m", &C::foot_to_centre_cos_m, -0.5, 0.5, "m",
+                  "... minus this x cos(relative heading) when the heading is known")
+          .choice("ground_column", &C::ground_column, kGroundColumns,
+                  "bearing of the ground point from the foot (lowest row) or the box centre "
+                  "(body axis)");
+  return s;
 }
+
+CameraConfig parse_camera_config(const config::Map& m) { return camera_config_schema().parse(m); }
 
 }  // namespace twinsight::geometry

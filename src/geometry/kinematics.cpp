@@ -31,19 +31,53 @@ void read_triple(const config::Map& m, const std::string& key, std::array<double
 
 }  // namespace
 
+namespace {
+
+/// A triple of an Origin as a 3-number key, each in [-limit, limit].
+void add_triple(config::Section<KinematicChainConfig>& s, const std::string& key,
+                std::array<double, 3> Origin::*field, Origin KinematicChainConfig::*origin,
+                double limit, const std::string& unit, const std::string& doc) {
+  s.custom(
+      key,
+      [=](const config::Map& m, KinematicChainConfig& c) {
+        read_triple(m, key, (c.*origin).*field, limit);
+      },
+      [=](const KinematicChainConfig& c) {
+        const std::array<double, 3>& v = (c.*origin).*field;
+        return config::format_value(std::vector<double>(v.begin(), v.end()));
+      },
+      "each " + config::range_text(-limit, limit), unit, doc);
+}
+
+}  // namespace
+
+const config::Section<KinematicChainConfig>& kinematic_chain_config_schema() {
+  using K = KinematicChainConfig;
+  static const auto s = [] {
+    config::Section<K> s;
+    add_triple(s, "neck_xyz_m", &Origin::xyz_m, &K::neck, 2.0, "m", "neck_yaw origin in trunk_link");
+    add_triple(s, "neck_rpy_rad", &Origin::rpy_rad, &K::neck, kTwoPi, "rad",
+               "... its roll, pitch, yaw");
+    add_triple(s, "head_xyz_m", &Origin::xyz_m, &K::head, 2.0, "m", "head_pitch origin in neck_link");
+    add_triple(s, "head_rpy_rad", &Origin::rpy_rad, &K::head, kTwoPi, "rad", "...");
+    add_triple(s, "camera_xyz_m", &Origin::xyz_m, &K::camera, 2.0, "m",
+               "camera_joint origin in head_link");
+    add_triple(s, "camera_rpy_rad", &Origin::rpy_rad, &K::camera, kTwoPi, "rad",
+               "... (optical frame: z forward, x right, y down)");
+    s.number("trunk_height_m", &K::trunk_height_m, 0.05, 3.0, "m",
+             "trunk_link origin above the ground, standing (sole at -0.562 in the URDF)")
+        .number("trunk_pitch_rad", &K::trunk_pitch_rad, -kPi / 2, kPi / 2, "rad",
+                "nominal posture when the trunk angles are not received (flagged), > 0 leans "
+                "forward")
+        .number("trunk_roll_rad", &K::trunk_roll_rad, -kPi / 2, kPi / 2, "rad",
+                "... > 0 leans right");
+    return s;
+  }();
+  return s;
+}
+
 KinematicChainConfig parse_kinematic_chain_config(const config::Map& m) {
-  KinematicChainConfig c;
-  read_triple(m, "neck_xyz_m", c.neck.xyz_m, 2.0);
-  read_triple(m, "neck_rpy_rad", c.neck.rpy_rad, kTwoPi);
-  read_triple(m, "head_xyz_m", c.head.xyz_m, 2.0);
-  read_triple(m, "head_rpy_rad", c.head.rpy_rad, kTwoPi);
-  read_triple(m, "camera_xyz_m", c.camera.xyz_m, 2.0);
-  read_triple(m, "camera_rpy_rad", c.camera.rpy_rad, kTwoPi);
-  m.read("trunk_height_m", c.trunk_height_m, 0.05, 3.0);
-  m.read("trunk_pitch_rad", c.trunk_pitch_rad, -kPi / 2, kPi / 2);
-  m.read("trunk_roll_rad", c.trunk_roll_rad, -kPi / 2, kPi / 2);
-  m.finish();
-  return c;
+  return kinematic_chain_config_schema().parse(m);
 }
 
 ChainInput nominal_input(const KinematicChainConfig& chain, double pan_rad, double tilt_rad) {

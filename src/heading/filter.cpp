@@ -36,19 +36,33 @@ void normalise(std::vector<double>& v) {
 
 }  // namespace
 
+const config::Section<HeadingFilterConfig>& heading_filter_config_schema() {
+  using F = HeadingFilterConfig;
+  static const auto s =
+      config::Section<F>()
+          .flag("enabled", &F::enabled,
+                "report the filtered heading per detection (raw kept in raw_headings()); false: "
+                "raw per-frame heading")
+          .number("bins", &F::bins, 12, 360, "", "absolute-heading bins")
+          .number("turn_rate_std_rad_s", &F::turn_rate_std_rad_s, 0.0, 50.0, "rad/s",
+                  "heading change std per second of dt")
+          .number("reset_rate_per_s", &F::reset_rate_per_s, 0.0, 10.0, "1/s",
+                  "uniform mixed in per second")
+          .number("likelihood_floor", &F::likelihood_floor, 0.0, 1.0, "",
+                  "outlier floor of the per-frame likelihood")
+          .number("class_kernel_std_rad", &F::class_kernel_std_rad, 0.05, 2.0, "rad",
+                  "von Mises kernel width per class")
+          .number("half_window_rad", &F::half_window_rad, 0.01, kPi, "rad",
+                  "mode neighbourhood of the estimate")
+          .number("max_dt_s", &F::max_dt_s, 0.01, 60.0, "s", "longer gaps restart the filter")
+          .number("raw_gate_rad", &F::raw_gate_rad, 0.0, kPi, "rad",
+                  "report the raw heading when within this of the filtered one (0 = always "
+                  "filtered)");
+  return s;
+}
+
 HeadingFilterConfig parse_heading_filter_config(const config::Map& m) {
-  HeadingFilterConfig c;
-  m.read("enabled", c.enabled);
-  m.read("bins", c.bins, 12, 360);
-  m.read("turn_rate_std_rad_s", c.turn_rate_std_rad_s, 0.0, 50.0);
-  m.read("reset_rate_per_s", c.reset_rate_per_s, 0.0, 10.0);
-  m.read("likelihood_floor", c.likelihood_floor, 0.0, 1.0);
-  m.read("class_kernel_std_rad", c.class_kernel_std_rad, 0.05, 2.0);
-  m.read("half_window_rad", c.half_window_rad, 0.01, kPi);
-  m.read("max_dt_s", c.max_dt_s, 0.01, 60.0);
-  m.read("raw_gate_rad", c.raw_gate_rad, 0.0, kPi);
-  m.finish();
-  return c;
+  return heading_filter_config_schema().parse(m);
 }
 
 HeadingBayesFilter::HeadingBayesFilter(const HeadingFilterConfig& cfg)

@@ -20,8 +20,10 @@ constexpr Scheme kSchemes[] = {
 
 }  // namespace
 
-SourceConfig parse_source_config(const config::Map& m) {
-  SourceConfig c;
+namespace {
+
+/// uri -> kind and target; an unknown scheme or a gst pipeline without appsink fails.
+void read_uri(const config::Map& m, SourceConfig& c) {
   m.read("uri", c.uri);
   bool known = false;
   for (const Scheme& s : kSchemes) {
@@ -38,52 +40,97 @@ SourceConfig parse_source_config(const config::Map& m) {
   if (c.kind == SourceKind::kGstreamer && c.target.find("appsink") == std::string::npos) {
     m.fail("uri", "a GStreamer pipeline ending in appsink");
   }
-  m.read("width_px", c.width_px, 16, 8192);
-  m.read("height_px", c.height_px, 16, 8192);
-  m.read("fps_hz", c.fps_hz, 1, 1000);
-  std::string fmt = "yuyv";
-  m.read_choice("pixel_format", fmt, {"yuyv", "mjpeg"});
-  c.pixel_format = fmt == "mjpeg" ? PixelFormat::kMjpeg : PixelFormat::kYuyv;
-  m.read("buffer_count", c.buffer_count, 2, 32);
-  {
-    const config::Map ctl = m.map("controls");
-    ctl.read("exposure_auto", c.controls.exposure_auto);
-    ctl.read("exposure_100us", c.controls.exposure_100us, -1, 1000000);
-    ctl.read("gain", c.controls.gain, -1, 100000);
-    ctl.read("white_balance_auto", c.controls.white_balance_auto);
-    ctl.read("white_balance_temperature_k", c.controls.white_balance_temperature_k, -1, 20000);
-    ctl.finish();
-  }
-  {
-    const config::Map sim = m.map("sim");
-    sim.read("heading_address", c.sim.heading_address);
-    sim.read("heading_port", c.sim.heading_port, 1, 65535);
-    sim.read("first_source_port", c.sim.first_source_port, 0, 65000);
-    sim.read("paced", c.sim.paced);
-    sim.read("seed", c.sim.seed, -1, 1 << 30);
-    sim.finish();
-  }
-  {
-    const config::Map fault = m.map("fault");
-    fault.read("vanish_after_frames", c.fault.vanish_after_frames, 0, 1'000'000'000);
-    fault.read("vanish_for_ms", c.fault.vanish_for_ms, 0, 600'000);
-    fault.read("repeat", c.fault.repeat);
-    fault.finish();
-  }
-  m.read("read_timeout_ms", c.read_timeout_ms, 10, 60000);
-  m.read("playback_fps", c.playback_fps, 0.0, 1000.0);
-  std::string end = "reopen";
-  m.read_choice("on_end", end, {"reopen", "stop"});
-  c.on_end = end == "stop" ? EndAction::kStop : EndAction::kReopen;
-  m.read("reopen_initial_ms", c.reopen_initial_ms, 1, 60000);
-  m.read("reopen_max_ms", c.reopen_max_ms, 1, 600000);
-  if (c.reopen_max_ms < c.reopen_initial_ms) {
-    m.fail("reopen_max_ms", "an integer >= reopen_initial_ms (" +
-                                std::to_string(c.reopen_initial_ms) + ")");
-  }
-  m.finish();
-  return c;
 }
+
+const config::Section<CameraControls>& controls_schema() {
+  using C = CameraControls;
+  static const auto s =
+      config::Section<C>()
+          .flag("exposure_auto", &C::exposure_auto, "true | false")
+          .number("exposure_100us", &C::exposure_100us, -1, 1000000, "units of 100 us",
+                  "manual exposure (-1 = leave as is)")
+          .number("gain", &C::gain, -1, 100000, "driver units", "sensor gain (-1 = leave as is)")
+          .flag("white_balance_auto", &C::white_balance_auto, "true | false")
+          .number("white_balance_temperature_k", &C::white_balance_temperature_k, -1, 20000,
+                  "kelvin", "white balance (-1 = leave as is)");
+  return s;
+}
+
+const config::Section<SourceConfig::Sim>& sim_schema() {
+  using S = SourceConfig::Sim;
+  static const auto s =
+      config::Section<S>()
+          .text("heading_address", &S::heading_address,
+                "where the simulated robots send their NimbRo heading datagrams (\"\" = none)")
+          .number("heading_port", &S::heading_port, 1, 65535, "", "UDP port")
+          .number("first_source_port", &S::first_source_port, 0, 65000, "",
+                  "robot i (from 0) sends from this port + i (0 = ephemeral)")
+          .flag("paced", &S::paced, "true: real time; false: as fast as rendered")
+          .number("seed", &S::seed, -1, 1 << 30, "", "world seed (-1 = the scenario's seed)");
+  return s;
+}
+
+const config::Section<SourceFaultConfig>& fault_schema() {
+  using F = SourceFaultConfig;
+  static const auto s =
+      config::Section<F>()
+          .number("vanish_after_frames", &F::vanish_after_frames, 0, 1'000'000'000, "frames",
+                  "good frames before read() fails as if unplugged (0 = off)")
+          .number("vanish_for_ms", &F::vanish_for_ms, 0, 600'000, "ms",
+                  "then open() fails for this long; the capture thread reopens with backoff")
+          .flag("repeat", &F::repeat,
+                "true: vanish again every vanish_after_frames frames after each return");
+  return s;
+}
+
+const config::Choices<PixelFormat> kPixelFormats = {{"yuyv", PixelFormat::kYuyv},
+                                                    {"mjpeg", PixelFormat::kMjpeg}};
+const config::Choices<EndAction> kEndActions = {{"reopen", EndAction::kReopen},
+                                                {"stop", EndAction::kStop}};
+
+}  // namespace
+
+const config::Section<SourceConfig>& source_config_schema() {
+  using S = SourceConfig;
+  static const auto s =
+      config::Section<S>()
+          .note("Where frames come from:")
+          .note("  v4l2:/dev/videoN   camera (mmap streaming)     file:PATH    video file (OpenCV/FFmpeg)")
+          .note("  folder:PATH        images sorted by name        gst:PIPELINE GStreamer, must end in appsink")
+          .note("  sim:SCENARIO       the synthetic world, rendered live (a name under config/scenarios/ or a path);")
+          .note("                     its robots broadcast their headings to source.sim.heading_port")
+          .custom("uri", read_uri, [](const S& c) { return config::format_value(c.uri); }, "",
+                  "", "")
+          .number("width_px", &S::width_px, 16, 8192, "pixels", "v4l2 frame width")
+          .number("height_px", &S::height_px, 16, 8192, "pixels", "v4l2 frame height")
+          .number("fps_hz", &S::fps_hz, 1, 1000, "frames per second", "v4l2 frame rate")
+          .choice("pixel_format", &S::pixel_format, kPixelFormats, "v4l2 pixel format")
+          .number("buffer_count", &S::buffer_count, 2, 32, "count", "v4l2 mmap buffers")
+          .section("controls", &S::controls, controls_schema(),
+                   "v4l2 camera controls; auto modes stay off for stable colours")
+          .number("read_timeout_ms", &S::read_timeout_ms, 10, 60000, "ms",
+                  "v4l2: no frame for this long counts as a failure")
+          .number("playback_fps", &S::playback_fps, 0.0, 1000.0, "frames per second",
+                  "file/folder pacing (0 = as fast as read)")
+          .choice("on_end", &S::on_end, kEndActions,
+                  "when a finite source ends: reopen (loop) or stop (the daemon exits 0)")
+          .number("reopen_initial_ms", &S::reopen_initial_ms, 1, 60000, "ms",
+                  "first reopen delay after a failure; doubles per failure")
+          .number("reopen_max_ms", &S::reopen_max_ms, 1, 600000, "ms",
+                  "reopen delay ceiling, >= reopen_initial_ms")
+          .check([](const config::Map& m, S& c) {
+            if (c.reopen_max_ms < c.reopen_initial_ms) {
+              m.fail("reopen_max_ms", "an integer >= reopen_initial_ms (" +
+                                          std::to_string(c.reopen_initial_ms) + ")");
+            }
+          })
+          .section("sim", &S::sim, sim_schema(), "sim: only")
+          .section("fault", &S::fault, fault_schema(),
+                   "fault injection (tests, soak): the source vanishes and comes back");
+  return s;
+}
+
+SourceConfig parse_source_config(const config::Map& m) { return source_config_schema().parse(m); }
 
 namespace {
 MadeSource make_plain_source(const SourceConfig& cfg) {

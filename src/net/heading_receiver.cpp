@@ -30,40 +30,71 @@ struct HeadingReceiver::AtomicCounters {
   std::atomic<std::uint64_t> evicted{0}, counter_resets{0};
 };
 
-HeadingReceiverConfig parse_heading_receiver_config(const config::Map& m) {
-  HeadingReceiverConfig c;
-  m.read("bind_address", c.bind_address);
-  {
-    boost::system::error_code ec;
-    asio::ip::make_address(c.bind_address, ec);
-    if (ec) m.fail("bind_address", "an IPv4 or IPv6 address");
-  }
-  m.read("port", c.port, 0, 65535);
-  m.read("inbox_capacity", c.inbox_capacity, 1, 1 << 20);
-  m.read("receive_buffer_bytes", c.receive_buffer_bytes, 0, 1 << 28);
-  m.read("log_interval_ms", c.log_interval_ms, 0.0, 3.6e6);
-  m.read("rate_window_ms", c.rate_window_ms, 100.0, 600000.0);
-  if (m.has("reassembly")) c.reassembly = parse_reassembler_config(m.map("reassembly"));
+void check_address(const config::Map& m, const std::string& key, const std::string& value) {
+  boost::system::error_code ec;
+  asio::ip::make_address(value, ec);
+  if (ec) m.fail(key, "an IPv4 or IPv6 address");
+}
+
+namespace {
+
+const config::Section<RobotEndpoint>& robot_endpoint_schema() {
+  using R = RobotEndpoint;
+  static const auto s =
+      config::Section<R>()
+          .number("id", &R::id, 0, 1000000, "", "the robot's team id (required)")
+          .text("address", &R::address, "its IP address")
+          .number("port", &R::port, 0, 65535, "", "its source port (0 = any)")
+          .check([](const config::Map& r, R& e) {
+            if (!r.has("id")) r.fail("id", "a robot id (required)");
+            check_address(r, "address", e.address);
+          });
+  return s;
+}
+
+/// No two robots share an id or an address/port pair.
+void check_unique_robots(const config::Map& m, const HeadingReceiverConfig& c) {
+  if (!m.has("robots")) return;
+  const std::vector<config::Map> items = m.list("robots");
   std::set<int> ids;
   std::set<std::pair<std::string, int>> endpoints;
-  for (const config::Map& r : m.list("robots")) {
-    RobotEndpoint e;
-    r.read("id", e.id, 0, 1000000);
-    r.read("address", e.address);
-    r.read("port", e.port, 0, 65535);
-    if (!r.has("id")) r.fail("id", "a robot id (required)");
-    boost::system::error_code ec;
-    const auto a = asio::ip::make_address(e.address, ec);
-    if (ec) r.fail("address", "an IPv4 or IPv6 address");
-    if (!ids.insert(e.id).second) r.fail("id", "an id not used by another robot");
+  for (std::size_t i = 0; i < c.robots.size(); ++i) {
+    const RobotEndpoint& e = c.robots[i];
+    if (!ids.insert(e.id).second) items[i].fail("id", "an id not used by another robot");
+    const auto a = asio::ip::make_address(e.address);
     if (!endpoints.insert({normalise_address(a).to_string(), e.port}).second) {
-      r.fail("port", "an address/port pair not used by another robot");
+      items[i].fail("port", "an address/port pair not used by another robot");
     }
-    r.finish();
-    c.robots.push_back(e);
   }
-  m.finish();
-  return c;
+}
+
+}  // namespace
+
+const config::Section<HeadingReceiverConfig>& heading_receiver_config_schema() {
+  using H = HeadingReceiverConfig;
+  static const auto s =
+      config::Section<H>()
+          .text("bind_address", &H::bind_address, "local address")
+          .check([](const config::Map& m, H& c) { check_address(m, "bind_address", c.bind_address); })
+          .number("port", &H::port, 0, 65535, "", "UDP port (the robots' launch files use 17001)")
+          .number("inbox_capacity", &H::inbox_capacity, 1, 1 << 20, "headings",
+                  "held between two drains; newer ones dropped")
+          .number("receive_buffer_bytes", &H::receive_buffer_bytes, 0, 1 << 28, "bytes",
+                  "SO_RCVBUF (0 = system default)")
+          .number("log_interval_ms", &H::log_interval_ms, 0.0, 3.6e6, "ms",
+                  "rate limit of warnings, per kind")
+          .number("rate_window_ms", &H::rate_window_ms, 100.0, 600000.0, "ms",
+                  "window of the per-robot heading rate in the status line")
+          .section("reassembly", &H::reassembly, reassembler_config_schema(),
+                   "NimbRo fragment reassembly")
+          .list("robots", &H::robots, robot_endpoint_schema(),
+                "only these senders are accepted; none: no receiver")
+          .check(check_unique_robots);
+  return s;
+}
+
+HeadingReceiverConfig parse_heading_receiver_config(const config::Map& m) {
+  return heading_receiver_config_schema().parse(m);
 }
 
 std::vector<HeadingReceiver::Sender> HeadingReceiver::make_senders(

@@ -12,21 +12,38 @@ namespace {
 TimeNs ms_to_ns(double ms) { return static_cast<TimeNs>(std::llround(ms * 1e6)); }
 }  // namespace
 
+namespace {
+const config::Choices<Extrapolation> kExtrapolations = {{"hold", Extrapolation::kHold},
+                                                        {"linear", Extrapolation::kLinear}};
+}  // namespace
+
+const config::Section<HeadingStoreConfig>& heading_store_config_schema() {
+  using H = HeadingStoreConfig;
+  static const auto s =
+      config::Section<H>()
+          .number("history_samples", &H::history_samples, 2, 100000, "samples",
+                  "kept per robot")
+          .number("stale_after_ms", &H::stale_after_ms, 1.0, 3.6e6, "ms",
+                  "no sample for this long: stream stale")
+          .number("max_gap_ms", &H::max_gap_ms, 1.0, 60000.0, "ms",
+                  "interpolate only between samples this close")
+          .number("max_extrapolation_ms", &H::max_extrapolation_ms, 0.0, 60000.0, "ms",
+                  "beyond the newest sample by at most this")
+          .choice("extrapolation", &H::extrapolation, kExtrapolations,
+                  "beyond the newest sample: its heading (hold) or its rate too (linear)")
+          .number("offset_window_ms", &H::offset_window_ms, 1.0, 3.6e6, "ms",
+                  "sliding window of the clock offset estimate")
+          .number("assumed_min_latency_ms", &H::assumed_min_latency_ms, 0.0, 10000.0, "ms",
+                  "L_min subtracted from the offset estimate")
+          .number("clock_jump_ms", &H::clock_jump_ms, 1.0, 3.6e6, "ms",
+                  "a delay this far from the estimate is a sender clock jump")
+          .number("clock_jump_samples", &H::clock_jump_samples, 1, 1000, "samples",
+                  "consecutive late samples before the estimate restarts");
+  return s;
+}
+
 HeadingStoreConfig parse_heading_store_config(const config::Map& m) {
-  HeadingStoreConfig c;
-  m.read("history_samples", c.history_samples, 2, 100000);
-  m.read("stale_after_ms", c.stale_after_ms, 1.0, 3.6e6);
-  m.read("max_gap_ms", c.max_gap_ms, 1.0, 60000.0);
-  m.read("max_extrapolation_ms", c.max_extrapolation_ms, 0.0, 60000.0);
-  std::string ex = c.extrapolation == Extrapolation::kHold ? "hold" : "linear";
-  m.read_choice("extrapolation", ex, {"hold", "linear"});
-  c.extrapolation = ex == "hold" ? Extrapolation::kHold : Extrapolation::kLinear;
-  m.read("offset_window_ms", c.offset_window_ms, 1.0, 3.6e6);
-  m.read("assumed_min_latency_ms", c.assumed_min_latency_ms, 0.0, 10000.0);
-  m.read("clock_jump_ms", c.clock_jump_ms, 1.0, 3.6e6);
-  m.read("clock_jump_samples", c.clock_jump_samples, 1, 1000);
-  m.finish();
-  return c;
+  return heading_store_config_schema().parse(m);
 }
 
 HeadingStore::HeadingStore(HeadingStoreConfig cfg) : cfg_(cfg) {

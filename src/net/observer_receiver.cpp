@@ -4,6 +4,7 @@
 #include <string_view>
 #include <utility>
 
+#include "twinsight/net/heading_receiver.hpp"
 #include "twinsight/net/joint_state.hpp"
 #include "twinsight/net/observer_datagram.hpp"
 #include "twinsight/net/robot_heading.hpp"
@@ -20,11 +21,6 @@ std::string endpoint_text(const udp::endpoint& e) {
   return e.address().to_string() + ":" + std::to_string(e.port());
 }
 
-void check_address(const config::Map& m, const std::string& key, const std::string& value) {
-  boost::system::error_code ec;
-  asio::ip::make_address(value, ec);
-  if (ec) m.fail(key, "an IPv4 or IPv6 address");
-}
 }  // namespace
 
 struct ObserverReceiver::AtomicCounters {
@@ -33,36 +29,62 @@ struct ObserverReceiver::AtomicCounters {
       bad_heading{0}, bad_observer_datagram{0}, rejected_values{0};
 };
 
-ObserverConfig parse_observer_config(const config::Map& m) {
-  ObserverConfig c;
-  std::string mode = c.mode == ObserverMode::kStatic ? "static" : "state";
-  m.read_choice("mode", mode, {"static", "state"});
-  c.mode = mode == "static" ? ObserverMode::kStatic : ObserverMode::kState;
-  m.read("own_robot_id", c.own_robot_id, -1, 1000000);
-  m.read("bind_address", c.bind_address);
-  check_address(m, "bind_address", c.bind_address);
-  m.read("port", c.port, 0, 65535);
-  m.read("pan_joint", c.pan_joint);
-  m.read("tilt_joint", c.tilt_joint);
+namespace {
+
+const config::Choices<ObserverMode> kObserverModes = {{"static", ObserverMode::kStatic},
+                                                      {"state", ObserverMode::kState}};
+
+const config::Section<ObserverSenderEndpoint>& sender_schema() {
+  using E = ObserverSenderEndpoint;
+  static const auto s =
+      config::Section<E>()
+          .text("address", &E::address, "the sender's address (required)")
+          .check([](const config::Map& m, E& e) {
+            if (!m.has("address")) m.fail("address", "a sender address (required)");
+            check_address(m, "address", e.address);
+          })
+          .number("port", &E::port, 0, 65535, "", "its source port (0 = any)");
+  return s;
+}
+
+void check_joints(const config::Map& m, ObserverConfig& c) {
   if (c.pan_joint.empty()) m.fail("pan_joint", "a joint name");
   if (c.tilt_joint.empty()) m.fail("tilt_joint", "a joint name");
-  m.read("log_interval_ms", c.log_interval_ms, 0.0, 3.6e6);
-  if (m.has("store")) c.store = parse_heading_store_config(m.map("store"));
-  if (m.has("reassembly")) c.reassembly = parse_reassembler_config(m.map("reassembly"));
-  if (m.has("senders")) {
-    c.senders.clear();
-    for (const config::Map& s : m.list("senders")) {
-      ObserverSenderEndpoint e;
-      s.read("address", e.address);
-      if (!s.has("address")) s.fail("address", "a sender address (required)");
-      check_address(s, "address", e.address);
-      s.read("port", e.port, 0, 65535);
-      s.finish();
-      c.senders.push_back(e);
-    }
-  }
-  m.finish();
-  return c;
+}
+
+}  // namespace
+
+const config::Section<ObserverConfig>& observer_config_schema() {
+  using O = ObserverConfig;
+  static const auto s =
+      config::Section<O>()
+          .choice("mode", &O::mode, kObserverModes,
+                  "static (fixed camera: the camera section) or state (walking robot: received "
+                  "per frame)")
+          .number("own_robot_id", &O::own_robot_id, -1, 1000000, "",
+                  "its RobotHeading stream in heading_receiver.robots is its heading too (-1 = "
+                  "none)")
+          .text("bind_address", &O::bind_address,
+                "local address of the observer-state socket (mode state)")
+          .check([](const config::Map& m, O& c) { check_address(m, "bind_address", c.bind_address); })
+          .number("port", &O::port, 0, 65535, "",
+                  "UDP port: JointState / RobotHeading over NimbRo, or the TWOS datagram")
+          .list("senders", &O::senders, sender_schema(),
+                "only these senders are accepted (port 0: any port)")
+          .text("pan_joint", &O::pan_joint, "JointState name of the head pan joint")
+          .text("tilt_joint", &O::tilt_joint, "JointState name of the head tilt joint")
+          .check(check_joints)
+          .number("log_interval_ms", &O::log_interval_ms, 0.0, 3.6e6, "ms",
+                  "rate limit of warnings, per kind")
+          .section("store", &O::store, heading_store_config_schema(),
+                   "same tolerance as heading_store (keys and ranges as there)")
+          .section("reassembly", &O::reassembly, reassembler_config_schema(),
+                   "NimbRo fragment reassembly");
+  return s;
+}
+
+ObserverConfig parse_observer_config(const config::Map& m) {
+  return observer_config_schema().parse(m);
 }
 
 std::vector<ObserverReceiver::Sender> ObserverReceiver::make_senders(const ObserverConfig& cfg) {

@@ -33,15 +33,25 @@ const char* to_string(PushResult r) {
   return "unknown";
 }
 
+const config::Section<ReassemblerConfig>& reassembler_config_schema() {
+  using R = ReassemblerConfig;
+  static const auto s =
+      config::Section<R>()
+          .number("max_pending_messages", &R::max_pending_messages, 1, 4096, "messages",
+                  "messages being reassembled at once")
+          .number("max_message_bytes", &R::max_message_bytes, 48, 64 << 20, "bytes",
+                  "payload limit, compressed and uncompressed")
+          .number("counter_stale_window", &R::counter_stale_window, 0, 32767, "",
+                  "backward counter steps dropped as stale")
+          .number("counter_reset_gap_ms", &R::counter_reset_gap_ms, 0.0, 3.6e6, "ms",
+                  "silence after which any counter is accepted")
+          .number("completed_memory_ms", &R::completed_memory_ms, 0.0, 60000.0, "ms",
+                  "late fragments of completed messages are dropped as duplicates this long");
+  return s;
+}
+
 ReassemblerConfig parse_reassembler_config(const config::Map& m) {
-  ReassemblerConfig c;
-  m.read("max_pending_messages", c.max_pending_messages, 1, 4096);
-  m.read("max_message_bytes", c.max_message_bytes, 48, 64 << 20);
-  m.read("counter_stale_window", c.counter_stale_window, 0, 32767);
-  m.read("counter_reset_gap_ms", c.counter_reset_gap_ms, 0.0, 3.6e6);
-  m.read("completed_memory_ms", c.completed_memory_ms, 0.0, 60000.0);
-  m.finish();
-  return c;
+  return reassembler_config_schema().parse(m);
 }
 
 Reassembler::Reassembler(ReassemblerConfig cfg, std::vector<TopicSpec> topics)

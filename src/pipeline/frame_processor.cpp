@@ -58,13 +58,21 @@ const char* to_string(Step s) {
   return "?";
 }
 
+const config::Section<HeadingStageConfig>& heading_stage_config_schema() {
+  using H = HeadingStageConfig;
+  static const auto s =
+      config::Section<H>()
+          .flag("enabled", &H::enabled,
+                "false: no heading estimation (identification by position only)")
+          .text("model_path", &H::model_path, "prefix of PREFIX.svm + PREFIX.yaml")
+          .section("filter", &H::filter, heading::heading_filter_config_schema(),
+                   "per-tracklet temporal heading filter (heading/filter.hpp; "
+                   "docs/heading_foot_geometry.md)");
+  return s;
+}
+
 HeadingStageConfig parse_heading_stage_config(const config::Map& m) {
-  HeadingStageConfig c;
-  m.read("enabled", c.enabled);
-  m.read("model_path", c.model_path);
-  c.filter = heading::parse_heading_filter_config(m.map("filter"));
-  m.finish();
-  return c;
+  return heading_stage_config_schema().parse(m);
 }
 
 ProcessorConfig parse_processor_config(const config::Map& root) {

@@ -26,18 +26,8 @@ struct PoseSender::State {
   std::atomic<std::uint64_t> dropped{0};
 };
 
-PoseOutputConfig parse_pose_output_config(const config::Map& m) {
-  PoseOutputConfig c;
-  m.read("enabled", c.enabled);
-  m.read("group", c.group);
-  m.read("port", c.port, 1, 65535);
-  m.read("ttl", c.ttl, 0, 255);
-  m.read("interface_address", c.interface_address);
-  m.read("loopback", c.loopback);
-  m.read("key_file", c.key_file);
-  m.read("team_id", c.team_id, 0, 65535);
-  m.read("observer_id", c.observer_id, 0, 65535);
-  m.read("fault_fail_every_n_sends", c.fault_fail_every_n_sends, 0, 1'000'000);
+namespace {
+void check_pose_output(const config::Map& m, PoseOutputConfig& c) {
   std::string error;
   if (!detail::parse_group(c.group, m.where("group"), error)) {
     m.fail("group", "an IPv4 multicast address (224.0.0.0/4, e.g. 239.255.43.21)");
@@ -46,8 +36,33 @@ PoseOutputConfig parse_pose_output_config(const config::Map& m) {
     m.fail("interface_address", "an IPv4 interface address, or empty for the system default");
   }
   if (c.enabled && c.key_file.empty()) m.fail("key_file", "a key file path when enabled");
-  m.finish();
-  return c;
+}
+}  // namespace
+
+const config::Section<PoseOutputConfig>& pose_output_config_schema() {
+  using P = PoseOutputConfig;
+  static const auto s =
+      config::Section<P>()
+          .flag("enabled", &P::enabled, "true needs key_file (mode 0600; refused if group/others "
+                                        "can read it)")
+          .text("group", &P::group, "IPv4 multicast group")
+          .number("port", &P::port, 1, 65535, "", "UDP port")
+          .number("ttl", &P::ttl, 0, 255, "hops", "multicast TTL")
+          .text("interface_address", &P::interface_address,
+                "outgoing interface address (the robot's Wi-Fi address on a robot)")
+          .flag("loopback", &P::loopback, "also deliver to listeners on this machine")
+          .text("key_file", &P::key_file, "team HMAC key, hex or raw, >= 16 bytes")
+          .number("team_id", &P::team_id, 0, 65535, "", "")
+          .number("observer_id", &P::observer_id, 0, 65535, "", "")
+          .number("fault_fail_every_n_sends", &P::fault_fail_every_n_sends, 0, 1'000'000, "",
+                  "fault injection: every Nth datagram goes to port 0 and fails in the socket "
+                  "(counted; 0 = off)")
+          .check(check_pose_output);
+  return s;
+}
+
+PoseOutputConfig parse_pose_output_config(const config::Map& m) {
+  return pose_output_config_schema().parse(m);
 }
 
 std::uint64_t PoseSender::default_first_seq() {

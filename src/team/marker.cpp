@@ -16,30 +16,48 @@ double hue_distance_deg(double a, double b) {
 
 }  // namespace
 
-TeamConfig parse_team_config(const config::Map& m) {
-  TeamConfig c;
-  m.read("enabled", c.enabled);
-  m.read("band_top_fraction", c.band_top_fraction, 0.0, 1.0);
-  m.read("band_bottom_fraction", c.band_bottom_fraction, 0.0, 1.0);
-  m.read("band_side_fraction", c.band_side_fraction, 0.0, 0.45);
-  m.read("min_saturation", c.min_saturation, 0.0, 1.0);
-  m.read("min_value", c.min_value, 0.0, 1.0);
-  m.read("field_hue_halfwidth_deg", c.field_hue_halfwidth_deg, 0.0, 180.0);
-  m.read("own_marker_hue_deg", c.own_marker_hue_deg, -1.0, 360.0);
-  m.read("own_hue_halfwidth_deg", c.own_hue_halfwidth_deg, 0.0, 180.0);
-  m.read("min_marker_fraction", c.min_marker_fraction, 0.0, 1.0);
-  m.read("min_band_px", c.min_band_px, 1, 1000000);
-  m.read("min_views", c.min_views, 1, 100000);
-  m.read("window_views", c.window_views, 1, 100000);
-  m.read("opponent_share", c.opponent_share, 0.0, 1.0);
-  m.read("own_share", c.own_share, 0.0, 1.0);
-  if (c.band_top_fraction >= c.band_bottom_fraction) {
-    m.fail("band_top_fraction", "less than band_bottom_fraction");
-  }
-  if (c.own_share >= c.opponent_share) m.fail("own_share", "less than opponent_share");
-  m.finish();
-  return c;
+const config::Section<TeamConfig>& team_config_schema() {
+  using T = TeamConfig;
+  static const auto s =
+      config::Section<T>()
+          .flag("enabled", &T::enabled,
+                "false: no marker reading; every tracklet may carry a teammate's label")
+          .number("band_top_fraction", &T::band_top_fraction, 0.0, 1.0, "of box height",
+                  "shoulder band starts this far down the box")
+          .number("band_bottom_fraction", &T::band_bottom_fraction, 0.0, 1.0, "of box height",
+                  "... and ends here, > band_top_fraction")
+          .number("band_side_fraction", &T::band_side_fraction, 0.0, 0.45, "of box width",
+                  "box width left out each side")
+          .number("min_saturation", &T::min_saturation, 0.0, 1.0, "",
+                  "HSV saturation of a marker pixel")
+          .number("min_value", &T::min_value, 0.0, 1.0, "", "HSV value of a marker pixel")
+          .number("field_hue_halfwidth_deg", &T::field_hue_halfwidth_deg, 0.0, 180.0, "deg",
+                  "hues this near the estimated field green are grass")
+          .number("own_marker_hue_deg", &T::own_marker_hue_deg, -1.0, 360.0, "deg",
+                  "our own marker's hue (-1: we wear none)")
+          .number("own_hue_halfwidth_deg", &T::own_hue_halfwidth_deg, 0.0, 180.0, "deg",
+                  "hues this near our own marker are ours")
+          .number("min_marker_fraction", &T::min_marker_fraction, 0.0, 1.0, "",
+                  "band share of marker pixels that makes a view \"marked\"")
+          .number("min_band_px", &T::min_band_px, 1, 1000000, "px", "smaller bands are not judged")
+          .number("min_views", &T::min_views, 1, 100000, "views",
+                  "judged views before a tracklet's verdict")
+          .number("window_views", &T::window_views, 1, 100000, "views",
+                  "the evidence's memory (running mean, then exponential)")
+          .number("opponent_share", &T::opponent_share, 0.0, 1.0, "",
+                  "marked share that makes the tracklet an opponent (never a teammate's label)")
+          .number("own_share", &T::own_share, 0.0, 1.0, "",
+                  "marked share at most for \"own\", < opponent_share")
+          .check([](const config::Map& m, T& c) {
+            if (c.band_top_fraction >= c.band_bottom_fraction) {
+              m.fail("band_top_fraction", "less than band_bottom_fraction");
+            }
+            if (c.own_share >= c.opponent_share) m.fail("own_share", "less than opponent_share");
+          });
+  return s;
 }
+
+TeamConfig parse_team_config(const config::Map& m) { return team_config_schema().parse(m); }
 
 bool is_marker_hue(double hue_deg, double field_hue_deg, const TeamConfig& cfg) {
   if (hue_distance_deg(hue_deg, field_hue_deg) <= cfg.field_hue_halfwidth_deg) return false;

@@ -76,36 +76,103 @@ bool lost_too_long(int misses, TimeNs since_hit_ns, const TrackerConfig& config)
   return misses > config.max_misses_frames;
 }
 
+namespace {
+
+const config::Choices<AssociationCost> kAssociationCosts = {
+    {"centre", AssociationCost::kCentreDistance}, {"centre_iou", AssociationCost::kCentreIou}};
+
+/// A length given in pixels (`px_key`) or in image heights (`rel_key`), not both.
+template <typename Px, typename Rel>
+void add_length(config::Section<TrackerConfig>& s, const char* px_key, Px px, double px_min,
+                double px_max, const char* rel_key, Rel rel, double rel_min, double rel_max,
+                const std::string& unit, const std::string& doc) {
+  s.custom(
+      px_key,
+      [=](const config::Map& m, TrackerConfig& c) {
+        read_length(m, px_key, px(c), px_min, px_max, rel_key, rel(c), rel_min, rel_max);
+      },
+      [=](const TrackerConfig& c) { return config::format_value(px(c)); },
+      config::range_text(px_min, px_max), unit,
+      doc + " (or " + rel_key + " " + config::range_text(rel_min, rel_max) +
+          ", in image heights; not both)");
+}
+
+void add_association_keys(config::Section<TrackerConfig>& s) {
+  using T = TrackerConfig;
+  s.choice("cost", &T::cost, kAssociationCosts, "centre (the paper) or centre_iou");
+  add_length(
+      s, "max_distance_px", [](auto& c) -> auto& { return c.max_distance_px; }, 0.0, 1e5,
+      "max_distance_image_heights", [](auto& c) -> auto& { return c.image_heights.max_distance; },
+      0.0, 100.0, "pixels", "D_max");
+  s.number("max_distance_height_ratio", &T::max_distance_height_ratio, 0.0, 100.0, "",
+           "D_max grows with the box: max(max_distance_px, this x box height) (0 = off)")
+      .number("min_iou", &T::min_iou, 0.0, 1.0, "", "centre_iou only: pairs below are rejected")
+      .number("min_hits_frames", &T::min_hits_frames, 1, 1000, "frames",
+              "lazy initialisation near an existing tracklet")
+      .number("min_hits_far_frames", &T::min_hits_far_frames, 1, 1000, "frames",
+              "initialisation elsewhere (1 = greedy)");
+  add_length(
+      s, "lazy_init_radius_px", [](auto& c) -> auto& { return c.lazy_init_radius_px; }, 0.0,
+      1e5, "lazy_init_radius_image_heights",
+      [](auto& c) -> auto& { return c.image_heights.lazy_init_radius; }, 0.0, 100.0, "pixels",
+      "\"near\" for lazy initialisation");
+  s.custom(
+      "max_misses_frames", read_deletion,
+      [](const T& c) { return config::format_value(c.max_misses_frames); },
+      config::range_text(0, 100000), "frames",
+      "lazy deletion (or max_lost_s [0, 3600], s: deleted when last associated longer ago "
+      "than this; not both)");
+}
+
+void add_filter_keys(config::Section<TrackerConfig>& s) {
+  using T = TrackerConfig;
+  s.number("buffer_length_frames", &T::buffer_length_frames, 1, 100000, "frames",
+           "T_pos / T_rot length")
+      .number("min_detection_score", &T::min_detection_score, -1e9F, 1e9F, "",
+              "detections below are ignored")
+      .number("size_smoothing", &T::size_smoothing, 1e-3, 1.0, "",
+              "box size EMA weight of the newest detection")
+      .number("max_dt_s", &T::max_dt_s, 1e-6, 3600.0, "s",
+              "prediction step clamp (stalls, clock jumps)");
+  add_length(
+      s, "jerk_psd_px2_s5", [](auto& c) -> auto& { return c.noise.jerk_psd_px2_s5; }, 0.0, 1e12,
+      "jerk_psd_image_heights2_s5", [](auto& c) -> auto& { return c.image_heights.jerk_psd; },
+      0.0, 1e6, "px^2/s^5", "process noise (white jerk PSD)");
+  add_length(
+      s, "measurement_noise_px", [](auto& c) -> auto& { return c.noise.measurement_noise_px; },
+      1e-3, 1e4, "measurement_noise_image_heights",
+      [](auto& c) -> auto& { return c.image_heights.measurement_noise; }, 1e-6, 10.0, "pixels",
+      "box centre noise");
+  add_length(
+      s, "initial_velocity_std_px_s",
+      [](auto& c) -> auto& { return c.noise.initial_velocity_std_px_s; }, 0.0, 1e6,
+      "initial_velocity_std_image_heights_s",
+      [](auto& c) -> auto& { return c.image_heights.initial_velocity_std; }, 0.0, 1e3, "px/s",
+      "initial velocity std");
+  add_length(
+      s, "initial_acceleration_std_px_s2",
+      [](auto& c) -> auto& { return c.noise.initial_acceleration_std_px_s2; }, 0.0, 1e7,
+      "initial_acceleration_std_image_heights_s2",
+      [](auto& c) -> auto& { return c.image_heights.initial_acceleration_std; }, 0.0, 1e4,
+      "px/s^2", "initial acceleration std");
+}
+
+}  // namespace
+
+const config::Section<TrackerConfig>& tracker_config_schema() {
+  static const auto s = [] {
+    config::Section<TrackerConfig> s;
+    add_association_keys(s);
+    add_filter_keys(s);
+    s.note("Lengths in image heights (a fraction of the image height) fit any image size;")
+        .note("config/track_mot.yaml uses them.");
+    return s;
+  }();
+  return s;
+}
+
 TrackerConfig parse_tracker_config(const config::Map& m) {
-  TrackerConfig c;
-  std::string cost = c.cost == AssociationCost::kCentreIou ? "centre_iou" : "centre";
-  m.read_choice("cost", cost, {"centre", "centre_iou"});
-  c.cost = cost == "centre_iou" ? AssociationCost::kCentreIou : AssociationCost::kCentreDistance;
-  ImageHeightLengths& r = c.image_heights;
-  read_length(m, "max_distance_px", c.max_distance_px, 0.0, 1e5, "max_distance_image_heights",
-              r.max_distance, 0.0, 100.0);
-  m.read("max_distance_height_ratio", c.max_distance_height_ratio, 0.0, 100.0);
-  m.read("min_iou", c.min_iou, 0.0, 1.0);
-  m.read("min_hits_frames", c.min_hits_frames, 1, 1000);
-  m.read("min_hits_far_frames", c.min_hits_far_frames, 1, 1000);
-  read_length(m, "lazy_init_radius_px", c.lazy_init_radius_px, 0.0, 1e5,
-              "lazy_init_radius_image_heights", r.lazy_init_radius, 0.0, 100.0);
-  read_deletion(m, c);
-  m.read("buffer_length_frames", c.buffer_length_frames, 1, 100000);
-  m.read("min_detection_score", c.min_detection_score, -1e9F, 1e9F);
-  m.read("size_smoothing", c.size_smoothing, 1e-3, 1.0);
-  m.read("max_dt_s", c.max_dt_s, 1e-6, 3600.0);
-  KalmanNoise& n = c.noise;
-  read_length(m, "jerk_psd_px2_s5", n.jerk_psd_px2_s5, 0.0, 1e12, "jerk_psd_image_heights2_s5",
-              r.jerk_psd, 0.0, 1e6);
-  read_length(m, "measurement_noise_px", n.measurement_noise_px, 1e-3, 1e4,
-              "measurement_noise_image_heights", r.measurement_noise, 1e-6, 10.0);
-  read_length(m, "initial_velocity_std_px_s", n.initial_velocity_std_px_s, 0.0, 1e6,
-              "initial_velocity_std_image_heights_s", r.initial_velocity_std, 0.0, 1e3);
-  read_length(m, "initial_acceleration_std_px_s2", n.initial_acceleration_std_px_s2, 0.0, 1e7,
-              "initial_acceleration_std_image_heights_s2", r.initial_acceleration_std, 0.0, 1e4);
-  m.finish();
-  return c;
+  return tracker_config_schema().parse(m);
 }
 
 void apply_heading(const HeadingAmendment& h, Observation& obs) {

@@ -63,7 +63,7 @@ TEST(AppConfig, ObserverAndKinematicsSections) {
 
 TEST(AppConfig, EmptyDocumentGivesDefaults) {
   const AppConfig c = load_app_config_text("", "empty.yaml");
-  EXPECT_EQ(c.source.uri, "v4l2:/dev/video0");
+  EXPECT_EQ(c.source.uri, "sim:crossing");  // the shipped demo (config/twinsight.yaml)
   EXPECT_DOUBLE_EQ(c.logging.status_period_s, 5.0);
   EXPECT_EQ(c.pipeline.consume, ConsumePolicy::kNewest);
 }

@@ -27,7 +27,7 @@ TEST(IdentifierConfig, EmptyMappingGivesDefaults) {
   EXPECT_EQ(c.tau_frames, d.tau_frames);
   EXPECT_EQ(c.buffer_length_frames, d.buffer_length_frames);
   EXPECT_DOUBLE_EQ(c.image_diagonal_px, d.image_diagonal_px);
-  EXPECT_TRUE(c.robot_ids.empty());
+  EXPECT_EQ(c.robot_ids, (std::vector<int>{1, 2, 3}));  // the shipped team
 }
 
 TEST(IdentifierConfig, ReadsEveryKey) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ident/scenario.hpp"
+#include "twinsight/core/angle.hpp"
 
 namespace twinsight::ident {
 namespace {
@@ -20,8 +21,25 @@ using testing::ScriptedTracks;
 using testing::stamp_of;
 using testing::tracklet_of;
 
-IdentifierConfig config_for(CostMode mode) {
+/// The identifier these scenarios measure: no configured team (the lookup's robots), and the
+/// rules tuned for the network bar (long-term evidence, bind confirmation, stream lag,
+/// encounters, reachability, the stale-stream and mean-error gates) off or wide, each test
+/// switching on what it checks.
+IdentifierConfig base_config() {
   IdentifierConfig c;
+  c.robot_ids.clear();
+  c.max_mean_heading_error_rad = 1.0;
+  c.evidence_time_constant_s = 0.0;
+  c.bind_confirm_frames = 1;
+  c.stale_heading_gate_rad = kPi;
+  c.encounter_overlap = 0.0;
+  c.stream_lag_ms = 0.0;
+  c.max_robot_speed_mps = 0.0;
+  return c;
+}
+
+IdentifierConfig config_for(CostMode mode) {
+  IdentifierConfig c = base_config();
   c.mode = mode;
   return c;
 }
@@ -41,7 +59,7 @@ INSTANTIATE_TEST_SUITE_P(Ident, BothModes, ::testing::Values(CostMode::kPaper, C
                          [](const auto& info) { return mode_name(info.param); });
 
 TEST(Identifier, RobotsWithoutTrackletsAreLost) {
-  Identifier ident;
+  Identifier ident(base_config());
   const ScriptedLookup lookup = two_robot_lookup(0.0, 1.0);
   const auto& est = ident.update({}, lookup, stamp_of(0));
   ASSERT_EQ(est.size(), 2U);
@@ -181,7 +199,7 @@ Outage run_outage(const IdentifierConfig& cfg) {
 }
 
 TEST(Identifier, IdentitiesHeldThroughThreeSecondBroadcastOutage) {
-  const Outage run = run_outage(IdentifierConfig{});
+  const Outage run = run_outage(base_config());
   for (int f = 10; f < 160; ++f) {
     const auto& est = run.frames[f];
     EXPECT_EQ(tracklet_of(est, 1), f < 60 ? 0 : 7) << "frame " << f;
@@ -246,7 +264,7 @@ Reid run_reid(const IdentifierConfig& cfg) {
 }
 
 TEST(Identifier, RobotOccludedLongerThanATrackletLivesIsReidentifiedByHeading) {
-  const IdentifierConfig cfg;
+  const IdentifierConfig cfg = base_config();
   const Reid run = run_reid(cfg);
   for (int f = 10; f < 200; ++f) {
     const auto& est = run.frames[f];
@@ -274,7 +292,7 @@ TEST(Identifier, RobotOccludedLongerThanATrackletLivesIsReidentifiedByHeading) {
 }
 
 TEST(Identifier, LabelMemoryExpiresToLostButHeadingStillReidentifies) {
-  IdentifierConfig cfg;
+  IdentifierConfig cfg = base_config();
   cfg.label_memory_s = 2.0;
   const Reid run = run_reid(cfg);
   EXPECT_EQ(find_robot(run.frames[70], 1)->state, IdState::kPredicted);
@@ -309,7 +327,7 @@ TEST_P(BothModes, SideBySideWithSameHeadingKeepLabelsByPosition) {
 
 TEST(Identifier, SpoofedRobotIdChangesNoIdentity) {
   const ScriptedLookup clean = two_robot_lookup(0.2, 1.9);
-  const Crossing base = run_crossing(IdentifierConfig{}, clean, true);
+  const Crossing base = run_crossing(base_config(), clean, true);
 
   // A sender claiming id 99 broadcasts exactly robot 1's headings.
   ScriptedLookup spoofed = clean;
@@ -317,12 +335,12 @@ TEST(Identifier, SpoofedRobotIdChangesNoIdentity) {
 
   // (a) The receiver filtered it: the lookup does not list 99. The identifier
   //     never even asks for it.
-  const Crossing filtered = run_crossing(IdentifierConfig{}, spoofed, true);
+  const Crossing filtered = run_crossing(base_config(), spoofed, true);
   EXPECT_EQ(spoofed.queried.count(99), 0U);
 
   // (b) The lookup lists it, but robot_ids names the team.
   spoofed.listed = {1, 2, 99};
-  IdentifierConfig team;
+  IdentifierConfig team = base_config();
   team.robot_ids = {1, 2};
   const Crossing listed = run_crossing(team, spoofed, true);
   EXPECT_EQ(spoofed.queried.count(99), 0U);
@@ -338,7 +356,7 @@ TEST(Identifier, SpoofedRobotIdChangesNoIdentity) {
 }
 
 TEST(Identifier, ConfiguredTeamIsReportedEvenWhenNeverHeard) {
-  IdentifierConfig cfg;
+  IdentifierConfig cfg = base_config();
   cfg.robot_ids = {3, 1, 2};
   Identifier ident(cfg);
   ScriptedLookup lookup = two_robot_lookup(0.0, 2.0);
@@ -365,7 +383,7 @@ TEST(Identifier, ConfiguredTeamIsReportedEvenWhenNeverHeard) {
 // ---- estimates: filtering, prediction, state ---------------------------------------
 
 TEST(Identifier, GroundPositionIsFirstOrderLowPass) {
-  IdentifierConfig cfg;  // position_time_constant_s = 0.2, 20 fps
+  IdentifierConfig cfg = base_config();  // position_time_constant_s = 0.2, 20 fps
   ScriptedLookup lookup;
   lookup.listed = {1};
   lookup.streams[1] = [](int) { return 0.3; };
@@ -386,7 +404,7 @@ TEST(Identifier, GroundPositionIsFirstOrderLowPass) {
 }
 
 TEST(Identifier, VelocityIsEstimatedAndUsedToPredictAnOccludedRobot) {
-  IdentifierConfig cfg;
+  IdentifierConfig cfg = base_config();
   cfg.max_prediction_s = 0.5;
   ScriptedLookup lookup;
   lookup.listed = {1};
@@ -459,7 +477,7 @@ std::vector<std::vector<RobotEstimate>> run_opponent_elsewhere(const IdentifierC
 }
 
 TEST(Identifier, OpponentFarFromAHiddenRobotDoesNotTakeItsLabel) {
-  IdentifierConfig cfg;
+  IdentifierConfig cfg = base_config();
   const auto ungated = run_opponent_elsewhere(cfg);
   EXPECT_EQ(tracklet_of(ungated[70], 1), 5) << "without the gate the heading match wins";
 
@@ -486,7 +504,7 @@ TEST(Unambiguous, MarginAgainstTheRowAndTheColumn) {
 // tracklet faces as robot 1.
 std::vector<std::vector<RobotEstimate>> run_one_in_view(double h2, double margin) {
   ScriptedLookup lookup = two_robot_lookup(0.8, h2);
-  IdentifierConfig cfg;
+  IdentifierConfig cfg = base_config();
   cfg.ambiguity_margin = margin;
   Identifier ident(cfg);
   ScriptedTracks tracks(5);
@@ -520,7 +538,7 @@ std::vector<std::vector<RobotEstimate>> run_marked_lookalike(TeamVerdict from_fr
   ScriptedLookup lookup;
   lookup.listed = {1};
   lookup.streams[1] = [](int) { return 0.8; };
-  Identifier ident;
+  Identifier ident(base_config());
   ScriptedTracks tracks(3);
   std::vector<std::vector<RobotEstimate>> frames;
   for (int f = 0; f < 90; ++f) {

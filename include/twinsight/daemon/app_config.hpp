@@ -1,10 +1,11 @@
-// The daemon's whole configuration: one section per component, each parsed by
-// that component's parse_*_config(), unknown keys rejected at every level.
+// The daemon's whole configuration: one section per component, each described by
+// that component's schema (config/schema.hpp), unknown keys rejected at every level.
 //
 // Adding a component's section is one line in TWINSIGHT_APP_SECTIONS below
-// (plus its header include): X(yaml_key, ConfigType, parse_function).
-// Keys that cannot change while running (devices, ports, buffer sizes fixed
-// at start-up) are listed in restart_only_keys() (app_config.cpp).
+// (plus its header include) and one in app_config_schema() (app_config.cpp).
+// Keys that cannot change while running (devices, ports, buffer sizes fixed at
+// start-up) are marked config::Restart::kRestart in the schemas; restart_only_keys()
+// lists them. config/twinsight.yaml is reference_config_text(), committed.
 //
 // Plain data and pure functions; thread-compatible. A loaded AppConfig is
 // shared read-only between threads as std::shared_ptr<const AppConfig>.
@@ -13,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/detect/detector.hpp"
 #include "twinsight/detect/size_gate.hpp"
 #include "twinsight/foot/foot.hpp"
@@ -41,6 +42,7 @@ struct LoggingConfig {
   std::string latency_histogram_path;
 };
 LoggingConfig parse_logging_config(const config::Map& m);
+const config::Section<LoggingConfig>& logging_config_schema();
 
 enum class ConsumePolicy : std::uint8_t {
   kOldest,  ///< Process queued frames in order (drops only when the queue is full).
@@ -54,31 +56,32 @@ struct PipelineConfig {
   double watchdog_stall_s = 5.0;   ///< One frame taking longer withholds WATCHDOG=1.
 };
 PipelineConfig parse_pipeline_config(const config::Map& m);
+const config::Section<PipelineConfig>& pipeline_config_schema();
 
-// X(yaml_key, Type, parse_function): every section of the daemon's YAML file, one line
+// X(yaml_key, Type): every section of the daemon's YAML file, one line
 // each, in the order of config/twinsight.yaml.
 #define TWINSIGHT_APP_SECTIONS(X)                                         \
-  X(source, ::twinsight::io::SourceConfig, ::twinsight::io::parse_source_config) \
-  X(logging, ::twinsight::daemon::LoggingConfig, ::twinsight::daemon::parse_logging_config) \
-  X(pipeline, ::twinsight::daemon::PipelineConfig, ::twinsight::daemon::parse_pipeline_config) \
-  X(detector, ::twinsight::detect::DetectorConfig, ::twinsight::detect::parse_detector_config) \
-  X(size_gate, ::twinsight::detect::SizeGateConfig, ::twinsight::detect::parse_size_gate_config) \
-  X(heading, ::twinsight::pipeline::HeadingStageConfig, ::twinsight::pipeline::parse_heading_stage_config) \
-  X(foot, ::twinsight::foot::FootConfig, ::twinsight::foot::parse_foot_config) \
-  X(team, ::twinsight::team::TeamConfig, ::twinsight::team::parse_team_config) \
-  X(camera, ::twinsight::geometry::CameraConfig, ::twinsight::geometry::parse_camera_config) \
-  X(tracker, ::twinsight::track::TrackerConfig, ::twinsight::track::parse_tracker_config) \
-  X(identifier, ::twinsight::ident::IdentifierConfig, ::twinsight::ident::parse_identifier_config) \
-  X(heading_store, ::twinsight::net::HeadingStoreConfig, ::twinsight::net::parse_heading_store_config) \
-  X(heading_receiver, ::twinsight::net::HeadingReceiverConfig, ::twinsight::net::parse_heading_receiver_config) \
-  X(observer, ::twinsight::net::ObserverConfig, ::twinsight::net::parse_observer_config) \
-  X(kinematics, ::twinsight::geometry::KinematicChainConfig, ::twinsight::geometry::parse_kinematic_chain_config) \
-  X(pose_output, ::twinsight::pose::PoseOutputConfig, ::twinsight::pose::parse_pose_output_config) \
-  X(live_view, ::twinsight::liveview::LiveViewConfig, ::twinsight::liveview::parse_live_view_config) \
-  X(recording, ::twinsight::record::RecordingConfig, ::twinsight::record::parse_recording_config)
+  X(source, ::twinsight::io::SourceConfig) \
+  X(logging, ::twinsight::daemon::LoggingConfig) \
+  X(pipeline, ::twinsight::daemon::PipelineConfig) \
+  X(detector, ::twinsight::detect::DetectorConfig) \
+  X(size_gate, ::twinsight::detect::SizeGateConfig) \
+  X(heading, ::twinsight::pipeline::HeadingStageConfig) \
+  X(foot, ::twinsight::foot::FootConfig) \
+  X(team, ::twinsight::team::TeamConfig) \
+  X(camera, ::twinsight::geometry::CameraConfig) \
+  X(tracker, ::twinsight::track::TrackerConfig) \
+  X(identifier, ::twinsight::ident::IdentifierConfig) \
+  X(heading_store, ::twinsight::net::HeadingStoreConfig) \
+  X(heading_receiver, ::twinsight::net::HeadingReceiverConfig) \
+  X(observer, ::twinsight::net::ObserverConfig) \
+  X(kinematics, ::twinsight::geometry::KinematicChainConfig) \
+  X(pose_output, ::twinsight::pose::PoseOutputConfig) \
+  X(live_view, ::twinsight::liveview::LiveViewConfig) \
+  X(recording, ::twinsight::record::RecordingConfig)
 
 struct AppConfig {
-#define TWINSIGHT_APP_MEMBER(key, Type, parse) Type key;
+#define TWINSIGHT_APP_MEMBER(key, Type) Type key;
   TWINSIGHT_APP_SECTIONS(TWINSIGHT_APP_MEMBER)
 #undef TWINSIGHT_APP_MEMBER
   /// The processor's sections as one struct (detector .. identifier).
@@ -89,6 +92,12 @@ struct AppConfig {
   std::string document_yaml;  ///< The document as parsed (for reload diffs).
 };
 
+/// Every section's keys, in the order of config/twinsight.yaml.
+const config::Section<AppConfig>& app_config_schema();
+/// The reference file config/twinsight.yaml: every key at its default, with unit, range,
+/// doc and [restart]. A default-constructed AppConfig is what this text parses to.
+std::string reference_config_text();
+
 /// Parses a whole document; throws config::ConfigError (file, key path, value, expected).
 AppConfig parse_app_config(const config::Map& root);
 /// Loads and parses a file; throws config::ConfigError.
@@ -96,7 +105,7 @@ AppConfig load_app_config(const std::string& path);
 /// Parses YAML text; `name` stands for the file in messages. Throws config::ConfigError.
 AppConfig load_app_config_text(const std::string& text, const std::string& name);
 
-/// The built-in default (a copy of config/twinsight.yaml).
+/// The built-in default (config/twinsight.yaml, compiled in).
 const char* embedded_default_config();
 /// Name used in messages for the embedded default.
 inline constexpr const char* kEmbeddedConfigName = "<embedded default>";

@@ -12,7 +12,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/observation.hpp"
 #include "twinsight/core/status.hpp"
 #include "twinsight/detect/cascade.hpp"
@@ -46,6 +46,8 @@ struct DetectorConfig {
 /// stride_px, coarse_stride_px, refine_stages, roi_v_min_px, roi_px: [x,y,w,h], nms_iou, min_neighbors,
 /// min_score, upscale_octave: none | 2x }
 DetectorConfig parse_detector_config(const config::Map& m);
+/// The `detector:` section's keys.
+const config::Section<DetectorConfig>& detector_config_schema();
 
 /// The model shipped with twinsight: models/detector.yml under data_layout().data_dir
 /// (installed share dir or the source tree's data/, core/paths.hpp).

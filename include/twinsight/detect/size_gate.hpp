@@ -9,14 +9,14 @@
 
 #include <opencv2/core/types.hpp>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/geometry/camera.hpp"
 
 namespace twinsight::detect {
 
 /// Config section `size_gate:` (all keys optional).
 struct SizeGateConfig {
-  bool enabled = false;        ///< `enabled`: false keeps every detection.
+  bool enabled = true;         ///< `enabled`: false keeps every detection.
   double min_height_m = 0.6;   ///< `min_height_m`: shortest upright robot box, m.
   double max_height_m = 1.2;   ///< `max_height_m`: tallest, m.
   double border_px = 2.0;      ///< `border_px`: a box this close to the top or bottom image
@@ -26,6 +26,8 @@ struct SizeGateConfig {
 /// Reads the `size_gate:` mapping (range-checked; min_height_m < max_height_m) and
 /// calls m.finish(). Throws config::ConfigError naming the key and value.
 SizeGateConfig parse_size_gate_config(const config::Map& m);
+/// The `size_gate:` section's keys.
+const config::Section<SizeGateConfig>& size_gate_config_schema();
 
 enum class BoxSize : std::uint8_t {
   kPlausible,  ///< Its implied height lies within [min_height_m, max_height_m].

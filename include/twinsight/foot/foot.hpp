@@ -21,7 +21,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/observation.hpp"
 
 namespace twinsight::foot {
@@ -128,6 +128,8 @@ struct FootConfig {
 
 /// Keys: the member names above, range-checked. Calls m.finish().
 FootConfig parse_foot_config(const config::Map& m);
+/// The `foot:` section's keys.
+const config::Section<FootConfig>& foot_config_schema();
 
 enum class FieldColourState : std::uint8_t {
   kStatic,      ///< auto_green off: config thresholds in use.

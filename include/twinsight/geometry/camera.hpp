@@ -22,7 +22,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/observation.hpp"
 
 namespace twinsight::geometry {
@@ -128,8 +128,8 @@ double absolute_to_relative(double abs_heading_rad, double observer_heading_rad,
 /// Camera configuration (YAML section `camera`). Angles in radians only.
 struct CameraConfig {
   std::string calibration_file = "data/camera/sim_1280x720.yaml";
-  double height_m = 0.6;
-  double pitch_rad = 0.3;
+  double height_m = 1.0;
+  double pitch_rad = 0.314159;
   double roll_rad = 0.0;
   double yaw_rad = 0.0;
   double observer_heading_rad = 0.0;  ///< Fixed camera: its absolute heading.
@@ -150,5 +150,7 @@ struct CameraConfig {
 /// [-0.5, 0.5], ground_column
 /// (foot | box_centre). Calls m.finish().
 CameraConfig parse_camera_config(const config::Map& m);
+/// The `camera:` section's keys.
+const config::Section<CameraConfig>& camera_config_schema();
 
 }  // namespace twinsight::geometry

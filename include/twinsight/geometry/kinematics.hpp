@@ -20,7 +20,7 @@
 #pragma once
 #include <array>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/geometry/camera.hpp"
 
 namespace twinsight::geometry {
@@ -47,6 +47,8 @@ struct KinematicChainConfig {
 /// head_rpy_rad, camera_rpy_rad (3 numbers each, [-2 pi, 2 pi]), trunk_height_m [0.05, 3],
 /// trunk_pitch_rad, trunk_roll_rad [-pi/2, pi/2]. Calls m.finish().
 KinematicChainConfig parse_kinematic_chain_config(const config::Map& m);
+/// The `kinematics:` section's keys.
+const config::Section<KinematicChainConfig>& kinematic_chain_config_schema();
 
 /// The chain's variable inputs. Radians, metres.
 struct ChainInput {

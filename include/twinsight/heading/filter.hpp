@@ -22,7 +22,7 @@
 #include <map>
 #include <vector>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/heading/model.hpp"
 
@@ -30,7 +30,7 @@ namespace twinsight::heading {
 
 /// Config key `heading.filter`.
 struct HeadingFilterConfig {
-  bool enabled = false;
+  bool enabled = true;
   int bins = 72;                      ///< Discretisation of the absolute heading, [12, 360].
   double turn_rate_std_rad_s = 2.0;   ///< Std of the heading change per second of dt.
   double reset_rate_per_s = 0.5;      ///< Uniform mixed in per second, [0, 10].
@@ -44,6 +44,8 @@ struct HeadingFilterConfig {
 };
 /// Reads the keys above (names as the fields) and calls m.finish().
 HeadingFilterConfig parse_heading_filter_config(const config::Map& m);
+/// The `heading.filter:` section's keys.
+const config::Section<HeadingFilterConfig>& heading_filter_config_schema();
 
 enum class HeadingSource : std::uint8_t {
   kFiltered,  ///< The filter's estimate.

@@ -24,7 +24,7 @@
 #include <opencv2/core/types.hpp>
 #include <vector>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/angle.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/ident/heading_lookup.hpp"
@@ -60,7 +60,7 @@ struct IdentifierConfig {
   /// `robot_ids`: the configured team. When set, exactly these robots are
   /// identified and reported (a robot never heard from is kLost); ids the lookup
   /// lists outside it are ignored and counted. Empty: HeadingLookup::robots().
-  std::vector<int> robot_ids;
+  std::vector<int> robot_ids{1, 2, 3};
 
   // ---- improvements (ignored in paper mode) ----
   /// `use_heading_confidence`: weight slot k by its heading_confidence in the
@@ -70,7 +70,7 @@ struct IdentifierConfig {
   double bound_bonus = 0.05;
   /// `max_mean_heading_error_rad`: a pair whose (weighted) mean heading error
   /// exceeds this gets kNoEvidenceCost (evidence disagrees; pi disables).
-  double max_mean_heading_error_rad = 1.0;
+  double max_mean_heading_error_rad = 0.6;
   /// `hold_cost`: G of a robot and its current tracklet when heading evidence is
   /// missing (stale stream or D_i < tau): the label is held unless evidence disagrees.
   double hold_cost = 1.0;
@@ -82,8 +82,8 @@ struct IdentifierConfig {
   /// buffer slot older than evidence_delay_ms is compared once with the robot's stream and
   /// the (weighted, capped) error enters an exponentially decaying mean with this time
   /// constant over the tracklet's whole life; G uses it instead of the buffer mean once it
-  /// holds tau pairs. 0 (default) disables: buffer mean only, as the paper.
-  double evidence_time_constant_s = 0.0;
+  /// holds tau pairs. 0 disables: buffer mean only, as the paper.
+  double evidence_time_constant_s = 3.0;
   /// `evidence_delay_ms`: slots this old are final (their broadcast has arrived).
   double evidence_delay_ms = 250.0;
   /// `heading_error_cap_rad`: per-pair error cap of the long-term mean (a front/back
@@ -92,7 +92,7 @@ struct IdentifierConfig {
   /// `bind_confirm_frames`: a robot takes a different tracklet only after the assignment
   /// chose that tracklet this many frames in a row (meanwhile it keeps its current tracklet
   /// if free, else carries no label); 1 = at once.
-  int bind_confirm_frames = 1;
+  int bind_confirm_frames = 3;
   /// `min_heading_weight`: the heading term's weight in G is max(gamma, this) when the pair
   /// has long-term evidence (tau pairs or more), so that much evidence can overturn the
   /// position term, which otherwise keeps a wrong label on its tracklet; 0: gamma (paper).
@@ -101,18 +101,18 @@ struct IdentifierConfig {
   /// a tracklet is refused when its buffer's seen headings (tau or more) differ on average by
   /// more than this from the robot's last broadcast heading (a tracker swap in the outage);
   /// pi disables.
-  double stale_heading_gate_rad = kPi;
+  double stale_heading_gate_rad = 1.0;
   /// `encounter_overlap`: two usable tracklets whose boxes overlap by more than this share
   /// of the smaller box meet (a crossing, where the tracker may swap them). Afterwards each
   /// keeps its binding but its label is withheld (the robot is reported kPredicted) until
   /// tau heading pairs seen after the encounter agree with the bound robot (mean error <=
   /// max_mean_heading_error_rad, or stale_heading_gate_rad against the last broadcast
   /// heading while the stream is stale). 0 disables.
-  double encounter_overlap = 0.0;
+  double encounter_overlap = 0.3;
   /// `stream_lag_ms`: a fresh (not stale) stream that does not cover the frame stamp yet
   /// (network latency beyond the store's extrapolation) counts as fresh with its heading
   /// up to this much earlier (gamma, R_rot[1]); 0: the paper's rule.
-  double stream_lag_ms = 0.0;
+  double stream_lag_ms = 300.0;
   /// `max_robot_speed_mps`: reachability gate. A robot remembered at a ground position
   /// cannot be a tracklet farther from its predicted position than it could have walked
   /// since it was last seen (this speed x unseen time, plus reach_margin_m and
@@ -120,7 +120,7 @@ struct IdentifierConfig {
   /// never labelled (an opponent elsewhere that happens to face the same way). Positions
   /// are in the observer frame, so a moving observer needs its ego-motion in this speed.
   /// 0 disables.
-  double max_robot_speed_mps = 0.0;
+  double max_robot_speed_mps = 0.6;
   /// `ambiguity_margin`: a new binding by heading evidence is made only when its G (before
   /// the bound bonus) is lower by at least this than G of the same tracklet with every
   /// other robot and of the same robot with every other tracklet (two teammates facing
@@ -148,6 +148,8 @@ struct IdentifierConfig {
 /// Reads the `identifier:` mapping `m` (range-checked) and calls m.finish().
 /// Throws config::ConfigError naming file, key and value.
 IdentifierConfig parse_identifier_config(const config::Map& m);
+/// The `identifier:` section's keys.
+const config::Section<IdentifierConfig>& identifier_config_schema();
 
 struct RobotEstimate {
   int robot_id = -1;

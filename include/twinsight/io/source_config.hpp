@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/status.hpp"
 #include "twinsight/io/fault_source.hpp"
 #include "twinsight/io/frame_source.hpp"
@@ -32,9 +32,9 @@ struct CameraControls {
 
 struct SourceConfig {
   /// "v4l2:/dev/video0", "file:PATH", "folder:PATH", "gst:PIPELINE", "sim:SCENARIO".
-  std::string uri = "v4l2:/dev/video0";
-  SourceKind kind = SourceKind::kV4l2;
-  std::string target = "/dev/video0";   ///< The uri after the scheme.
+  std::string uri = "sim:crossing";
+  SourceKind kind = SourceKind::kSim;
+  std::string target = "crossing";   ///< The uri after the scheme.
   // V4L2 only.
   int width_px = 1280;
   int height_px = 720;
@@ -64,6 +64,8 @@ struct SourceConfig {
 /// Throws config::ConfigError naming the key path on any bad value, including
 /// an unknown uri scheme.
 SourceConfig parse_source_config(const config::Map& m);
+/// The `source:` section's keys.
+const config::Section<SourceConfig>& source_config_schema();
 
 /// Builds the source the config names (not opened yet), wrapped in a FaultySource when
 /// source.fault.vanish_after_frames > 0.

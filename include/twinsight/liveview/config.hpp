@@ -4,7 +4,7 @@
 #pragma once
 #include <string>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 
 namespace twinsight::liveview {
 
@@ -33,5 +33,7 @@ struct LiveViewConfig {
 /// Reads the `live_view:` mapping (range-checked, unknown keys rejected).
 /// Throws config::ConfigError naming file, key path and value.
 LiveViewConfig parse_live_view_config(const config::Map& m);
+/// The `live_view:` section's keys.
+const config::Section<LiveViewConfig>& live_view_config_schema();
 
 }  // namespace twinsight::liveview

@@ -5,7 +5,7 @@
 #pragma once
 #include <vector>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/metrics/mot_io.hpp"
 #include "twinsight/track/sequence.hpp"
 #include "twinsight/track/tracker.hpp"

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/net/datagram_socket.hpp"
 #include "twinsight/net/heading_store.hpp"
@@ -42,7 +42,9 @@ struct RobotEndpoint {
 struct HeadingReceiverConfig {
   std::string bind_address = "0.0.0.0";
   int port = 17001;                   ///< The robots' launch files use 17001 (reference: 5050).
-  std::vector<RobotEndpoint> robots;
+  /// The demo's three loopback robots (source sim:crossing).
+  std::vector<RobotEndpoint> robots{
+      {1, "127.0.0.1", 17101}, {2, "127.0.0.1", 17102}, {3, "127.0.0.1", 17103}};
   int inbox_capacity = 4096;          ///< Headings held between two drains; newer ones dropped.
   int receive_buffer_bytes = 0;       ///< SO_RCVBUF; 0 = system default.
   double log_interval_ms = 5000.0;    ///< Rate limit of warnings, per kind.
@@ -55,6 +57,10 @@ struct HeadingReceiverConfig {
 /// parse_reassembler_config). Throws config::ConfigError on a bad address, a duplicate robot id or
 /// duplicate address/port pair.
 HeadingReceiverConfig parse_heading_receiver_config(const config::Map& m);
+/// Fails `key` of `m` unless `value` is an IPv4 or IPv6 address literal.
+void check_address(const config::Map& m, const std::string& key, const std::string& value);
+/// The `heading_receiver:` section's keys.
+const config::Section<HeadingReceiverConfig>& heading_receiver_config_schema();
 
 /// One validated heading, as handed to the pipeline thread.
 struct HeadingUpdate {

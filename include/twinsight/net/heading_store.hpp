@@ -17,7 +17,7 @@
 #include <optional>
 #include <vector>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/net/clock_offset.hpp"
 
@@ -44,6 +44,8 @@ struct HeadingStoreConfig {
 /// extrapolation (hold|linear), offset_window_ms, assumed_min_latency_ms, clock_jump_ms,
 /// clock_jump_samples. Calls m.finish().
 HeadingStoreConfig parse_heading_store_config(const config::Map& m);
+/// The `heading_store:` section's keys (also `observer.store`).
+const config::Section<HeadingStoreConfig>& heading_store_config_schema();
 
 enum class AddResult : std::uint8_t {
   kOk,

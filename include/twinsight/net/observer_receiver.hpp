@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/net/datagram_socket.hpp"
 #include "twinsight/net/heading_store.hpp"
@@ -62,6 +62,8 @@ struct ObserverConfig {
 /// (list of {address, port}), pan_joint, tilt_joint, log_interval_ms, store (map, keys of
 /// heading_store), reassembly (map). Throws config::ConfigError naming the key path.
 ObserverConfig parse_observer_config(const config::Map& m);
+/// The `observer:` section's keys.
+const config::Section<ObserverConfig>& observer_config_schema();
 
 struct ObserverReceiverCounters {
   std::uint64_t datagrams = 0;

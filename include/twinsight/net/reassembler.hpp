@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/net/nimbro_packet.hpp"
 
@@ -43,6 +43,8 @@ struct ReassemblerConfig {
 /// Reads keys max_pending_messages, max_message_bytes, counter_stale_window,
 /// counter_reset_gap_ms, completed_memory_ms; calls m.finish().
 ReassemblerConfig parse_reassembler_config(const config::Map& m);
+/// The `reassembly:` keys of heading_receiver and observer.
+const config::Section<ReassemblerConfig>& reassembler_config_schema();
 
 /// A topic the reassembler accepts; anything else is counted as unknown_topic (wrong name)
 /// or bad_type (right name, wrong type or md5).

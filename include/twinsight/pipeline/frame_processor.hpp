@@ -15,7 +15,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/observation.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/detect/detector.hpp"
@@ -37,10 +37,12 @@ namespace twinsight::pipeline {
 struct HeadingStageConfig {
   bool enabled = true;
   std::string model_path = "data/models/heading";  ///< Prefix of .svm + .yaml.
-  /// `heading.filter`: per-tracklet temporal filter (heading/filter.hpp); off by default.
+  /// `heading.filter`: per-tracklet temporal filter (heading/filter.hpp).
   heading::HeadingFilterConfig filter;
 };
 HeadingStageConfig parse_heading_stage_config(const config::Map& m);
+/// The `heading:` section's keys.
+const config::Section<HeadingStageConfig>& heading_stage_config_schema();
 
 /// All tunables of the chain (one struct per component, as in the YAML file).
 struct ProcessorConfig {

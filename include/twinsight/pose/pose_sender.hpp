@@ -13,7 +13,7 @@
 #include <memory>
 #include <string>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/status.hpp"
 #include "twinsight/pose/key.hpp"
 #include "twinsight/pose/pose_packet.hpp"
@@ -31,8 +31,8 @@ struct PoseOutputConfig {
   std::string interface_address = "127.0.0.1";
   bool loopback = true;  ///< IP_MULTICAST_LOOP: local listeners hear us.
   std::string key_file = "/etc/twinsight/team.key";  ///< See key.hpp (mode 0600).
-  int team_id = 0;                                   ///< 0..65535.
-  int observer_id = 0;  ///< 0..65535; this sender's id within the team.
+  int team_id = 1;                                   ///< 0..65535.
+  int observer_id = 1;  ///< 0..65535; this sender's id within the team.
   /// Fault injection (issue 7): every Nth datagram is addressed to UDP port 0, which the
   /// kernel refuses (EINVAL), so it fails in the socket and counts as a send error. 0 = off.
   int fault_fail_every_n_sends = 0;
@@ -43,6 +43,8 @@ struct PoseOutputConfig {
 /// group is IPv4 multicast and the interface an IPv4 address; calls m.finish(). Throws
 /// config::ConfigError.
 PoseOutputConfig parse_pose_output_config(const config::Map& m);
+/// The `pose_output:` section's keys.
+const config::Section<PoseOutputConfig>& pose_output_config_schema();
 
 enum class SendResult : std::uint8_t {
   kQueued,       ///< Encoded and posted to the network thread.

@@ -4,7 +4,7 @@
 #pragma once
 #include <string>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 
 namespace twinsight::record {
 
@@ -24,5 +24,7 @@ struct RecordingConfig {
 /// queue_capacity_frames [1, 1024], queue_capacity_datagrams [1, 1e6],
 /// png_compression [0, 9]. Calls m.finish().
 RecordingConfig parse_recording_config(const config::Map& m);
+/// The `recording:` section's keys.
+const config::Section<RecordingConfig>& recording_config_schema();
 
 }  // namespace twinsight::record

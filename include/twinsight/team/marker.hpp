@@ -10,7 +10,7 @@
 #pragma once
 #include <opencv2/core.hpp>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/team.hpp"
 
 namespace twinsight::team {
@@ -39,6 +39,8 @@ struct TeamConfig {
 /// Reads the `team:` mapping (range-checked; band_top < band_bottom, own_share <
 /// opponent_share) and calls m.finish(). Throws config::ConfigError naming key and value.
 TeamConfig parse_team_config(const config::Map& m);
+/// The `team:` section's keys.
+const config::Section<TeamConfig>& team_config_schema();
 
 /// One view's reading. Plain data.
 struct MarkerReading {

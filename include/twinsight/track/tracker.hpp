@@ -25,7 +25,7 @@
 
 #include <opencv2/core/types.hpp>
 
-#include "twinsight/config/reader.hpp"
+#include "twinsight/config/schema.hpp"
 #include "twinsight/core/observation.hpp"
 #include "twinsight/core/time.hpp"
 #include "twinsight/track/kalman.hpp"
@@ -60,7 +60,7 @@ struct ImageHeightLengths {
 
 struct TrackerConfig {
   AssociationCost cost = AssociationCost::kCentreDistance;  ///< key cost: centre | centre_iou
-  double max_distance_px = 60.0;       ///< D_max.
+  double max_distance_px = 80.0;       ///< D_max.
   /// D_max grows with the box: max(max_distance_px, this * box height). 0 = off (the paper).
   double max_distance_height_ratio = 0.0;
   double min_iou = 0.0;                ///< kCentreIou only: reject pairs below this IoU.
@@ -68,7 +68,7 @@ struct TrackerConfig {
   int min_hits_far_frames = 1;         ///< Initialisation elsewhere (1 = greedy).
   double lazy_init_radius_px = 100.0;  ///< "Near" for lazy initialisation.
   DeletionRule deletion = DeletionRule::kMissedFrames;  ///< Set by the key given (not both).
-  int max_misses_frames = 5;           ///< Lazy deletion, kMissedFrames.
+  int max_misses_frames = 10;          ///< Lazy deletion, kMissedFrames.
   double max_lost_s = 0.2;             ///< Lazy deletion, kLostTime.
   int buffer_length_frames = 30;       ///< Tracklet::history length (T_pos / T_rot).
   float min_detection_score = -1e9F;   ///< Detections below are ignored.
@@ -83,6 +83,8 @@ struct TrackerConfig {
 /// A pixel key and its image-height key, or max_misses_frames and max_lost_s,
 /// together are an error naming both.
 TrackerConfig parse_tracker_config(const config::Map& m);
+/// The `tracker:` section's keys.
+const config::Section<TrackerConfig>& tracker_config_schema();
 
 /// `config` with every length of config.image_heights converted to its pixel
 /// field for an image `image_size.height` px high (x H; jerk x H^2); the others
