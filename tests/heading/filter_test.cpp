@@ -170,13 +170,13 @@ TEST(HeadingFilter, ConfigParsedAndRangeChecked) {
     return parse_heading_filter_config(config::Map::load_string(yaml, "f.yaml"));
   };
   const HeadingFilterConfig d = parse("{}");
-  EXPECT_FALSE(d.enabled);
+  EXPECT_TRUE(d.enabled);  // as shipped
   EXPECT_EQ(d.bins, 72);
   const HeadingFilterConfig c =
-      parse("enabled: true\nbins: 36\nturn_rate_std_rad_s: 1.5\nreset_rate_per_s: 0.2\n"
+      parse("enabled: false\nbins: 36\nturn_rate_std_rad_s: 1.5\nreset_rate_per_s: 0.2\n"
             "likelihood_floor: 0.05\nhalf_window_rad: 0.5\nmax_dt_s: 2\n"
             "class_kernel_std_rad: 0.3\nraw_gate_rad: 0.4\n");
-  EXPECT_TRUE(c.enabled);
+  EXPECT_FALSE(c.enabled);
   EXPECT_EQ(c.bins, 36);
   EXPECT_DOUBLE_EQ(c.turn_rate_std_rad_s, 1.5);
   EXPECT_DOUBLE_EQ(c.likelihood_floor, 0.05);

@@ -153,8 +153,8 @@ TEST(V4l2Stamp, MonotonicPassesThroughRealtimeIsShifted) {
 
 TEST(SourceConfig, DefaultsAndSchemes) {
   SourceConfig d = parse("{}");
-  EXPECT_EQ(d.kind, SourceKind::kV4l2);
-  EXPECT_EQ(d.target, "/dev/video0");
+  EXPECT_EQ(d.kind, SourceKind::kSim);  // as shipped: the synthetic demo
+  EXPECT_EQ(d.target, "crossing");
   EXPECT_EQ(d.width_px, 1280);
   EXPECT_EQ(d.height_px, 720);
   EXPECT_EQ(d.fps_hz, 30);
@@ -165,6 +165,8 @@ TEST(SourceConfig, DefaultsAndSchemes) {
   EXPECT_EQ(parse("uri: 'gst:videotestsrc ! appsink'").kind, SourceKind::kGstreamer);
   SourceConfig m = parse("uri: v4l2:/dev/video2\npixel_format: mjpeg\non_end: stop\n"
                          "controls: {exposure_100us: 300, gain: 4, white_balance_temperature_k: 5000}\n");
+  EXPECT_EQ(m.kind, SourceKind::kV4l2);
+  EXPECT_EQ(m.target, "/dev/video2");
   EXPECT_EQ(m.pixel_format, PixelFormat::kMjpeg);
   EXPECT_EQ(m.on_end, EndAction::kStop);
   EXPECT_EQ(m.controls.exposure_100us, 300);
