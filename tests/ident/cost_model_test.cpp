@@ -43,12 +43,15 @@ TEST(CostModel, ModeIsChosenOnceFromTheConfig) {
   c.stream_lag_ms = 300.0;
   c.bind_confirm_frames = 3;
   c.encounter_overlap = 0.3;
+  c.evidence_time_constant_s = 0.0;
   const auto improved = make_cost_model(c);
   EXPECT_NE(dynamic_cast<const ImprovedCost*>(improved.get()), nullptr);
   EXPECT_EQ(improved->rules().stream_lag_ns, 300'000'000);
   EXPECT_EQ(improved->rules().confirm_frames, 3);
   EXPECT_DOUBLE_EQ(improved->rules().encounter_overlap, 0.3);
   EXPECT_FALSE(improved->rules().evidence);
+  c.evidence_time_constant_s = 3.0;
+  EXPECT_TRUE(make_cost_model(c)->rules().evidence);
   c.mode = CostMode::kPaper;
   const auto paper = make_cost_model(c);
   EXPECT_NE(dynamic_cast<const PaperCost*>(paper.get()), nullptr);

@@ -229,6 +229,7 @@ TEST(Rules, ContinuityHoldsTheBoundTrackletAndRebindsNearThePrediction) {
 
 TEST(Rules, ReachabilityGateFromMemory) {
   IdentifierConfig c;
+  c.max_robot_speed_mps = 0.0;
   RobotMemory m;
   m.seen = true;
   m.last_seen_ns = stamp_of(0);
