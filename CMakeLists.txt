@@ -198,6 +198,10 @@ endif()
 
 add_test(NAME scripts.long_functions
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/long_functions_test.py)
+# The house rule itself: no function in src/ over 80 lines.
+add_test(NAME scripts.no_function_over_80_lines
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/long_functions --check --max 80
+                 ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 if(TWINSIGHT_FUZZ)
   add_subdirectory(tests/fuzz)

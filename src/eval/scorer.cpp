@@ -24,6 +24,102 @@ metrics::MotRow mot_row(int frame, int id, const cv::Rect2f& box) {
   return r;
 }
 
+/// The tracklet detected this frame with exactly detection `d`'s box, or null.
+const track::Tracklet* tracklet_of(const pipeline::FrameOutput& out, const Observation& d) {
+  for (const auto& tr : out.tracklets) {
+    if (!tr.history.empty() && tr.history.front().detected && tr.history.front().obs.box == d.box) {
+      return &tr;
+    }
+  }
+  return nullptr;
+}
+
+/// The label the identifier gave the tracklet, -1 when none (or no tracklet).
+int label_of(const track::Tracklet* tr, const std::map<int, int>& robot_of_tracklet) {
+  if (tr == nullptr) return -1;
+  const auto it = robot_of_tracklet.find(tr->id);
+  return it == robot_of_tracklet.end() ? -1 : it->second;
+}
+
+void add_match_counts(const FrameMatch& fm, Table1& t) {
+  t.false_positives += fm.false_positives;
+  t.false_positives_strict += fm.false_positives_strict;
+  t.ignored_detections += fm.ignored;
+  t.fallen_frames += fm.fallen;
+  t.fallen_detected += fm.fallen_detected;
+}
+
+/// Foot, heading and ground of one detected eligible robot against its truth.
+void add_estimates(const dataset::RobotTruth& g, const Observation& d, const ScoreOptions& opt,
+                   Table1& t) {
+  if (d.foot_status != FootStatus::kNotComputed) {
+    ++t.foot_total;
+    if (std::hypot(d.foot_px.x - g.foot_px.x, d.foot_px.y - g.foot_px.y) <= opt.foot_tolerance_px) {
+      ++t.foot_ok;
+    }
+  }
+  if (d.has_heading) {
+    const double err = angle_distance(d.rel_heading_rad, g.rel_heading_rad);
+    ++t.heading_total;
+    t.heading_abs_error_sum_rad += err;
+    if (err < opt.heading_tolerance_rad) ++t.heading_ok;
+  }
+  const double dist = std::hypot(g.ground_xy_m.x, g.ground_xy_m.y);
+  if (d.ground_status == GroundStatus::kValid && dist >= opt.ground_min_distance_m &&
+      dist <= opt.ground_max_distance_m) {
+    ++t.ground_total;
+    const double e = std::hypot(d.ground_xy_m.x - g.ground_xy_m.x, d.ground_xy_m.y - g.ground_xy_m.y);
+    t.ground_rel_errors.push_back(e / dist);
+  }
+}
+
+/// The per-robot record of the plots: what the chain made of truth `g` (detection `j`,
+/// -1 when none). Reads the frame's matching; changes no metric.
+RobotFrame robot_frame(int frame, const dataset::RobotTruth& g, TruthClass tc, int j,
+                       const pipeline::FrameOutput& out,
+                       const std::map<int, int>& robot_of_tracklet) {
+  RobotFrame rf;
+  rf.frame = frame;
+  rf.robot_id = g.robot_id;
+  rf.distance_m = std::hypot(g.ground_xy_m.x, g.ground_xy_m.y);
+  rf.fallen = g.fallen;
+  rf.visible_fraction = g.visible_fraction;
+  rf.true_foot_px = g.foot_px;
+  rf.true_rel_heading_rad = g.rel_heading_rad;
+  rf.counted = tc == TruthClass::kEligible;
+  const bool seen = tc != TruthClass::kInvisible && tc != TruthClass::kFallenHidden;
+  if (!seen || j < 0) {
+    // "Missed" is the bar's miss: an eligible (or visible fallen) robot.
+    const bool counted = tc == TruthClass::kEligible || tc == TruthClass::kFallen;
+    rf.state = !seen     ? RobotFrameState::kNotVisible
+               : counted ? RobotFrameState::kMissed
+                         : RobotFrameState::kNotCounted;
+    return rf;
+  }
+  const Observation& d = out.observations[static_cast<std::size_t>(j)];
+  rf.box = d.box;
+  rf.foot_status = d.foot_status;
+  if (d.foot_status != FootStatus::kNotComputed) {
+    rf.foot_px = d.foot_px;
+    rf.foot_error_px = std::hypot(d.foot_px.x - g.foot_px.x, d.foot_px.y - g.foot_px.y);
+  }
+  if (d.has_heading) {
+    rf.rel_heading_rad = d.rel_heading_rad;
+    rf.heading_error_rad = angle_distance(d.rel_heading_rad, g.rel_heading_rad);
+  }
+  if (d.ground_status == GroundStatus::kValid) {
+    rf.ground_error_m =
+        std::hypot(d.ground_xy_m.x - g.ground_xy_m.x, d.ground_xy_m.y - g.ground_xy_m.y);
+  }
+  rf.label = label_of(tracklet_of(out, d), robot_of_tracklet);
+  if (rf.label < 0) {
+    rf.state = RobotFrameState::kUnlabelled;
+  } else {
+    rf.state = rf.label == g.robot_id ? RobotFrameState::kRight : RobotFrameState::kWrong;
+  }
+  return rf;
+}
+
 }  // namespace
 
 double Table1::ground_median_rel_error() const { return median(ground_rel_errors); }
@@ -48,28 +144,11 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
   boxes.reserve(dets.size());
   for (const Observation& d : dets) boxes.push_back(d.box);
   const FrameMatch fm = match_detections(truth, boxes, opt_.match);
-  t_.false_positives += fm.false_positives;
-  t_.false_positives_strict += fm.false_positives_strict;
-  t_.ignored_detections += fm.ignored;
-  t_.fallen_frames += fm.fallen;
-  t_.fallen_detected += fm.fallen_detected;
-  // Tracklet (detected this frame) of each detection, by identical box.
-  auto tracklet_of_det = [&](int j) -> const track::Tracklet* {
-    for (const auto& tr : out.tracklets) {
-      if (!tr.history.empty() && tr.history.front().detected &&
-          tr.history.front().obs.box == dets[static_cast<std::size_t>(j)].box) {
-        return &tr;
-      }
-    }
-    return nullptr;
-  };
-
-  bool id_counted = false;
-  bool id_right = true;
+  add_match_counts(fm, t_);
+  IdVerdict id;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const dataset::RobotTruth& g = truth[i];
     const int j = fm.det_of_truth[i];
-    const double dist = std::hypot(g.ground_xy_m.x, g.ground_xy_m.y);
     const bool eligible = fm.truth_class[i] == TruthClass::kEligible;
     if (eligible) {
       ++t_.eligible;
@@ -78,101 +157,40 @@ void Scorer::add_frame(int frame, const std::vector<dataset::RobotTruth>& truth,
     if (j < 0 || !eligible) continue;
     ++t_.detected;
     const Observation& d = dets[static_cast<std::size_t>(j)];
-    if (d.foot_status != FootStatus::kNotComputed) {
-      ++t_.foot_total;
-      if (std::hypot(d.foot_px.x - g.foot_px.x, d.foot_px.y - g.foot_px.y) <= opt_.foot_tolerance_px) {
-        ++t_.foot_ok;
-      }
-    }
-    if (d.has_heading) {
-      const double err = angle_distance(d.rel_heading_rad, g.rel_heading_rad);
-      ++t_.heading_total;
-      t_.heading_abs_error_sum_rad += err;
-      if (err < opt_.heading_tolerance_rad) ++t_.heading_ok;
-    }
-    if (d.ground_status == GroundStatus::kValid && dist >= opt_.ground_min_distance_m &&
-        dist <= opt_.ground_max_distance_m) {
-      ++t_.ground_total;
-      const double e = std::hypot(d.ground_xy_m.x - g.ground_xy_m.x, d.ground_xy_m.y - g.ground_xy_m.y);
-      t_.ground_rel_errors.push_back(e / dist);
-    }
-    const track::Tracklet* tr = tracklet_of_det(j);
+    add_estimates(g, d, opt_, t_);
+    const track::Tracklet* tr = tracklet_of(out, d);
     if (tr == nullptr) continue;
     if (tr->state == track::TrackletState::kConfirmed) {
       res_rows_.push_back(mot_row(frame, tr->id, d.box));
     }
-    const auto it = robot_of_tracklet.find(tr->id);
-    const int label = it == robot_of_tracklet.end() ? -1 : it->second;
-    if (is_opponent(g.robot_id)) {
-      ++t_.opponent_frames;
-      if (label < 0) continue;
-      ++t_.opponent_labelled_frames;  // any label is a teammate's: wrong
-      id_counted = true;
-      id_right = false;
-      continue;
-    }
-    if (label < 0) continue;
-    id_counted = true;
-    if (label != g.robot_id) id_right = false;
-    ++t_.id_labelled_frames[g.robot_id];
-    const auto last = last_label_.find(g.robot_id);
-    if (last != last_label_.end() && last->second != label) ++t_.id_switches[g.robot_id];
-    last_label_[g.robot_id] = label;
+    add_label(g.robot_id, label_of(tr, robot_of_tracklet), id);
   }
-  if (id_counted) {
+  if (id.counted) {
     ++t_.id_frames;
-    if (id_right) ++t_.id_frames_right;
+    if (id.right) ++t_.id_frames_right;
   }
-
-  // Per-robot record for the plots (reads the matching above, changes no metric).
   for (std::size_t i = 0; i < truth.size(); ++i) {
-    const dataset::RobotTruth& g = truth[i];
-    RobotFrame rf;
-    rf.frame = frame;
-    rf.robot_id = g.robot_id;
-    rf.distance_m = std::hypot(g.ground_xy_m.x, g.ground_xy_m.y);
-    rf.fallen = g.fallen;
-    rf.visible_fraction = g.visible_fraction;
-    rf.true_foot_px = g.foot_px;
-    rf.true_rel_heading_rad = g.rel_heading_rad;
-    const TruthClass tc = fm.truth_class[i];
-    rf.counted = tc == TruthClass::kEligible;
-    const bool seen = tc != TruthClass::kInvisible && tc != TruthClass::kFallenHidden;
-    const int j = seen ? fm.det_of_truth[i] : -1;
-    if (j < 0) {
-      // "Missed" is the bar's miss: an eligible (or visible fallen) robot.
-      const bool counted = tc == TruthClass::kEligible || tc == TruthClass::kFallen;
-      rf.state = !seen     ? RobotFrameState::kNotVisible
-                 : counted ? RobotFrameState::kMissed
-                           : RobotFrameState::kNotCounted;
-      t_.robot_frames.push_back(rf);
-      continue;
-    }
-    const Observation& d = dets[static_cast<std::size_t>(j)];
-    rf.box = d.box;
-    rf.foot_status = d.foot_status;
-    if (d.foot_status != FootStatus::kNotComputed) rf.foot_px = d.foot_px;
-    if (d.has_heading) rf.rel_heading_rad = d.rel_heading_rad;
-    if (d.foot_status != FootStatus::kNotComputed) {
-      rf.foot_error_px = std::hypot(d.foot_px.x - g.foot_px.x, d.foot_px.y - g.foot_px.y);
-    }
-    if (d.has_heading) rf.heading_error_rad = angle_distance(d.rel_heading_rad, g.rel_heading_rad);
-    if (d.ground_status == GroundStatus::kValid) {
-      rf.ground_error_m =
-          std::hypot(d.ground_xy_m.x - g.ground_xy_m.x, d.ground_xy_m.y - g.ground_xy_m.y);
-    }
-    const track::Tracklet* tr = tracklet_of_det(j);
-    if (tr != nullptr) {
-      const auto it = robot_of_tracklet.find(tr->id);
-      rf.label = it == robot_of_tracklet.end() ? -1 : it->second;
-    }
-    if (rf.label < 0) {
-      rf.state = RobotFrameState::kUnlabelled;
-    } else {
-      rf.state = rf.label == g.robot_id ? RobotFrameState::kRight : RobotFrameState::kWrong;
-    }
-    t_.robot_frames.push_back(rf);
+    t_.robot_frames.push_back(robot_frame(frame, truth[i], fm.truth_class[i], fm.det_of_truth[i],
+                                          out, robot_of_tracklet));
   }
+}
+
+void Scorer::add_label(int robot_id, int label, IdVerdict& id) {
+  if (is_opponent(robot_id)) {
+    ++t_.opponent_frames;
+    if (label < 0) return;
+    ++t_.opponent_labelled_frames;  // any label is a teammate's: wrong
+    id.counted = true;
+    id.right = false;
+    return;
+  }
+  if (label < 0) return;
+  id.counted = true;
+  if (label != robot_id) id.right = false;
+  ++t_.id_labelled_frames[robot_id];
+  const auto last = last_label_.find(robot_id);
+  if (last != last_label_.end() && last->second != label) ++t_.id_switches[robot_id];
+  last_label_[robot_id] = label;
 }
 
 std::string format_markdown(const Table1& t, const metrics::SequenceReport& mot) {

@@ -10,8 +10,10 @@
 
 namespace twinsight::liveview {
 
-const std::string& index_html() {
-  static const std::string kPage = R"HTML(<!doctype html>
+namespace {
+
+/// The page from <!doctype> to </head>: title and style.
+constexpr const char* kHead = R"HTML(<!doctype html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
@@ -33,7 +35,10 @@ const std::string& index_html() {
   .legend span { margin-right: 14px; }
 </style>
 </head>
-<body data-frame-width="0" data-frames-served="0">
+)HTML";
+
+/// The body: the stream, the robot panel, the counters.
+constexpr const char* kBody = R"HTML(<body data-frame-width="0" data-frames-served="0">
 <h1>twinsight live view</h1>
 <img id="view" alt="live view (waiting for the first frame)">
 <div id="state">waiting for the first frame&hellip;</div>
@@ -44,7 +49,10 @@ const std::string& index_html() {
 <th>last seen</th><th>position x, y (m)</th><th>label</th></tr></thead><tbody></tbody></table>
 <div id="summary"></div>
 <details><summary>status line</summary><pre id="status"></pre></details>
-<script>
+)HTML";
+
+/// The script polling /status.json, and the closing tags.
+constexpr const char* kScript = R"HTML(<script>
 "use strict";
 const img = document.getElementById("view");
 const state = document.getElementById("state");
@@ -133,6 +141,11 @@ poll();
 </body>
 </html>
 )HTML";
+
+}  // namespace
+
+const std::string& index_html() {
+  static const std::string kPage = std::string(kHead) + kBody + kScript;
   return kPage;
 }
 

@@ -1,7 +1,7 @@
 // `twinsight detect`: runs a cascade (or the HOG+SVM baseline) on images or a
-// sequence, prints boxes, and with --eval scores it against gt.csv (issue 4's
-// bar: IoU >= 0.5, robots >= 50 % visible, 1..6 m away; false positives per
-// 1000 frames; fallen robots detected), with the rule eval::Scorer uses
+// sequence, prints boxes, and with --eval scores it against gt.csv (IoU >= 0.5,
+// robots >= 50 % visible, 1..6 m away; false positives per 1000 frames; fallen
+// robots detected), with the rule eval::Scorer uses
 // (eval/detection_match.hpp), or with --eval LABELS.csv against labelled photos
 // (recall, precision, AP at IoU 0.5, ignore boxes honoured: eval/photo_score.hpp).
 // --errors lists each miss and false positive; --json prints the figures (and the

@@ -325,15 +325,16 @@ TEST_F(Blackbox, ListenReceivesTheDaemonsAuthenticatedPosePackets) {
   fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
   const int port = 17600 + static_cast<int>(::getpid() % 300);
   const std::string cfg =
-      write("pose.yaml", live_config() + "pose_output:\n  enabled: true\n  port: " +
-                             std::to_string(port) + "\n  key_file: " + key + "\n");
+      write("pose.yaml", live_config() + "pose_output:\n  enabled: true\n  team_id: 4\n"
+                             "  observer_id: 2\n  port: " + std::to_string(port) +
+                             "\n  key_file: " + key + "\n");
   Proc listen({TWINSIGHT_CLI_PATH, "listen", "--key", key, "--port", std::to_string(port),
                "--count", "3", "--timeout-s", "60"});
   Proc d({TWINSIGHTD_PATH, "--config", cfg, "--run-for-s", "30"});
   ASSERT_NE(d.wait_for("pose output to", 30), std::string::npos) << d.output();
   EXPECT_EQ(listen.wait_exit(60), 0) << listen.output();
   EXPECT_NE(listen.output().find("accepted=3"), std::string::npos) << listen.output();
-  EXPECT_NE(listen.output().find("team=0 observer=0"), std::string::npos) << listen.output();
+  EXPECT_NE(listen.output().find("team=4 observer=2"), std::string::npos) << listen.output();
   d.signal(SIGTERM);
   EXPECT_EQ(d.wait_exit(30), 0) << d.output();
 

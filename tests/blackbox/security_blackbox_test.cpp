@@ -44,8 +44,8 @@ TEST_F(SecurityBlackbox, ForgedAndReplayedPosePacketsAreRejectedByListen) {
       "pose.yaml",
       "source:\n  uri: \"gst:videotestsrc is-live=true ! video/x-raw,width=320,height=240,"
       "framerate=30/1 ! videoconvert ! appsink max-buffers=2 drop=true\"\n"
-      "pose_output:\n  enabled: true\n  port: " + std::to_string(port) + "\n  key_file: " + key +
-          "\n");
+      "pose_output:\n  enabled: true\n  team_id: 4\n  observer_id: 2\n  port: " +
+          std::to_string(port) + "\n  key_file: " + key + "\n");
   Proc listen({TWINSIGHT_CLI_PATH, "listen", "--key", key, "--port", std::to_string(port),
                "--timeout-s", "120"});
   // The attacker: hears the group like any member, without the key.
@@ -63,7 +63,7 @@ TEST_F(SecurityBlackbox, ForgedAndReplayedPosePacketsAreRejectedByListen) {
   Proc d({TWINSIGHTD_PATH, "--config", cfg});
   ASSERT_NE(d.wait_for("pose output to", 30), std::string::npos) << d.output();
   // Once the listener has accepted packets, capture one more that it accepts too.
-  ASSERT_NE(listen.wait_for("team=0 observer=0 seq=", 60), std::string::npos) << listen.output();
+  ASSERT_NE(listen.wait_for("team=4 observer=2 seq=", 60), std::string::npos) << listen.output();
   std::vector<std::uint8_t> captured(2048);
   pollfd pfd{tap.native_handle(), POLLIN, 0};
   while (::poll(&pfd, 1, 0) == 1) (void)tap.receive(asio::buffer(captured));  // older ones

@@ -391,40 +391,6 @@ std::string read_all(std::FILE* f) {
   return s;
 }
 
-int listen_args(std::vector<std::string> args, ListenOptions& o, std::string& error) {
-  std::vector<char*> argv;
-  args.insert(args.begin(), "listen");
-  for (auto& a : args) argv.push_back(a.data());
-  error = parse_listen_args(static_cast<int>(argv.size()), argv.data(), o);
-  return error.empty() ? 0 : 2;
-}
-
-TEST(Listen, ParsesArguments) {
-  ListenOptions o;
-  std::string e;
-  ASSERT_EQ(listen_args({"--key", "k", "--group", "239.9.9.9", "--port", "1234", "--count", "3",
-                         "--timeout-s", "2.5", "--json", "--interface", ""},
-                        o, e),
-            0)
-      << e;
-  EXPECT_EQ(o.key_file, "k");
-  EXPECT_EQ(o.group, "239.9.9.9");
-  EXPECT_EQ(o.port, 1234);
-  EXPECT_EQ(o.count, 3);
-  EXPECT_DOUBLE_EQ(o.timeout_s, 2.5);
-  EXPECT_TRUE(o.json);
-  EXPECT_EQ(o.interface_address, "");
-  EXPECT_EQ(listen_args({"--port", "70000", "--key", "k"}, o, e), 2);
-  EXPECT_NE(e.find("--port"), std::string::npos);
-  EXPECT_EQ(listen_args({"--count"}, o, e), 2);
-  EXPECT_EQ(listen_args({"--timeout-s", "-1", "--key", "k"}, o, e), 2);
-  EXPECT_EQ(listen_args({"--bogus"}, o, e), 2);
-  EXPECT_EQ(listen_args({}, o, e), 2);  // no key
-  EXPECT_NE(e.find("--key"), std::string::npos);
-  EXPECT_EQ(listen_args({"--help"}, o, e), 0);
-  EXPECT_TRUE(o.help);
-}
-
 TEST(Listen, PrintsPacketsAndCountsThenExits) {
   test::TempDir dir;
   const std::string key_path = dir.file("team.key");

@@ -66,7 +66,7 @@ struct StatusSample {
   };
   Latency latency;        ///< In the period.
   Latency latency_total;  ///< Since start.
-  // Faults survived, since start (issue 7).
+  // Faults survived, since start (docs/reliability.md).
   std::uint64_t source_reopens_total = 0;   ///< Successful reopens of a failed source.
   std::uint64_t unknown_senders_total = 0;  ///< Heading datagrams from unconfigured senders.
   std::uint64_t send_errors_total = 0;      ///< Pose datagrams the socket refused.

@@ -132,6 +132,14 @@ class Scorer {
 
  private:
   [[nodiscard]] bool is_opponent(int robot_id) const;
+  /// One frame's "all labels right" verdict, built robot by robot.
+  struct IdVerdict {
+    bool counted = false;
+    bool right = true;
+  };
+  /// One robot's label this frame (-1: none) into the identification counts and `id`.
+  void add_label(int robot_id, int label, IdVerdict& id);
+
   ScoreOptions opt_;
   Table1 t_;
   std::map<int, int> last_label_;  ///< Per robot: label it carried last.

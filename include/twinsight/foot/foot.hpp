@@ -2,7 +2,7 @@
 // found by segmenting the field green (HSV) in a region around the box
 // bottom, cleaning the non-green mask (erode, then dilate) and scanning
 // horizontal lines upward from below for the first row with enough
-// non-green pixels (DESIGN.md section 5). The field green comes from config
+// non-green pixels (docs/heading_foot_geometry.md). The field green comes from config
 // (a hue window and saturation/value floors) and, when enabled, from the
 // image itself: a hue histogram of the lower image region, followed slowly
 // (exponential average per frame) since the light changes during a game.
@@ -37,10 +37,10 @@ struct FootConfig {
   // Automatic field-green estimate.
   bool auto_green = true;
   int auto_hue_halfwidth = 14;         ///< Green = estimated hue +- this.
-  /// Saturation floor = max(sat_min, this * median S). 0.55 (was 0.35): a
+  /// Saturation floor = max(sat_min, this * median S). High enough that a
   /// pixel at the soles' lower edge that is mostly dark sole blended with
   /// some (shadowed) grass keeps the grass's hue and much of its saturation
-  /// (S is blind to darkening), and was taken for green.
+  /// (S is blind to darkening), is not taken for green.
   double auto_sat_fraction = 0.55;
   double auto_update_rate = 0.05;      ///< Exponential-average weight of each new frame.
   double auto_region_fraction = 0.5;   ///< Lower part of the image that is sampled.
@@ -51,7 +51,7 @@ struct FootConfig {
   double roi_up_fraction = 0.4;           ///< ROI starts this fraction of box height above the bottom.
   double roi_down_fraction = 0.3;         ///< ... and ends this fraction below it.
   /// Non-green pixels a robot row needs (of the box width not hidden by a
-  /// nearer robot's box). 0.2 (was 0.04 of the box width): a narrow field
+  /// nearer robot's box). High enough that a narrow field
   /// mark touching the sole from below is not taken for it.
   double min_row_fraction = 0.2;
   /// Parts starting this far (of box height) below the kept legs still count

@@ -1,6 +1,7 @@
 // `twinsight listen`: prints the pose packets heard on the multicast group. The subcommand
-// (src/tools/cmd_listen.cpp) only forwards to parse_listen_args() and run_listen(), so the
-// whole tool is tested in pose_tests. Runs its own io_context on the calling thread.
+// (src/tools/cmd_listen.cpp) fills ListenOptions from its CLI11 command line and calls
+// run_listen(), so the listener is tested in pose_tests. Runs its own io_context on the
+// calling thread.
 #pragma once
 #include <cstdio>
 #include <functional>
@@ -16,13 +17,7 @@ struct ListenOptions {
   long count = 0;          ///< Exit after this many accepted packets; 0 = no limit.
   double timeout_s = 0.0;  ///< Exit after this long; 0 = no limit.
   bool json = false;       ///< JSON lines (one per packet) instead of one text line per robot.
-  bool help = false;
 };
-
-extern const char* const kListenUsage;
-
-/// Parses argv[1..argc) (argv[0] = "listen"). Returns "" on success, else the error message.
-std::string parse_listen_args(int argc, char** argv, ListenOptions& out);
 
 /// Runs the listener; prints packets to `out`, the final counts ("listen: accepted=...") and
 /// errors to `err`. `on_ready` (may be empty) runs once the group is joined, on this thread.

@@ -33,7 +33,7 @@ struct PoseOutputConfig {
   std::string key_file = "/etc/twinsight/team.key";  ///< See key.hpp (mode 0600).
   int team_id = 1;                                   ///< 0..65535.
   int observer_id = 1;  ///< 0..65535; this sender's id within the team.
-  /// Fault injection (issue 7): every Nth datagram is addressed to UDP port 0, which the
+  /// Fault injection (docs/reliability.md): every Nth datagram is addressed to UDP port 0, which the
   /// kernel refuses (EINVAL), so it fails in the socket and counts as a send error. 0 = off.
   int fault_fail_every_n_sends = 0;
 };

@@ -1,4 +1,4 @@
-// The low-level tracklet layer (DESIGN.md section 4): one constant-acceleration
+// The low-level tracklet layer (docs/tracking.md): one constant-acceleration
 // Kalman filter per tracklet on the box centre, Hungarian association on
 //   C_ij = ||p_i - d_j||  if < D_max,  else C_max (image diagonal),
 // greedy initialisation with lazy initialisation near existing tracklets, and
