@@ -5,6 +5,7 @@
 // rising precedence: the built-in defaults, the config's `mot:` section, the
 // sequence's seqinfo.ini (--seq, --mot-root, or --det SEQ/det/det.txt beside
 // SEQ/seqinfo.ini), --fps / --size.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -29,6 +30,7 @@ struct TrackArgs {
   std::string config_path;
   double fps = 0.0;     ///< 0: not given.
   cv::Size size{0, 0};  ///< 0 x 0: not given.
+  int timing_runs = 0;  ///< > 0: also time the tracklet layer this many times (--time N).
 };
 
 /// One sequence to track: detections, its seqinfo.ini (empty: none) and the result file.
@@ -69,6 +71,31 @@ std::vector<TrackJob> track_jobs(const TrackArgs& args) {
   return {{args.det_path, metrics::seqinfo_beside(args.det_path), args.out_path}};
 }
 
+/// The tracklet layer's speed on this file: the median over `runs` of the CPU time of
+/// track_mot (this thread), as frames per second of the file's frame range.
+void print_speed(const TrackJob& job, const std::vector<metrics::MotRow>& dets,
+                 const metrics::MotTrackingConfig& cfg, int runs) {
+  int first = 0, last = -1;
+  for (const metrics::MotRow& d : dets) {
+    first = last < first ? d.frame : std::min(first, d.frame);
+    last = std::max(last, d.frame);
+  }
+  std::vector<double> ms;
+  for (int r = 0; r < runs; ++r) {
+    const double t0 = thread_cpu_ms();
+    (void)metrics::track_mot(dets, cfg.tracker, cfg.sequence);
+    ms.push_back(thread_cpu_ms() - t0);
+  }
+  std::sort(ms.begin(), ms.end());
+  const double median_ms = ms[ms.size() / 2];
+  const int frames = last >= first ? last - first + 1 : 0;
+  std::fprintf(stderr,
+               "twinsight track: %s: tracklet layer %d frames in %.3f ms CPU (median of %d) = "
+               "%.0f frames/s\n",
+               job.det_path.c_str(), frames, median_ms, runs,
+               median_ms > 0.0 ? frames / (median_ms * 1e-3) : 0.0);
+}
+
 void run_job(const TrackJob& job, const metrics::MotTrackingConfig& file_cfg,
              const TrackArgs& args) {
   const metrics::MotTrackingConfig cfg = tracking_config(file_cfg, args, job.seqinfo_path);
@@ -80,6 +107,7 @@ void run_job(const TrackJob& job, const metrics::MotTrackingConfig& file_cfg,
                job.det_path.c_str(), dets.size(), rows.size(), job.out_path.c_str(),
                cfg.sequence.fps, cfg.sequence.image_size.width, cfg.sequence.image_size.height,
                job.seqinfo_path.empty() ? "" : ", seqinfo.ini");
+  if (args.timing_runs > 0) print_speed(job, dets, cfg, args.timing_runs);
 }
 
 void add_track_options(CLI::App& app, TrackArgs& a) {
@@ -107,6 +135,11 @@ void add_track_options(CLI::App& app, TrackArgs& a) {
       ->default_str("");
   add_size_option(app, "--size", a.size, {1, 1},
                   "image size in px; overrides seqinfo.ini; default 640x480 or mot.image_*_px");
+  app.add_option("--time", a.timing_runs,
+                 "also run the tracklet layer N more times on each file and print its speed "
+                 "(median CPU time, frames/s): a benchmark, not a test")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1000));
 }
 
 /// Empty when the inputs are one of the three forms, else what is wrong.
