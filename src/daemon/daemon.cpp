@@ -68,9 +68,12 @@ struct Totals {
   std::uint64_t packets_in = 0, packets_out = 0, packets_bad = 0, packets_unknown = 0;
 };
 
-class DaemonImpl {
+}  // namespace
+
+/// Everything of one run (threads and ownership: daemon.hpp).
+class Daemon::Impl {
  public:
-  DaemonImpl(DaemonOptions opt, std::shared_ptr<const AppConfig> cfg)
+  Impl(DaemonOptions opt, std::shared_ptr<const AppConfig> cfg)
       : opt_(std::move(opt)),
         signals_(io_, SIGINT, SIGTERM, SIGHUP),
         handover_(cfg),
@@ -78,7 +81,7 @@ class DaemonImpl {
         watchdog_timer_(io_),
         run_for_timer_(io_) {}
 
-  ~DaemonImpl() {
+  ~Impl() {
     stop_threads();
     stop_inputs();
   }
@@ -627,12 +630,6 @@ class DaemonImpl {
 };
 
 
-}  // namespace
-
-class Daemon::Impl : public DaemonImpl {
- public:
-  using DaemonImpl::DaemonImpl;
-};
 
 Daemon::Daemon(DaemonOptions options, std::shared_ptr<const AppConfig> config)
     : impl_(std::make_unique<Impl>(std::move(options), std::move(config))) {}

@@ -75,11 +75,9 @@ std::vector<TrackJob> track_jobs(const TrackArgs& args) {
 /// track_mot (this thread), as frames per second of the file's frame range.
 void print_speed(const TrackJob& job, const std::vector<metrics::MotRow>& dets,
                  const metrics::MotTrackingConfig& cfg, int runs) {
-  int first = 0, last = -1;
-  for (const metrics::MotRow& d : dets) {
-    first = last < first ? d.frame : std::min(first, d.frame);
-    last = std::max(last, d.frame);
-  }
+  const auto [lo, hi] = std::minmax_element(
+      dets.begin(), dets.end(),
+      [](const metrics::MotRow& a, const metrics::MotRow& b) { return a.frame < b.frame; });
   std::vector<double> ms;
   for (int r = 0; r < runs; ++r) {
     const double t0 = thread_cpu_ms();
@@ -88,7 +86,7 @@ void print_speed(const TrackJob& job, const std::vector<metrics::MotRow>& dets,
   }
   std::sort(ms.begin(), ms.end());
   const double median_ms = ms[ms.size() / 2];
-  const int frames = last >= first ? last - first + 1 : 0;
+  const int frames = dets.empty() ? 0 : hi->frame - lo->frame + 1;
   std::fprintf(stderr,
                "twinsight track: %s: tracklet layer %d frames in %.3f ms CPU (median of %d) = "
                "%.0f frames/s\n",
